@@ -1,0 +1,51 @@
+//! `mirror`: a smooth perfect conductor (Fresnel reflectance 1, the paper's η → ∞), a delta BRDF.
+//!
+//! Parameters:
+//! - `reflectance` (color, default `{1, 1, 1}`): scale on the reflected radiance, each channel in [0, 1].
+
+use super::{Brdf, BrdfRef, BrdfSample};
+use crate::math::{Rgb, Vec2, Vec3};
+use crate::scene::params::Params;
+use anyhow::Result;
+use std::sync::Arc;
+
+/// The perfect specular reflector.
+pub struct Mirror {
+    /// Reflectance scale.
+    pub reflectance: Rgb,
+}
+
+/// Builds a [`Mirror`] from its parameters.
+pub fn build(p: &mut Params) -> Result<BrdfRef> {
+    let reflectance = p.color_or("reflectance", Rgb::ONE)?;
+    if reflectance.max_element() > 1.0 {
+        return Err(p.error_at("reflectance", &format!("expected components in [0, 1], got {reflectance}")));
+    }
+    Ok(Arc::new(Mirror { reflectance }))
+}
+
+impl Brdf for Mirror {
+    fn eval(&self, _wi: Vec3, _wo: Vec3, _uv: Vec2) -> Rgb {
+        Rgb::ZERO
+    }
+
+    fn pdf(&self, _wi: Vec3, _wo: Vec3, _uv: Vec2) -> f32 {
+        0.0
+    }
+
+    fn sample(&self, wi: Vec3, _u: Vec2, _uv: Vec2) -> Option<BrdfSample> {
+        if wi.z <= 0.0 {
+            return None;
+        }
+        let wo = Vec3::new(-wi.x, -wi.y, wi.z);
+        Some(BrdfSample { wo, weight: self.reflectance, pdf: f32::INFINITY })
+    }
+
+    fn is_delta(&self) -> bool {
+        true
+    }
+
+    fn albedo(&self, _uv: Vec2) -> Rgb {
+        self.reflectance
+    }
+}

@@ -1,0 +1,68 @@
+//! BRDFs as trait objects, and the registry that builds them from scene parameters.
+//!
+//! Conventions: every vector lives in the local shading frame (x = tangent, y = binormal,
+//! z = normal). `wi` is the direction the path arrived from (towards the camera or the previous
+//! vertex), `wo` the other one (towards the light, or the sampled continuation); both point away
+//! from the surface. `uv` is the surface parameterization, for color maps.
+
+pub mod lambert;
+pub mod mirror;
+
+use crate::math::{Rgb, Vec2, Vec3};
+use crate::plugin::{Entry, Registry};
+use std::sync::Arc;
+
+/// A sampled direction with its Monte Carlo weight.
+#[derive(Clone, Copy, Debug)]
+pub struct BrdfSample {
+    /// The sampled direction (local frame).
+    pub wo: Vec3,
+    /// `eval · cos θo / pdf` (for delta BRDFs: the reflectance).
+    pub weight: Rgb,
+    /// Density of `wo` per unit solid angle (∞ for delta BRDFs); never 0.
+    pub pdf: f32,
+}
+
+/// A bidirectional reflectance distribution function.
+pub trait Brdf: Send + Sync {
+    /// f(wi, wo), without the cosine. Zero when either direction is below the horizon.
+    fn eval(&self, wi: Vec3, wo: Vec3, uv: Vec2) -> Rgb;
+    /// Density (per solid angle) with which [`Brdf::sample`] picks `wo` given `wi`.
+    fn pdf(&self, wi: Vec3, wo: Vec3, uv: Vec2) -> f32;
+    /// Samples `wo` given `wi` and a uniform point of [0, 1)²; `None` when no direction is produced.
+    fn sample(&self, wi: Vec3, u: Vec2, uv: Vec2) -> Option<BrdfSample>;
+    /// Whether the BRDF depends on the tangent (anisotropic): only then do hits build a full frame.
+    fn needs_frame(&self) -> bool {
+        false
+    }
+    /// Whether the BRDF is a Dirac delta (eval and pdf are zero; only sampling works).
+    fn is_delta(&self) -> bool {
+        false
+    }
+    /// The hemispherical reflectance at normal incidence, roughly (for AOVs and Russian roulette).
+    fn albedo(&self, uv: Vec2) -> Rgb;
+}
+
+/// Shared handle to a BRDF.
+pub type BrdfRef = Arc<dyn Brdf>;
+
+/// Every BRDF plugin, by scene name.
+pub static BRDFS: Registry<BrdfRef> = Registry {
+    kind: "material",
+    entries: &[
+        Entry { name: "lambert", doc: "ideal diffuse reflector", build: lambert::build },
+        Entry { name: "mirror", doc: "smooth perfect conductor (a delta BRDF)", build: mirror::build },
+    ],
+};
+
+/// Cosine of the angle to the normal, for directions in the local frame.
+#[inline]
+pub fn cos_theta(w: Vec3) -> f32 {
+    w.z
+}
+
+/// Whether both directions are strictly above the surface.
+#[inline]
+pub fn same_hemisphere_up(wi: Vec3, wo: Vec3) -> bool {
+    wi.z > 0.0 && wo.z > 0.0
+}
