@@ -1,3 +1,5 @@
+//! The `lustre` binary: see `lustre --help`.
+
 fn main() {
-    println!("Hello, world!");
+    std::process::exit(lustre::cli::main());
 }

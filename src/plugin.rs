@@ -31,7 +31,11 @@ impl<T> Registry<T> {
             return Ok(e);
         }
         let names: Vec<&str> = self.entries.iter().map(|e| e.name).collect();
-        bail!("unknown {} type {name:?}{}", self.kind, suggest(name, &names))
+        bail!(
+            "unknown {} type {name:?}{}",
+            self.kind,
+            suggest(name, &names)
+        )
     }
 
     /// Builds the plugin named by the bag's `type` key (or `default` when it has none).
@@ -40,7 +44,9 @@ impl<T> Registry<T> {
             Some(d) => p.string_or("type", d)?,
             None => p.string("type")?,
         };
-        let entry = self.get(&name).map_err(|e| p.error_at("type", &e.to_string()))?;
+        let entry = self
+            .get(&name)
+            .map_err(|e| p.error_at("type", &e.to_string()))?;
         let obj = (entry.build)(p)?;
         p.finish()?;
         Ok(obj)
@@ -55,10 +61,18 @@ pub fn suggest(name: &str, known: &[&str]) -> String {
         .filter(|(s, k)| *s > 0.7 || strsim::levenshtein(name, k) <= 2)
         .collect();
     scored.sort_by(|a, b| b.0.total_cmp(&a.0));
-    let near: Vec<String> = scored.iter().take(3).map(|(_, k)| format!("{k:?}")).collect();
+    let near: Vec<String> = scored
+        .iter()
+        .take(3)
+        .map(|(_, k)| format!("{k:?}"))
+        .collect();
     if near.is_empty() {
         format!("; known: {}", known.join(", "))
     } else {
-        format!("; did you mean {}? (known: {})", near.join(" or "), known.join(", "))
+        format!(
+            "; did you mean {}? (known: {})",
+            near.join(" or "),
+            known.join(", ")
+        )
     }
 }

@@ -20,18 +20,29 @@ pub struct Lambert {
 pub fn build(p: &mut Params) -> Result<BrdfRef> {
     let reflectance = p.color_or("reflectance", Rgb::splat(0.5))?;
     if reflectance.max_element() > 1.0 {
-        return Err(p.error_at("reflectance", &format!("expected components in [0, 1], got {reflectance}")));
+        return Err(p.error_at(
+            "reflectance",
+            &format!("expected components in [0, 1], got {reflectance}"),
+        ));
     }
     Ok(Arc::new(Lambert { reflectance }))
 }
 
 impl Brdf for Lambert {
     fn eval(&self, wi: Vec3, wo: Vec3, _uv: Vec2) -> Rgb {
-        if same_hemisphere_up(wi, wo) { self.reflectance * INV_PI } else { Rgb::ZERO }
+        if same_hemisphere_up(wi, wo) {
+            self.reflectance * INV_PI
+        } else {
+            Rgb::ZERO
+        }
     }
 
     fn pdf(&self, wi: Vec3, wo: Vec3, _uv: Vec2) -> f32 {
-        if same_hemisphere_up(wi, wo) { cosine_hemisphere_pdf(wo.z) } else { 0.0 }
+        if same_hemisphere_up(wi, wo) {
+            cosine_hemisphere_pdf(wo.z)
+        } else {
+            0.0
+        }
     }
 
     fn sample(&self, wi: Vec3, u: Vec2, _uv: Vec2) -> Option<BrdfSample> {
@@ -40,7 +51,11 @@ impl Brdf for Lambert {
         }
         let wo = cosine_hemisphere(u);
         let pdf = cosine_hemisphere_pdf(wo.z);
-        (pdf > 0.0).then_some(BrdfSample { wo, weight: self.reflectance, pdf })
+        (pdf > 0.0).then_some(BrdfSample {
+            wo,
+            weight: self.reflectance,
+            pdf,
+        })
     }
 
     fn albedo(&self, _uv: Vec2) -> Rgb {

@@ -19,7 +19,10 @@ pub struct Mirror {
 pub fn build(p: &mut Params) -> Result<BrdfRef> {
     let reflectance = p.color_or("reflectance", Rgb::ONE)?;
     if reflectance.max_element() > 1.0 {
-        return Err(p.error_at("reflectance", &format!("expected components in [0, 1], got {reflectance}")));
+        return Err(p.error_at(
+            "reflectance",
+            &format!("expected components in [0, 1], got {reflectance}"),
+        ));
     }
     Ok(Arc::new(Mirror { reflectance }))
 }
@@ -38,7 +41,11 @@ impl Brdf for Mirror {
             return None;
         }
         let wo = Vec3::new(-wi.x, -wi.y, wi.z);
-        Some(BrdfSample { wo, weight: self.reflectance, pdf: f32::INFINITY })
+        Some(BrdfSample {
+            wo,
+            weight: self.reflectance,
+            pdf: f32::INFINITY,
+        })
     }
 
     fn is_delta(&self) -> bool {

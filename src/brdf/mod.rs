@@ -50,8 +50,16 @@ pub type BrdfRef = Arc<dyn Brdf>;
 pub static BRDFS: Registry<BrdfRef> = Registry {
     kind: "material",
     entries: &[
-        Entry { name: "lambert", doc: "ideal diffuse reflector", build: lambert::build },
-        Entry { name: "mirror", doc: "smooth perfect conductor (a delta BRDF)", build: mirror::build },
+        Entry {
+            name: "lambert",
+            doc: "ideal diffuse reflector",
+            build: lambert::build,
+        },
+        Entry {
+            name: "mirror",
+            doc: "smooth perfect conductor (a delta BRDF)",
+            build: mirror::build,
+        },
     ],
 };
 

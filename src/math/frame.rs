@@ -36,7 +36,11 @@ impl Frame {
             return None;
         }
         let t = t / len2.sqrt();
-        Some(Frame { t, b: n.cross(t), n })
+        Some(Frame {
+            t,
+            b: n.cross(t),
+            n,
+        })
     }
 
     /// Like [`Frame::from_tangent_normal`], falling back to [`Frame::from_normal`] on degenerate input.
@@ -65,7 +69,9 @@ mod tests {
         for v in [f.t, f.b, f.n] {
             assert!((v.length() - 1.0).abs() < 1e-5, "{f:?}");
         }
-        assert!(f.t.dot(f.b).abs() < 1e-5 && f.t.dot(f.n).abs() < 1e-5 && f.b.dot(f.n).abs() < 1e-5);
+        assert!(
+            f.t.dot(f.b).abs() < 1e-5 && f.t.dot(f.n).abs() < 1e-5 && f.b.dot(f.n).abs() < 1e-5
+        );
         assert!((f.t.cross(f.b) - f.n).length() < 1e-5, "left-handed: {f:?}");
     }
 

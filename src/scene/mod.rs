@@ -1,4 +1,356 @@
-//! Scene descriptions: Lua values, the params bag, and the built, render-ready scene.
+//! Scenes: Lua scene files are run in the sandbox, converted to plain [`value::Value`]s,
+//! overridden from the command line, validated through params bags, and built into a [`Scene`].
 
+pub mod lights;
+pub mod overrides;
 pub mod params;
+pub mod shapes;
 pub mod value;
+
+use crate::brdf::{BrdfRef, BRDFS};
+use crate::camera::Camera;
+use crate::film::Filter;
+use crate::geometry::bvh::{Geometry, GeometryBuilder};
+use crate::integrator::Integrator;
+use crate::light::Light;
+use crate::plugin::suggest;
+use crate::script::{Sandbox, SandboxOptions};
+use anyhow::{anyhow, Result};
+use lights::{LightDesc, LIGHTS};
+use params::Params;
+use shapes::{ShapeDesc, SHAPES};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+use value::Value;
+
+/// Marks "no material" / "no light" in the per-shape tables.
+pub const NONE: u32 = u32::MAX;
+
+/// A render-ready scene: geometry in a BVH, materials and lights resolved to indices.
+pub struct Scene {
+    /// All shapes.
+    pub geometry: Geometry,
+    /// Material index per shape ([`NONE`] = black, for emitters).
+    pub shape_material: Vec<u32>,
+    /// Light index per shape ([`NONE`] = not an emitter).
+    pub shape_light: Vec<u32>,
+    /// Materials.
+    pub materials: Vec<BrdfRef>,
+    /// Material names, by index (inline materials get their key path).
+    pub material_names: Vec<String>,
+    /// Lights.
+    pub lights: Vec<Light>,
+    /// Index of the constant environment light, if any.
+    pub environment: Option<u32>,
+}
+
+/// Film settings from the scene's `film` table.
+#[derive(Clone, Debug)]
+pub struct FilmSettings {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Samples per pixel.
+    pub spp: u32,
+    /// Reconstruction filter.
+    pub filter: Filter,
+    /// Output file, if the scene names one.
+    pub output: Option<PathBuf>,
+}
+
+/// A loaded scene with everything needed to render it.
+pub struct Loaded {
+    /// The scene.
+    pub scene: Scene,
+    /// The camera.
+    pub camera: Camera,
+    /// The integrator.
+    pub integrator: Integrator,
+    /// The film.
+    pub film: FilmSettings,
+    /// Every file the scene depends on (the scene, required modules, meshes).
+    pub dependencies: Vec<PathBuf>,
+    /// Seconds spent running Lua and converting its result.
+    pub load_seconds: f64,
+    /// Seconds spent building (BVH, materials).
+    pub build_seconds: f64,
+}
+
+/// How to load a scene.
+#[derive(Clone, Debug)]
+pub struct LoadOptions {
+    /// `key.path=value` overrides, applied in order after the script ran.
+    pub overrides: Vec<String>,
+    /// Wall-time limit for the script.
+    pub time_limit: Duration,
+}
+
+impl Default for LoadOptions {
+    fn default() -> Self {
+        LoadOptions {
+            overrides: vec![],
+            time_limit: Duration::from_secs(2),
+        }
+    }
+}
+
+/// Runs, validates and builds the scene at `path`.
+pub fn load(path: &Path, opts: &LoadOptions) -> Result<Loaded> {
+    let t0 = Instant::now();
+    let file = path.display().to_string();
+    if !path.is_file() {
+        return Err(anyhow!("{file}: scene file not found"));
+    }
+    let mut sopts = SandboxOptions::for_scene(path);
+    sopts.time_limit = opts.time_limit;
+    let sandbox = Sandbox::new(sopts)?;
+    let ret = sandbox.run_file(path)?;
+    let mut root = match Value::from_lua(ret, "").map_err(|e| anyhow!("{file}: {e}"))? {
+        Some(Value::Table(t)) => t,
+        Some(other) => {
+            return Err(anyhow!(
+                "{file}: the scene must return a table, got {}",
+                other.show()
+            ))
+        }
+        None => {
+            return Err(anyhow!(
+                "{file}: the scene must return a table (it returned nothing)"
+            ))
+        }
+    };
+    for o in &opts.overrides {
+        overrides::apply(&mut root, o, &sandbox).map_err(|e| anyhow!("--set {o}: {e}"))?;
+    }
+    let mut dependencies = sandbox.dependencies();
+    if !dependencies.iter().any(|d| d == path) {
+        dependencies.insert(0, path.to_path_buf());
+    }
+    let load_seconds = t0.elapsed().as_secs_f64();
+    let t1 = Instant::now();
+    let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+    let mut top = Params::new(&file, "", root).with_dir(&dir);
+    let built = build(&mut top, &mut dependencies)?;
+    top.finish()?;
+    Ok(Loaded {
+        build_seconds: t1.elapsed().as_secs_f64(),
+        load_seconds,
+        dependencies,
+        ..built
+    })
+}
+
+fn film_settings(p: &mut Params) -> Result<FilmSettings> {
+    let width = p.integer_or("width", 512, 1, 1 << 15)? as u32;
+    let height = p.integer_or("height", 384, 1, 1 << 15)? as u32;
+    let spp = p.integer_or("spp", 16, 1, 1 << 24)? as u32;
+    let filter_name = p.choice("filter", &["box", "tent"])?;
+    let filter = Filter::from_name(&filter_name).unwrap_or(Filter::Box);
+    let output = if p.has("output") {
+        Some(PathBuf::from(p.string("output")?))
+    } else {
+        None
+    };
+    Ok(FilmSettings {
+        width,
+        height,
+        spp,
+        filter,
+        output,
+    })
+}
+
+/// Materials by name, built lazily from the scene's `materials` table.
+struct Materials {
+    file: String,
+    dir: PathBuf,
+    table: BTreeMap<String, Value>,
+    index: BTreeMap<String, u32>,
+    list: Vec<BrdfRef>,
+    names: Vec<String>,
+}
+
+impl Materials {
+    fn build_all(&mut self) -> Result<()> {
+        for (name, v) in std::mem::take(&mut self.table) {
+            let path = format!("materials.{name}");
+            let mut p = Params::from_value(&self.file, &path, v)?.with_dir(&self.dir);
+            let b = BRDFS.build(&mut p, None)?;
+            self.index.insert(name.clone(), self.list.len() as u32);
+            self.list.push(b);
+            self.names.push(name);
+        }
+        Ok(())
+    }
+
+    /// Resolves a `material` value found at key path `path`: a name, an inline table, or absent
+    /// (a grey Lambert for ordinary shapes, black for emitters).
+    fn resolve(&mut self, path: &str, v: Option<Value>, default_grey: bool) -> Result<u32> {
+        let err = |msg: String| anyhow!("{}: {path}: {msg}", self.file);
+        let v = match v {
+            Some(v) => v,
+            None if default_grey => Value::Table(BTreeMap::from([(
+                "type".into(),
+                Value::Str("lambert".into()),
+            )])),
+            None => return Ok(NONE),
+        };
+        match v {
+            Value::Str(name) => self.index.get(&name).copied().ok_or_else(|| {
+                let known: Vec<&str> = self.index.keys().map(String::as_str).collect();
+                err(format!(
+                    "undefined material {name:?}{}",
+                    suggest(&name, &known)
+                ))
+            }),
+            v @ Value::Table(_) => {
+                let mut mp = Params::from_value(&self.file, path, v)?.with_dir(&self.dir);
+                let b = BRDFS.build(&mut mp, None)?;
+                self.list.push(b);
+                self.names.push(path.to_string());
+                Ok(self.list.len() as u32 - 1)
+            }
+            v => Err(err(format!(
+                "expected a material name or table, got {}",
+                v.show()
+            ))),
+        }
+    }
+}
+
+fn list_of(p: &mut Params, key: &str) -> Result<Vec<Value>> {
+    match p.take(key) {
+        None => Ok(vec![]),
+        Some(Value::List(l)) => Ok(l),
+        Some(Value::Table(t)) if t.is_empty() => Ok(vec![]),
+        Some(v) => Err(p.error_at(key, &format!("expected a list, got {}", v.show()))),
+    }
+}
+
+fn build(top: &mut Params, deps: &mut Vec<PathBuf>) -> Result<Loaded> {
+    let file = top.file().to_string();
+    let mut film_p = top
+        .child("film")?
+        .unwrap_or_else(|| Params::new(&file, "film", BTreeMap::new()));
+    let film = film_settings(&mut film_p)?;
+    film_p.finish()?;
+    let mut cam_p = top
+        .child("camera")?
+        .unwrap_or_else(|| Params::new(&file, "camera", BTreeMap::new()));
+    let camera = Camera::from_params(&mut cam_p, film.width, film.height)?;
+    cam_p.finish()?;
+    let mut int_p = top
+        .child("integrator")?
+        .unwrap_or_else(|| Params::new(&file, "integrator", BTreeMap::new()));
+    let integrator = Integrator::from_params(&mut int_p)?;
+    int_p.finish()?;
+
+    let scene_dir = top.dir().to_path_buf();
+    let mat_table = match top.take("materials") {
+        None => BTreeMap::new(),
+        Some(Value::Table(t)) => t,
+        Some(Value::List(l)) if l.is_empty() => BTreeMap::new(),
+        Some(v) => {
+            return Err(top.error_at(
+                "materials",
+                &format!("expected a table of named materials, got {}", v.show()),
+            ))
+        }
+    };
+    let mut mats = Materials {
+        file: file.clone(),
+        dir: scene_dir.clone(),
+        table: mat_table,
+        index: BTreeMap::new(),
+        list: vec![],
+        names: vec![],
+    };
+    mats.build_all()?;
+
+    let mut geo = GeometryBuilder::default();
+    let mut shape_material = Vec::new();
+    let mut shape_light = Vec::new();
+    let add_shape = |geo: &mut GeometryBuilder, s: ShapeDesc| match s {
+        ShapeDesc::Sphere(s) => geo.add_sphere(s),
+        ShapeDesc::Rect(r) => geo.add_rect(r),
+        ShapeDesc::Mesh(m) => geo.add_mesh(m),
+    };
+    for (i, v) in list_of(top, "shapes")?.into_iter().enumerate() {
+        let mut sp =
+            Params::from_value(&file, &format!("shapes[{}]", i + 1), v)?.with_dir(&scene_dir);
+        let mat = mats.resolve(&sp.key_path("material"), sp.take("material"), true)?;
+        if sp.has("file") {
+            if let Some(Value::Str(f)) = sp.peek("file") {
+                deps.push(scene_dir.join(f));
+            }
+        }
+        let shape = SHAPES.build(&mut sp, None)?;
+        add_shape(&mut geo, shape);
+        shape_material.push(mat);
+        shape_light.push(NONE);
+    }
+
+    let mut lights = Vec::new();
+    let mut environment = None;
+    for (i, v) in list_of(top, "lights")?.into_iter().enumerate() {
+        let path = format!("lights[{}]", i + 1);
+        let mut lp = Params::from_value(&file, &path, v)?.with_dir(&scene_dir);
+        let light = LIGHTS.build(&mut lp, None)?;
+        let index = lights.len() as u32;
+        lights.push(match light {
+            LightDesc::Point {
+                position,
+                intensity,
+            } => Light::Point {
+                position,
+                intensity,
+            },
+            LightDesc::Constant { radiance } => {
+                if environment.is_some() {
+                    return Err(
+                        lp.error_at("type", "only one constant environment light is supported")
+                    );
+                }
+                environment = Some(index);
+                Light::Constant { radiance }
+            }
+            LightDesc::Area {
+                shape,
+                material,
+                radiance,
+            } => {
+                let mat = match material {
+                    None => NONE,
+                    Some((mpath, v)) => mats.resolve(&mpath, Some(v), false)?,
+                };
+                let id = add_shape(&mut geo, shape);
+                shape_material.push(mat);
+                shape_light.push(index);
+                Light::Area {
+                    shape: id,
+                    radiance,
+                }
+            }
+        });
+    }
+    let scene = Scene {
+        geometry: geo.build(),
+        shape_material,
+        shape_light,
+        materials: mats.list,
+        material_names: mats.names,
+        lights,
+        environment,
+    };
+    Ok(Loaded {
+        scene,
+        camera,
+        integrator,
+        film,
+        dependencies: vec![],
+        load_seconds: 0.0,
+        build_seconds: 0.0,
+    })
+}

@@ -6,11 +6,13 @@ use crate::math::{Rgb, Vec3};
 use crate::plugin::suggest;
 use anyhow::{anyhow, Result};
 use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
 
 /// A table of parameters with its location (`file`, key path) and the keys read so far.
 pub struct Params {
     file: String,
     path: String,
+    dir: PathBuf,
     map: BTreeMap<String, Value>,
     read: BTreeSet<String>,
 }
@@ -18,7 +20,13 @@ pub struct Params {
 impl Params {
     /// A bag over `map`, found at `path` in `file`.
     pub fn new(file: &str, path: &str, map: BTreeMap<String, Value>) -> Params {
-        Params { file: file.to_string(), path: path.to_string(), map, read: BTreeSet::new() }
+        Params {
+            file: file.to_string(),
+            path: path.to_string(),
+            dir: PathBuf::from("."),
+            map,
+            read: BTreeSet::new(),
+        }
     }
 
     /// A bag from a value that must be a table.
@@ -26,8 +34,40 @@ impl Params {
         match v {
             Value::Table(map) => Ok(Params::new(file, path, map)),
             Value::List(l) if l.is_empty() => Ok(Params::new(file, path, BTreeMap::new())),
-            other => Err(anyhow!("{file}: {path}: expected a table, got {}", other.show())),
+            other => Err(anyhow!(
+                "{file}: {path}: expected a table, got {}",
+                other.show()
+            )),
         }
+    }
+
+    /// Sets the folder that relative file parameters resolve against.
+    pub fn with_dir(mut self, dir: &Path) -> Params {
+        self.dir = dir.to_path_buf();
+        self
+    }
+
+    /// A file parameter resolved against the scene's folder; it must exist.
+    pub fn file_path(&mut self, key: &str) -> Result<PathBuf> {
+        let name = self.string(key)?;
+        let path = self.dir.join(&name);
+        if !path.is_file() {
+            return Err(self.error_at(
+                key,
+                &format!("file {name:?} not found (looked in {})", self.dir.display()),
+            ));
+        }
+        Ok(path)
+    }
+
+    /// The folder relative file parameters resolve against.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// Looks at the raw value of `key` without marking it read.
+    pub fn peek(&self, key: &str) -> Option<&Value> {
+        self.map.get(key)
     }
 
     /// The scene file this bag came from.
@@ -37,7 +77,11 @@ impl Params {
 
     /// The key path of `key` inside this bag (`materials.steel.alpha_u`).
     pub fn key_path(&self, key: &str) -> String {
-        if self.path.is_empty() { key.to_string() } else { format!("{}.{key}", self.path) }
+        if self.path.is_empty() {
+            key.to_string()
+        } else {
+            format!("{}.{key}", self.path)
+        }
     }
 
     /// An error about `key`, formatted `file: path.key: message`.
@@ -61,7 +105,8 @@ impl Params {
     pub fn child(&mut self, key: &str) -> Result<Option<Params>> {
         match self.take(key) {
             None => Ok(None),
-            Some(v) => Params::from_value(&self.file, &self.key_path(key), v).map(Some),
+            Some(v) => Params::from_value(&self.file, &self.key_path(key), v)
+                .map(|c| Some(c.with_dir(&self.dir))),
         }
     }
 
@@ -69,16 +114,18 @@ impl Params {
         match self.take(key) {
             None => Ok(None),
             Some(Value::Number(x)) if x.is_finite() => Ok(Some(x)),
-            Some(Value::Number(x)) => {
-                Err(self.error_at(key, &format!("expected a finite number, got {}", show_number(x))))
-            }
+            Some(Value::Number(x)) => Err(self.error_at(
+                key,
+                &format!("expected a finite number, got {}", show_number(x)),
+            )),
             Some(v) => Err(self.error_at(key, &format!("expected a number, got {}", v.show()))),
         }
     }
 
     /// A required finite number.
     pub fn number(&mut self, key: &str) -> Result<f64> {
-        self.number_opt(key)?.ok_or_else(|| self.error_at(key, "missing (a number is required)"))
+        self.number_opt(key)?
+            .ok_or_else(|| self.error_at(key, "missing (a number is required)"))
     }
 
     /// A finite number with a default.
@@ -92,7 +139,12 @@ impl Params {
         if x < lo || x > hi {
             return Err(self.error_at(
                 key,
-                &format!("expected a number in [{}, {}], got {}", show_number(lo), show_number(hi), show_number(x)),
+                &format!(
+                    "expected a number in [{}, {}], got {}",
+                    show_number(lo),
+                    show_number(hi),
+                    show_number(x)
+                ),
             ));
         }
         Ok(x)
@@ -102,7 +154,10 @@ impl Params {
     pub fn positive_or(&mut self, key: &str, default: f64) -> Result<f64> {
         let x = self.number_or(key, default)?;
         if x <= 0.0 {
-            return Err(self.error_at(key, &format!("expected a number > 0, got {}", show_number(x))));
+            return Err(self.error_at(
+                key,
+                &format!("expected a number > 0, got {}", show_number(x)),
+            ));
         }
         Ok(x)
     }
@@ -111,7 +166,10 @@ impl Params {
     pub fn positive(&mut self, key: &str) -> Result<f64> {
         let x = self.number(key)?;
         if x <= 0.0 {
-            return Err(self.error_at(key, &format!("expected a number > 0, got {}", show_number(x))));
+            return Err(self.error_at(
+                key,
+                &format!("expected a number > 0, got {}", show_number(x)),
+            ));
         }
         Ok(x)
     }
@@ -122,7 +180,10 @@ impl Params {
         if x != x.trunc() || x < lo as f64 || x > hi as f64 {
             return Err(self.error_at(
                 key,
-                &format!("expected an integer in [{lo}, {hi}], got {}", show_number(x)),
+                &format!(
+                    "expected an integer in [{lo}, {hi}], got {}",
+                    show_number(x)
+                ),
             ));
         }
         Ok(x as i64)
@@ -133,7 +194,9 @@ impl Params {
         match self.take(key) {
             None => Ok(default),
             Some(Value::Bool(b)) => Ok(b),
-            Some(v) => Err(self.error_at(key, &format!("expected true or false, got {}", v.show()))),
+            Some(v) => {
+                Err(self.error_at(key, &format!("expected true or false, got {}", v.show())))
+            }
         }
     }
 
@@ -147,7 +210,8 @@ impl Params {
 
     /// A required string.
     pub fn string(&mut self, key: &str) -> Result<String> {
-        self.string_opt(key)?.ok_or_else(|| self.error_at(key, "missing (a string is required)"))
+        self.string_opt(key)?
+            .ok_or_else(|| self.error_at(key, "missing (a string is required)"))
     }
 
     /// A string with a default.
@@ -166,9 +230,14 @@ impl Params {
 
     /// A list of exactly `n` finite numbers, or `None` when absent.
     pub fn numbers(&mut self, key: &str, n: usize) -> Result<Option<Vec<f64>>> {
-        let Some(v) = self.take(key) else { return Ok(None) };
+        let Some(v) = self.take(key) else {
+            return Ok(None);
+        };
         let bad = |p: &Params, v: &Value| {
-            p.error_at(key, &format!("expected a list of {n} finite numbers, got {}", v.show()))
+            p.error_at(
+                key,
+                &format!("expected a list of {n} finite numbers, got {}", v.show()),
+            )
         };
         match &v {
             Value::List(items) if items.len() == n => {
@@ -192,29 +261,46 @@ impl Params {
 
     /// A 3-vector `{x, y, z}`, if present.
     pub fn vec3_opt(&mut self, key: &str) -> Result<Option<Vec3>> {
-        Ok(self.numbers(key, 3)?.map(|v| Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32)))
+        Ok(self
+            .numbers(key, 3)?
+            .map(|v| Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32)))
+    }
+
+    /// A 3-vector `{x, y, z}` or a single number for all three, if present.
+    pub fn vec3_or_number(&mut self, key: &str) -> Result<Option<Vec3>> {
+        if let Some(Value::Number(x)) = self.map.get(key) {
+            let x = *x;
+            self.take(key);
+            if !x.is_finite() {
+                return Err(self.error_at(
+                    key,
+                    &format!("expected a finite number, got {}", show_number(x)),
+                ));
+            }
+            return Ok(Some(Vec3::splat(x as f32)));
+        }
+        self.vec3_opt(key)
     }
 
     /// A color: `{r, g, b}` or a single number for grey; components must be ≥ 0.
     pub fn color_or(&mut self, key: &str, default: Rgb) -> Result<Rgb> {
-        if let Some(Value::Number(x)) = self.map.get(key) {
-            let x = *x;
-            self.take(key);
-            if !(x.is_finite() && x >= 0.0) {
-                return Err(self.error_at(key, &format!("expected a color ≥ 0, got {}", show_number(x))));
-            }
-            return Ok(Rgb::splat(x as f32));
-        }
-        let c = self.vec3_or(key, default)?;
+        let c = self.vec3_or_number(key)?.unwrap_or(default);
         if c.min_element() < 0.0 {
-            return Err(self.error_at(key, &format!("expected a color with components ≥ 0, got {c}")));
+            return Err(self.error_at(
+                key,
+                &format!("expected a color with components ≥ 0, got {c}"),
+            ));
         }
         Ok(c)
     }
 
     /// Rejects keys that no getter asked for, listing the accepted keys.
     pub fn finish(&mut self) -> Result<()> {
-        let unknown: Vec<&String> = self.map.keys().filter(|k| !self.read.contains(*k)).collect();
+        let unknown: Vec<&String> = self
+            .map
+            .keys()
+            .filter(|k| !self.read.contains(*k))
+            .collect();
         if let Some(k) = unknown.first() {
             let accepted: Vec<&str> = self.read.iter().map(String::as_str).collect();
             return Err(self.error_at(k, &format!("unknown key{}", suggest(k, &accepted))));
@@ -228,7 +314,10 @@ mod tests {
     use super::*;
 
     fn bag(pairs: &[(&str, Value)]) -> Params {
-        let map = pairs.iter().map(|(k, v)| (k.to_string(), v.clone())).collect();
+        let map = pairs
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.clone()))
+            .collect();
         Params::new("scene.lua", "materials.gold", map)
     }
 
@@ -236,9 +325,16 @@ mod tests {
     fn errors_name_the_file_and_key_path() {
         let mut p = bag(&[("alpha_u", Value::Number(-1.0))]);
         let e = p.positive_or("alpha_u", 0.1).unwrap_err().to_string();
-        assert_eq!(e, "scene.lua: materials.gold.alpha_u: expected a number > 0, got -1");
+        assert_eq!(
+            e,
+            "scene.lua: materials.gold.alpha_u: expected a number > 0, got -1"
+        );
         let mut p = bag(&[("x", Value::Number(f64::NAN))]);
-        assert!(p.number("x").unwrap_err().to_string().contains("materials.gold.x: expected a finite number, got nan"));
+        assert!(p
+            .number("x")
+            .unwrap_err()
+            .to_string()
+            .contains("materials.gold.x: expected a finite number, got nan"));
     }
 
     #[test]
@@ -247,13 +343,19 @@ mod tests {
         p.number_or("alpha_u", 0.1).unwrap();
         p.number_or("alpha_v", 0.1).unwrap();
         let e = p.finish().unwrap_err().to_string();
-        assert!(e.contains("materials.gold.alpah_u: unknown key; did you mean \"alpha_u\""), "{e}");
+        assert!(
+            e.contains("materials.gold.alpah_u: unknown key; did you mean \"alpha_u\""),
+            "{e}"
+        );
         assert!(e.contains("known: alpha_u, alpha_v"), "{e}");
     }
 
     #[test]
     fn colors_accept_grey_and_triples() {
-        let mut p = bag(&[("a", Value::Number(0.5)), ("b", Value::List(vec![Value::Number(1.0); 3]))]);
+        let mut p = bag(&[
+            ("a", Value::Number(0.5)),
+            ("b", Value::List(vec![Value::Number(1.0); 3])),
+        ]);
         assert_eq!(p.color_or("a", Rgb::ZERO).unwrap(), Rgb::splat(0.5));
         assert_eq!(p.color_or("b", Rgb::ZERO).unwrap(), Rgb::ONE);
         assert!(p.finish().is_ok());

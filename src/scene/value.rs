@@ -59,7 +59,9 @@ impl Value {
 
     fn convert(v: mlua::Value, path: &str, depth: usize) -> Result<Option<Value>, String> {
         if depth > 64 {
-            return Err(format!("{path}: tables nested deeper than 64 levels (a cycle?)"));
+            return Err(format!(
+                "{path}: tables nested deeper than 64 levels (a cycle?)"
+            ));
         }
         Ok(Some(match v {
             mlua::Value::Nil => return Ok(None),
@@ -83,7 +85,11 @@ impl Value {
                         }
                         mlua::Value::String(s) => {
                             let key = s.to_string_lossy();
-                            let p = if path.is_empty() { key.clone() } else { format!("{path}.{key}") };
+                            let p = if path.is_empty() {
+                                key.clone()
+                            } else {
+                                format!("{path}.{key}")
+                            };
                             if let Some(v) = Self::convert(v, &p, depth + 1)? {
                                 map.insert(key, v);
                             }
@@ -109,7 +115,12 @@ impl Value {
                     Value::Table(map)
                 }
             }
-            other => return Err(format!("{path}: unsupported Lua value {}", other.type_name())),
+            other => {
+                return Err(format!(
+                    "{path}: unsupported Lua value {}",
+                    other.type_name()
+                ))
+            }
         }))
     }
 }
@@ -119,7 +130,11 @@ pub fn show_number(x: f64) -> String {
     if x.is_nan() {
         "nan".into()
     } else if x.is_infinite() {
-        if x > 0.0 { "inf".into() } else { "-inf".into() }
+        if x > 0.0 {
+            "inf".into()
+        } else {
+            "-inf".into()
+        }
     } else if x == x.trunc() && x.abs() < 1e15 {
         format!("{}", x as i64)
     } else {

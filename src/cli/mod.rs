@@ -1,0 +1,78 @@
+//! The `lustre` command line: `render` and `brdf` (more subcommands arrive with their features).
+
+mod brdf;
+mod render;
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+
+/// Lustre: a ray tracer for anisotropic materials.
+#[derive(Parser, Debug)]
+#[command(name = "lustre", version, about, propagate_version = true)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Render a scene to PNG (8-bit sRGB) or EXR (linear float).
+    Render(render::RenderArgs),
+    /// Evaluate or sample a material of a scene (JSON lines on stdin/stdout).
+    Brdf(brdf::BrdfArgs),
+}
+
+/// Options shared by every command that loads a scene.
+#[derive(clap::Args, Debug, Clone)]
+pub struct SceneArgs {
+    /// The scene file (Lua).
+    pub scene: PathBuf,
+    /// Override a scene value: `key.path=value` (value as Lua, e.g. `camera.fov=30`,
+    /// `shapes[2].radius=0.5`, `camera.origin={0,1,5}`); repeatable.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Wall-time limit in seconds for running the scene script.
+    #[arg(long, default_value_t = 2.0, value_name = "SECONDS")]
+    pub time_limit: f64,
+}
+
+impl SceneArgs {
+    /// Load options from these arguments plus extra overrides applied last.
+    pub fn load_options(&self, extra: Vec<String>) -> anyhow::Result<crate::scene::LoadOptions> {
+        if !(self.time_limit > 0.0 && self.time_limit.is_finite()) {
+            anyhow::bail!(
+                "--time-limit: expected a number of seconds > 0, got {}",
+                self.time_limit
+            );
+        }
+        let mut overrides = self.set.clone();
+        overrides.extend(extra);
+        Ok(crate::scene::LoadOptions {
+            overrides,
+            time_limit: std::time::Duration::from_secs_f64(self.time_limit),
+        })
+    }
+}
+
+/// Parses the arguments and runs the command; returns the process exit code.
+pub fn main() -> i32 {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { 1 } else { 0 };
+            let _ = e.print();
+            return code;
+        }
+    };
+    let result = match cli.command {
+        Command::Render(a) => render::run(a),
+        Command::Brdf(a) => brdf::run(a),
+    };
+    match result {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("lustre: {e:#}");
+            1
+        }
+    }
+}

@@ -1,0 +1,134 @@
+//! `lustre render`.
+
+use super::SceneArgs;
+use crate::film::output::{self, Format};
+use crate::render::{render, RenderOptions};
+use anyhow::{Context, Result};
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Arguments of `lustre render`.
+#[derive(clap::Args, Debug)]
+pub struct RenderArgs {
+    #[command(flatten)]
+    scene: SceneArgs,
+    /// Output image (.png or .exr); default: the scene's film.output, else SCENE.png.
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Samples per pixel (overrides film.spp).
+    #[arg(long)]
+    spp: Option<u32>,
+    /// Image width (overrides film.width).
+    #[arg(long)]
+    width: Option<u32>,
+    /// Image height (overrides film.height).
+    #[arg(long)]
+    height: Option<u32>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Seed of the sample streams.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Write timings and counters as JSON.
+    #[arg(long, value_name = "STATS.json")]
+    stats: Option<PathBuf>,
+    /// No progress bar.
+    #[arg(short, long)]
+    quiet: bool,
+}
+
+/// Runs `lustre render`.
+pub fn run(a: RenderArgs) -> Result<()> {
+    let t0 = Instant::now();
+    let mut extra = Vec::new();
+    for (key, v) in [
+        ("film.spp", a.spp),
+        ("film.width", a.width),
+        ("film.height", a.height),
+    ] {
+        if let Some(v) = v {
+            extra.push(format!("{key}={v}"));
+        }
+    }
+    if let Some(out) = &a.output {
+        Format::of(out)?;
+    }
+    let loaded = crate::scene::load(&a.scene.scene, &a.scene.load_options(extra)?)?;
+    let out = a
+        .output
+        .clone()
+        .or(loaded.film.output.clone())
+        .unwrap_or_else(|| {
+            let stem = a
+                .scene
+                .scene
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or("out".into());
+            PathBuf::from(format!("{stem}.png"))
+        });
+    Format::of(&out)?;
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = a.threads {
+        if n == 0 {
+            anyhow::bail!("--threads: expected at least 1");
+        }
+        pool = pool.num_threads(n);
+    }
+    let pool = pool.build().context("cannot start worker threads")?;
+    let opts = RenderOptions {
+        spp: loaded.film.spp,
+        seed: a.seed,
+        filter: loaded.film.filter,
+        progress: !a.quiet,
+    };
+    let t_render = Instant::now();
+    let (image, stats) = pool.install(|| {
+        render(
+            &loaded.scene,
+            &loaded.camera,
+            &loaded.integrator,
+            loaded.film.width,
+            loaded.film.height,
+            &opts,
+        )
+    });
+    let render_seconds = t_render.elapsed().as_secs_f64();
+    output::write(&image, &out)?;
+    if stats.nan_samples > 0 {
+        eprintln!(
+            "lustre: warning: dropped {} NaN/Inf samples",
+            stats.nan_samples
+        );
+    }
+    if let Some(path) = &a.stats {
+        let json = serde_json::json!({
+            "seconds": {
+                "load": loaded.load_seconds,
+                "build": loaded.build_seconds,
+                "render": render_seconds,
+                "total": t0.elapsed().as_secs_f64(),
+            },
+            "samples": stats.samples,
+            "rays": stats.rays,
+            "nan_samples": stats.nan_samples,
+            "cache": { "hits": 0, "misses": 0 },
+            "width": loaded.film.width,
+            "height": loaded.film.height,
+            "spp": loaded.film.spp,
+            "threads": pool.current_num_threads(),
+            "primitives": loaded.scene.geometry.primitive_count(),
+            "output": out.display().to_string(),
+        });
+        write_atomic(path, &serde_json::to_string_pretty(&json)?)?;
+    }
+    Ok(())
+}
+
+/// Writes a text file via a temporary sibling and a rename.
+pub fn write_atomic(path: &std::path::Path, text: &str) -> Result<()> {
+    let tmp = path.with_extension("json.tmp");
+    std::fs::write(&tmp, text).with_context(|| format!("{}: cannot write", path.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("{}: cannot write", path.display()))
+}

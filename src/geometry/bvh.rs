@@ -1,0 +1,219 @@
+//! All primitives of a scene (sphere, rectangle and triangle) in one obvhs compressed wide BVH.
+
+use super::mesh::{intersect_triangle, Mesh};
+use super::rectangle::Rectangle;
+use super::sphere::Sphere;
+use super::{Hit, Ray};
+use crate::math::Vec3;
+use glam::Vec3A;
+use obvhs::aabb::Aabb;
+use obvhs::cwbvh::{builder::build_cwbvh, CwBvh};
+use obvhs::BvhBuildParams;
+use std::time::Duration;
+
+/// One primitive, in BVH order. Triangles carry their vertex data inline for fast intersection.
+#[derive(Clone, Copy, Debug)]
+enum Prim {
+    Sphere(u32),
+    Rect(u32),
+    Tri {
+        p0: Vec3,
+        e1: Vec3,
+        e2: Vec3,
+        mesh: u32,
+        tri: u32,
+    },
+}
+
+/// A shape as the scene sees it: one sphere, rectangle or mesh.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ShapeRef {
+    /// Index into the spheres.
+    Sphere(u32),
+    /// Index into the rectangles.
+    Rect(u32),
+    /// Index into the meshes.
+    Mesh(u32),
+}
+
+/// Collects shapes, then builds the BVH.
+#[derive(Default)]
+pub struct GeometryBuilder {
+    spheres: Vec<Sphere>,
+    rects: Vec<Rectangle>,
+    meshes: Vec<Mesh>,
+    shapes: Vec<ShapeRef>,
+}
+
+impl GeometryBuilder {
+    /// Adds a sphere; returns its shape index.
+    pub fn add_sphere(&mut self, s: Sphere) -> u32 {
+        self.spheres.push(s);
+        self.push(ShapeRef::Sphere(self.spheres.len() as u32 - 1))
+    }
+
+    /// Adds a rectangle; returns its shape index.
+    pub fn add_rect(&mut self, r: Rectangle) -> u32 {
+        self.rects.push(r);
+        self.push(ShapeRef::Rect(self.rects.len() as u32 - 1))
+    }
+
+    /// Adds a mesh; returns its shape index.
+    pub fn add_mesh(&mut self, m: Mesh) -> u32 {
+        self.meshes.push(m);
+        self.push(ShapeRef::Mesh(self.meshes.len() as u32 - 1))
+    }
+
+    fn push(&mut self, s: ShapeRef) -> u32 {
+        self.shapes.push(s);
+        self.shapes.len() as u32 - 1
+    }
+
+    /// Builds the BVH over every primitive.
+    pub fn build(self) -> Geometry {
+        let mut prims = Vec::new();
+        let mut prim_shape = Vec::new();
+        let mut aabbs = Vec::new();
+        let aabb = |(lo, hi): (Vec3, Vec3)| Aabb {
+            min: lo.into(),
+            max: hi.into(),
+        };
+        for (shape, s) in self.shapes.iter().enumerate() {
+            match *s {
+                ShapeRef::Sphere(i) => {
+                    prims.push(Prim::Sphere(i));
+                    prim_shape.push(shape as u32);
+                    aabbs.push(aabb(self.spheres[i as usize].bounds()));
+                }
+                ShapeRef::Rect(i) => {
+                    prims.push(Prim::Rect(i));
+                    prim_shape.push(shape as u32);
+                    aabbs.push(aabb(self.rects[i as usize].bounds()));
+                }
+                ShapeRef::Mesh(m) => {
+                    let mesh = &self.meshes[m as usize];
+                    for tri in 0..mesh.triangles.len() as u32 {
+                        let [a, b, c] = mesh.corners(tri);
+                        prims.push(Prim::Tri {
+                            p0: a,
+                            e1: b - a,
+                            e2: c - a,
+                            mesh: m,
+                            tri,
+                        });
+                        prim_shape.push(shape as u32);
+                        aabbs.push(aabb((a.min(b).min(c), a.max(b).max(c))));
+                    }
+                }
+            }
+        }
+        let bvh = (!prims.is_empty()).then(|| {
+            build_cwbvh(
+                &aabbs,
+                BvhBuildParams::medium_build(),
+                &mut Duration::default(),
+            )
+        });
+        // Reorder primitives once so traversal callback ids index them directly.
+        let (prims, prim_shape) = match &bvh {
+            Some(b) => (
+                b.primitive_indices
+                    .iter()
+                    .map(|&i| prims[i as usize])
+                    .collect(),
+                b.primitive_indices
+                    .iter()
+                    .map(|&i| prim_shape[i as usize])
+                    .collect(),
+            ),
+            None => (prims, prim_shape),
+        };
+        Geometry {
+            spheres: self.spheres,
+            rects: self.rects,
+            meshes: self.meshes,
+            shapes: self.shapes,
+            prims,
+            prim_shape,
+            bvh,
+        }
+    }
+}
+
+/// The scene's geometry, ready for ray queries.
+pub struct Geometry {
+    /// Spheres.
+    pub spheres: Vec<Sphere>,
+    /// Rectangles.
+    pub rects: Vec<Rectangle>,
+    /// Meshes.
+    pub meshes: Vec<Mesh>,
+    /// Scene shapes, by shape index.
+    pub shapes: Vec<ShapeRef>,
+    prims: Vec<Prim>,
+    prim_shape: Vec<u32>,
+    bvh: Option<CwBvh>,
+}
+
+#[inline]
+fn to_bvh_ray(ray: &Ray) -> obvhs::ray::Ray {
+    // `+ 0.0` turns −0.0 into +0.0: CwBvh traversal misses hits for −0.0 direction components.
+    obvhs::ray::Ray::new(
+        Vec3A::from(ray.o),
+        Vec3A::from(ray.d) + Vec3A::ZERO,
+        0.0,
+        ray.tmax,
+    )
+}
+
+impl Geometry {
+    /// Number of primitives (triangles count one each).
+    pub fn primitive_count(&self) -> usize {
+        self.prims.len()
+    }
+
+    #[inline]
+    fn prim_t(&self, prim: &Prim, ray: &Ray) -> (f32, f32, f32) {
+        match *prim {
+            Prim::Sphere(i) => (self.spheres[i as usize].intersect_t(ray), 0.0, 0.0),
+            Prim::Rect(i) => (self.rects[i as usize].intersect_t(ray), 0.0, 0.0),
+            Prim::Tri { p0, e1, e2, .. } => {
+                intersect_triangle(ray, p0, e1, e2).unwrap_or((f32::INFINITY, 0.0, 0.0))
+            }
+        }
+    }
+
+    /// The closest hit along `ray`, if any.
+    pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        let bvh = self.bvh.as_ref()?;
+        let mut best = (u32::MAX, f32::INFINITY, 0.0f32, 0.0f32);
+        let mut r = *ray;
+        let mut hit = obvhs::ray::RayHit::none();
+        bvh.ray_traverse(to_bvh_ray(ray), &mut hit, |bray, id| {
+            r.tmax = bray.tmax;
+            let (t, b1, b2) = self.prim_t(&self.prims[id], &r);
+            if t < best.1 {
+                best = (id as u32, t, b1, b2);
+            }
+            t
+        });
+        if best.0 == u32::MAX {
+            return None;
+        }
+        let (id, t, b1, b2) = best;
+        let shape = self.prim_shape[id as usize];
+        Some(match self.prims[id as usize] {
+            Prim::Sphere(i) => self.spheres[i as usize].hit(ray, t, shape),
+            Prim::Rect(i) => self.rects[i as usize].hit(ray, t, shape),
+            Prim::Tri { mesh, tri, .. } => self.meshes[mesh as usize].hit(tri, t, b1, b2, shape),
+        })
+    }
+
+    /// Whether anything blocks `ray` before `ray.tmax`.
+    pub fn occluded(&self, ray: &Ray) -> bool {
+        let Some(bvh) = self.bvh.as_ref() else {
+            return false;
+        };
+        !bvh.ray_traverse_miss(to_bvh_ray(ray), |_, id| self.prim_t(&self.prims[id], ray).0)
+    }
+}

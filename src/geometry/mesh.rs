@@ -1,0 +1,228 @@
+//! Triangle meshes: OBJ loading (tobj), per-vertex normals and uvs, ray–triangle intersection.
+
+use super::transform::Transform;
+use super::{Hit, Ray};
+use crate::math::{Frame, Vec2, Vec3};
+use anyhow::{anyhow, Result};
+use std::path::Path;
+
+/// An indexed triangle mesh in world space.
+#[derive(Clone, Debug, Default)]
+pub struct Mesh {
+    /// Vertex positions.
+    pub positions: Vec<Vec3>,
+    /// Per-vertex shading normals (empty when the file has none).
+    pub normals: Vec<Vec3>,
+    /// Per-vertex uvs (empty when the file has none).
+    pub uvs: Vec<Vec2>,
+    /// Triangles as vertex indices.
+    pub triangles: Vec<[u32; 3]>,
+}
+
+impl Mesh {
+    /// Loads every object of an OBJ file (triangulated, one index per vertex) and places it.
+    pub fn load_obj(path: &Path, to_world: &Transform) -> Result<Mesh> {
+        let opts = tobj::LoadOptions {
+            triangulate: true,
+            single_index: true,
+            ..Default::default()
+        };
+        let (models, _materials) = tobj::load_obj(path, &opts)
+            .map_err(|e| anyhow!("{}: cannot load OBJ: {e}", path.display()))?;
+        let mut mesh = Mesh::default();
+        for m in &models {
+            let base = mesh.positions.len() as u32;
+            let g = &m.mesh;
+            let nv = g.positions.len() / 3;
+            let has_n = g.normals.len() == g.positions.len();
+            let has_uv = g.texcoords.len() / 2 == nv;
+            if (has_n && mesh.normals.len() != mesh.positions.len())
+                || (!has_n && !mesh.normals.is_empty())
+                || (has_uv && mesh.uvs.len() != mesh.positions.len())
+                || (!has_uv && !mesh.uvs.is_empty())
+            {
+                return Err(anyhow!(
+                    "{}: objects disagree on whether they have normals or uvs",
+                    path.display()
+                ));
+            }
+            for i in 0..nv {
+                let p = Vec3::from_slice(&g.positions[3 * i..3 * i + 3]);
+                if !p.is_finite() {
+                    return Err(anyhow!(
+                        "{}: object {:?}: vertex {} is not finite",
+                        path.display(),
+                        m.name,
+                        i + 1
+                    ));
+                }
+                mesh.positions.push(to_world.point(p));
+                if has_n {
+                    let n = Vec3::from_slice(&g.normals[3 * i..3 * i + 3]);
+                    let n = (to_world.normal * n).normalize_or_zero();
+                    mesh.normals.push(n);
+                }
+                if has_uv {
+                    mesh.uvs
+                        .push(Vec2::new(g.texcoords[2 * i], g.texcoords[2 * i + 1]));
+                }
+            }
+            for t in g.indices.chunks_exact(3) {
+                if t.iter().any(|&i| i as usize >= nv) {
+                    return Err(anyhow!(
+                        "{}: object {:?}: face index out of range",
+                        path.display(),
+                        m.name
+                    ));
+                }
+                mesh.triangles.push([base + t[0], base + t[1], base + t[2]]);
+            }
+        }
+        if mesh.triangles.is_empty() {
+            return Err(anyhow!("{}: the OBJ file has no faces", path.display()));
+        }
+        Ok(mesh)
+    }
+
+    /// The three corners of triangle `i`.
+    #[inline]
+    pub fn corners(&self, i: u32) -> [Vec3; 3] {
+        let t = self.triangles[i as usize];
+        [
+            self.positions[t[0] as usize],
+            self.positions[t[1] as usize],
+            self.positions[t[2] as usize],
+        ]
+    }
+
+    /// Hit record for triangle `tri` at barycentrics (b1, b2).
+    pub fn hit(&self, tri: u32, t: f32, b1: f32, b2: f32, shape: u32) -> Hit {
+        let idx = self.triangles[tri as usize].map(|i| i as usize);
+        let [p0, p1, p2] = idx.map(|i| self.positions[i]);
+        let b0 = 1.0 - b1 - b2;
+        let p = b0 * p0 + b1 * p1 + b2 * p2;
+        let (e1, e2) = (p1 - p0, p2 - p0);
+        let mut ng = e1.cross(e2).normalize_or_zero();
+        let mut ns = ng;
+        if !self.normals.is_empty() {
+            let n =
+                b0 * self.normals[idx[0]] + b1 * self.normals[idx[1]] + b2 * self.normals[idx[2]];
+            if let Some(n) = n.try_normalize() {
+                ns = n;
+            }
+        }
+        if ng == Vec3::ZERO {
+            ng = ns;
+        }
+        if ng == Vec3::ZERO {
+            ng = Vec3::Z;
+            ns = Vec3::Z;
+        }
+        if ns.dot(ng) < 0.0 {
+            ng = -ng;
+        }
+        let (uv, dpdu, dpdv) = if self.uvs.is_empty() {
+            (Vec2::new(b1, b2), e1, e2)
+        } else {
+            let [t0, t1, t2] = idx.map(|i| self.uvs[i]);
+            let uv = b0 * t0 + b1 * t1 + b2 * t2;
+            let (d1, d2) = (t1 - t0, t2 - t0);
+            let det = d1.x * d2.y - d1.y * d2.x;
+            if det.abs() > 1e-12 {
+                let inv = 1.0 / det;
+                (
+                    uv,
+                    (d2.y * e1 - d1.y * e2) * inv,
+                    (d1.x * e2 - d2.x * e1) * inv,
+                )
+            } else {
+                // Degenerate uvs: any frame around the normal.
+                let f = Frame::from_normal(ng);
+                (uv, f.t, f.b)
+            }
+        };
+        Hit {
+            t,
+            p,
+            ng,
+            ns,
+            uv,
+            dpdu,
+            dpdv,
+            shape,
+        }
+    }
+
+    /// Total surface area.
+    pub fn area(&self) -> f32 {
+        (0..self.triangles.len() as u32)
+            .map(|i| {
+                let [a, b, c] = self.corners(i);
+                0.5 * (b - a).cross(c - a).length()
+            })
+            .sum()
+    }
+
+    /// A UV sphere of `radius` at `center`, with `rings` × `segments` quads, normals and uvs
+    /// following the analytic sphere's parameterization (pole +z).
+    pub fn uv_sphere(center: Vec3, radius: f32, rings: u32, segments: u32) -> Mesh {
+        let mut m = Mesh::default();
+        for i in 0..=rings {
+            let v = i as f32 / rings as f32;
+            let theta = v * std::f32::consts::PI;
+            for j in 0..=segments {
+                let u = j as f32 / segments as f32;
+                let phi = u * 2.0 * std::f32::consts::PI;
+                let n = Vec3::new(
+                    theta.sin() * phi.cos(),
+                    theta.sin() * phi.sin(),
+                    theta.cos(),
+                );
+                m.positions.push(center + radius * n);
+                m.normals.push(n);
+                m.uvs.push(Vec2::new(u, v));
+            }
+        }
+        let w = segments + 1;
+        for i in 0..rings {
+            for j in 0..segments {
+                let (a, b, c, d) = (
+                    i * w + j,
+                    i * w + j + 1,
+                    (i + 1) * w + j,
+                    (i + 1) * w + j + 1,
+                );
+                if i != 0 {
+                    m.triangles.push([a, d, b]);
+                }
+                if i != rings - 1 {
+                    m.triangles.push([a, c, d]);
+                }
+            }
+        }
+        m
+    }
+}
+
+/// Möller–Trumbore ray–triangle intersection: (t, b1, b2) for a hit in (0, tmax).
+#[inline]
+pub fn intersect_triangle(ray: &Ray, p0: Vec3, e1: Vec3, e2: Vec3) -> Option<(f32, f32, f32)> {
+    let pv = ray.d.cross(e2);
+    let det = e1.dot(pv);
+    if det == 0.0 || !det.is_finite() {
+        return None;
+    }
+    let inv = 1.0 / det;
+    let tv = ray.o - p0;
+    let b1 = tv.dot(pv) * inv;
+    if !(0.0..=1.0).contains(&b1) {
+        return None;
+    }
+    let qv = tv.cross(e1);
+    let b2 = ray.d.dot(qv) * inv;
+    if b2 < 0.0 || b1 + b2 > 1.0 {
+        return None;
+    }
+    let t = e2.dot(qv) * inv;
+    (t > 0.0 && t < ray.tmax).then_some((t, b1, b2))
+}

@@ -1,0 +1,133 @@
+//! Analytic spheres: a unit sphere in object space, placed by an affine transform.
+//!
+//! Local pole +z; u = φ/2π with φ the azimuth about z from +x, v = θ/π; the tangent ∂p/∂u runs
+//! around the pole (as Mitsuba 3).
+
+use super::transform::Transform;
+use super::{Hit, Ray};
+use crate::math::{Vec2, Vec3, PI};
+use glam::Affine3A;
+
+/// A sphere (an ellipsoid under non-uniform transforms).
+#[derive(Clone, Debug)]
+pub struct Sphere {
+    /// Unit sphere → world (center and radius folded in).
+    pub to_world: Transform,
+    /// World → unit sphere.
+    pub to_object: Affine3A,
+    /// World-space center.
+    pub center: Vec3,
+    /// World-space radius when the transform is a similarity.
+    pub radius: Option<f32>,
+}
+
+impl Sphere {
+    /// A sphere of `radius` at `center` (object space), then `to_world`.
+    pub fn new(center: Vec3, radius: f32, to_world: &Transform) -> Sphere {
+        let m = to_world.m
+            * Affine3A::from_translation(center)
+            * Affine3A::from_scale(Vec3::splat(radius));
+        let t = Transform::new(m);
+        Sphere {
+            to_object: m.inverse(),
+            center: t.point(Vec3::ZERO),
+            radius: t.uniform_scale(),
+            to_world: t,
+        }
+    }
+
+    /// World-space bounds.
+    pub fn bounds(&self) -> (Vec3, Vec3) {
+        let m = self.to_world.m.matrix3;
+        // Half extent of a transformed unit sphere along each world axis: the row norms.
+        let ext = Vec3::new(
+            Vec3::new(m.x_axis.x, m.y_axis.x, m.z_axis.x).length(),
+            Vec3::new(m.x_axis.y, m.y_axis.y, m.z_axis.y).length(),
+            Vec3::new(m.x_axis.z, m.y_axis.z, m.z_axis.z).length(),
+        );
+        (self.center - ext, self.center + ext)
+    }
+
+    /// Nearest hit distance in (0, ray.tmax), or ∞.
+    #[inline]
+    pub fn intersect_t(&self, ray: &Ray) -> f32 {
+        let o = self.to_object.transform_point3(ray.o);
+        let d = self.to_object.transform_vector3(ray.d);
+        // Numerically robust quadratic (Haines et al., Ray Tracing Gems ch. 7): the discriminant
+        // from the distance of the center to the ray's line instead of b² − 4ac.
+        let a = d.length_squared();
+        let b = -o.dot(d);
+        let l = o + (b / a) * d;
+        let disc = a * (1.0 - l.length_squared());
+        if disc < 0.0 {
+            return f32::INFINITY;
+        }
+        let q = b + b.signum() * disc.sqrt();
+        let (t0, t1) = if q == 0.0 {
+            (0.0, 0.0)
+        } else {
+            ((o.length_squared() - 1.0) / q, q / a)
+        };
+        let (t0, t1) = if t0 <= t1 { (t0, t1) } else { (t1, t0) };
+        if t0 > 0.0 && t0 < ray.tmax {
+            t0
+        } else if t1 > 0.0 && t1 < ray.tmax {
+            t1
+        } else {
+            f32::INFINITY
+        }
+    }
+
+    /// Surface data at object-space point direction `po` (re-projected on the unit sphere).
+    pub fn surface(&self, po: Vec3) -> (Vec3, Vec3, Vec2, Vec3, Vec3) {
+        let po = po.normalize();
+        let p = self.to_world.point(po);
+        let phi = po.y.atan2(po.x);
+        let phi = if phi < 0.0 { phi + 2.0 * PI } else { phi };
+        let cos_t = po.z.clamp(-1.0, 1.0);
+        let theta = cos_t.acos();
+        let uv = Vec2::new(phi / (2.0 * PI), theta / PI);
+        let sin_t = theta.sin();
+        let (sp, cp) = phi.sin_cos();
+        let dpdu_o = Vec3::new(-2.0 * PI * po.y, 2.0 * PI * po.x, 0.0);
+        let dpdv_o = PI * Vec3::new(cos_t * cp, cos_t * sp, -sin_t);
+        let n = self.to_world.normal(po);
+        (
+            p,
+            n,
+            uv,
+            self.to_world.vector(dpdu_o),
+            self.to_world.vector(dpdv_o),
+        )
+    }
+
+    /// Full hit record for a hit at distance `t`.
+    pub fn hit(&self, ray: &Ray, t: f32, shape: u32) -> Hit {
+        let po = self.to_object.transform_point3(ray.at(t));
+        let (p, n, uv, dpdu, dpdv) = self.surface(po);
+        Hit {
+            t,
+            p,
+            ng: n,
+            ns: n,
+            uv,
+            dpdu,
+            dpdv,
+            shape,
+        }
+    }
+
+    /// World-space surface area (exact for similarity transforms, approximate otherwise).
+    pub fn area(&self) -> f32 {
+        match self.radius {
+            Some(r) => 4.0 * PI * r * r,
+            None => {
+                let m = self.to_world.m.matrix3;
+                let (a, b, c) = (m.x_axis.length(), m.y_axis.length(), m.z_axis.length());
+                let p = 1.6075;
+                4.0 * PI
+                    * (((a * b).powf(p) + (a * c).powf(p) + (b * c).powf(p)) / 3.0).powf(1.0 / p)
+            }
+        }
+    }
+}

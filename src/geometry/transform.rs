@@ -1,0 +1,138 @@
+//! `to_world` transforms: lists of scale / rotate / translate / matrix steps.
+
+use crate::math::Vec3;
+use crate::scene::params::Params;
+use crate::scene::value::Value;
+use anyhow::{anyhow, Result};
+use glam::{Affine3A, Mat3, Mat4, Quat};
+
+/// An affine object-to-world transform with its normal matrix.
+#[derive(Clone, Copy, Debug)]
+pub struct Transform {
+    /// Object → world.
+    pub m: Affine3A,
+    /// Inverse transpose of the linear part (maps normals).
+    pub normal: Mat3,
+}
+
+impl Default for Transform {
+    fn default() -> Self {
+        Transform::new(Affine3A::IDENTITY)
+    }
+}
+
+impl Transform {
+    /// Wraps an affine matrix.
+    pub fn new(m: Affine3A) -> Transform {
+        let normal = Mat3::from(m.matrix3).inverse().transpose();
+        Transform { m, normal }
+    }
+
+    /// Maps a point.
+    #[inline]
+    pub fn point(&self, p: Vec3) -> Vec3 {
+        self.m.transform_point3(p)
+    }
+
+    /// Maps a direction (no translation).
+    #[inline]
+    pub fn vector(&self, v: Vec3) -> Vec3 {
+        self.m.transform_vector3(v)
+    }
+
+    /// Maps a normal (inverse transpose); the result is normalized.
+    #[inline]
+    pub fn normal(&self, n: Vec3) -> Vec3 {
+        (self.normal * n).normalize()
+    }
+
+    /// Whether the linear part is a rotation times a uniform scale (within rounding).
+    pub fn uniform_scale(&self) -> Option<f32> {
+        let c = [
+            self.m.matrix3.x_axis,
+            self.m.matrix3.y_axis,
+            self.m.matrix3.z_axis,
+        ];
+        let s = Vec3::from(c[0]).length();
+        let ok = c
+            .iter()
+            .all(|a| (Vec3::from(*a).length() - s).abs() <= 1e-4 * s)
+            && c[0].dot(c[1]).abs() <= 1e-4 * s * s
+            && c[0].dot(c[2]).abs() <= 1e-4 * s * s
+            && c[1].dot(c[2]).abs() <= 1e-4 * s * s;
+        ok.then_some(s)
+    }
+
+    /// Reads the optional `to_world` list of a shape; a singular result is an error.
+    pub fn from_params(p: &mut Params, key: &str) -> Result<Transform> {
+        let Some(v) = p.take(key) else {
+            return Ok(Transform::default());
+        };
+        let path = p.key_path(key);
+        let file = p.file().to_string();
+        let steps = match v {
+            Value::List(steps) => steps,
+            Value::Table(t) if t.is_empty() => vec![],
+            Value::Table(t) => vec![Value::Table(t)],
+            other => {
+                return Err(anyhow!(
+                    "{file}: {path}: expected a list of steps, got {}",
+                    other.show()
+                ))
+            }
+        };
+        let mut m = Affine3A::IDENTITY;
+        for (i, step) in steps.into_iter().enumerate() {
+            let mut sp = Params::from_value(&file, &format!("{path}[{}]", i + 1), step)?;
+            m = step_matrix(&mut sp)? * m;
+        }
+        if !(m.matrix3.determinant().abs() > 1e-12) || !m.is_finite() {
+            return Err(anyhow!(
+                "{file}: {path}: the transform is singular or not finite"
+            ));
+        }
+        Ok(Transform::new(m))
+    }
+}
+
+fn step_matrix(sp: &mut Params) -> Result<Affine3A> {
+    let keys = ["scale", "rotate", "translate", "matrix"];
+    let present: Vec<&str> = keys.iter().copied().filter(|k| sp.has(k)).collect();
+    if present.len() != 1 {
+        sp.finish()?;
+        return Err(sp.error_at(
+            "",
+            "each step needs exactly one of scale, rotate, translate, matrix",
+        ));
+    }
+    let m = match present[0] {
+        "scale" => Affine3A::from_scale(sp.vec3_or_number("scale")?.unwrap_or(Vec3::ONE)),
+        "rotate" => {
+            let r = sp.numbers("rotate", 4)?.unwrap_or_default();
+            let axis = Vec3::new(r[0] as f32, r[1] as f32, r[2] as f32);
+            if axis.length_squared() == 0.0 {
+                return Err(sp.error_at("rotate", "the rotation axis is zero"));
+            }
+            Affine3A::from_quat(Quat::from_axis_angle(
+                axis.normalize(),
+                (r[3] as f32).to_radians(),
+            ))
+        }
+        "translate" => Affine3A::from_translation(sp.vec3_opt("translate")?.unwrap_or_default()),
+        _ => {
+            let v = sp.numbers("matrix", 16)?.unwrap_or_default();
+            let a: Vec<f32> = v.iter().map(|x| *x as f32).collect();
+            // Row-major in the scene; glam is column-major.
+            let m = Mat4::from_cols_slice(&a).transpose();
+            if m.row(3) != glam::Vec4::new(0.0, 0.0, 0.0, 1.0) {
+                return Err(sp.error_at(
+                    "matrix",
+                    "only affine matrices (last row 0 0 0 1) are supported",
+                ));
+            }
+            Affine3A::from_mat4(m)
+        }
+    };
+    sp.finish()?;
+    Ok(m)
+}

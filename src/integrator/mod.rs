@@ -1,0 +1,229 @@
+//! Integrators: `path` (unidirectional path tracing with next-event estimation and MIS) and
+//! `direct` (Whitted-style direct lighting, recursing only through delta BRDFs).
+
+use crate::geometry::{spawn_ray, Ray};
+use crate::math::sampler::Sampler;
+use crate::math::sampling::power_heuristic;
+use crate::math::{max_channel, Frame, Rgb, Vec3};
+use crate::scene::params::Params;
+use crate::scene::Scene;
+use anyhow::Result;
+
+/// Which light transport to compute.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// Full global illumination.
+    Path,
+    /// Direct light only, plus perfect specular chains.
+    Direct,
+}
+
+/// Integrator settings.
+#[derive(Clone, Copy, Debug)]
+pub struct Integrator {
+    /// Path or direct.
+    pub kind: Kind,
+    /// Longest path, counted as Mitsuba 3 does: 1 = emitters only, 2 = direct light, −1 = unbounded.
+    pub max_depth: i32,
+    /// Depth from which Russian roulette may end paths.
+    pub rr_depth: i32,
+    /// Which sampling strategies next-event/BRDF sampling use (for benchmarks).
+    pub strategy: Strategy,
+}
+
+/// Sampling strategy for direct light.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Strategy {
+    /// Light sampling and BRDF sampling combined by the power heuristic.
+    Mis,
+    /// BRDF sampling only (emitters found by hitting them).
+    Brdf,
+    /// Light sampling only (emitters hit by BRDF rays add nothing, except from delta BRDFs).
+    Light,
+}
+
+impl Integrator {
+    /// Reads `type` ("path" | "direct"), `max_depth` (default −1 for path, as Mitsuba 3, and 16
+    /// for direct's specular chains; ≥ 1 or −1), `rr_depth` (default 5) and `strategy` ("mis" | "brdf" | "light").
+    pub fn from_params(p: &mut Params) -> Result<Integrator> {
+        let kind = match p.choice("type", &["path", "direct"])?.as_str() {
+            "path" => Kind::Path,
+            _ => Kind::Direct,
+        };
+        let max_depth = p.integer_or(
+            "max_depth",
+            if kind == Kind::Path { -1 } else { 16 },
+            -1,
+            1 << 20,
+        )? as i32;
+        if max_depth == 0 {
+            return Err(p.error_at("max_depth", "expected −1 (unbounded) or a depth ≥ 1, got 0"));
+        }
+        let rr_depth = p.integer_or("rr_depth", 5, 1, 1 << 20)? as i32;
+        let strategy = match p.choice("strategy", &["mis", "brdf", "light"])?.as_str() {
+            "mis" => Strategy::Mis,
+            "brdf" => Strategy::Brdf,
+            _ => Strategy::Light,
+        };
+        Ok(Integrator {
+            kind,
+            max_depth,
+            rr_depth,
+            strategy,
+        })
+    }
+
+    /// Radiance arriving along `ray`; `rays` counts every ray traced.
+    pub fn li(&self, scene: &Scene, mut ray: Ray, sampler: &mut Sampler, rays: &mut u64) -> Rgb {
+        let geo = &scene.geometry;
+        let n_lights = scene.lights.len();
+        let select_pdf = if n_lights > 0 {
+            1.0 / n_lights as f32
+        } else {
+            0.0
+        };
+        let max_depth = if self.max_depth < 0 {
+            i32::MAX
+        } else {
+            self.max_depth
+        };
+        let mut l = Rgb::ZERO;
+        let mut beta = Rgb::ONE;
+        let mut depth = 0i32;
+        // The previous vertex: BRDF pdf of the current ray, whether it was a delta bounce, its
+        // position and oriented geometric normal (for the light pdf in MIS).
+        let mut prev_pdf = 0.0f32;
+        let mut prev_delta = true;
+        let mut prev_p = ray.o;
+        let mut prev_ng = Vec3::Z;
+        let direct_only = self.kind == Kind::Direct;
+        let use_brdf_hits = self.strategy != Strategy::Light;
+        let use_nee = self.strategy != Strategy::Brdf;
+
+        loop {
+            *rays += 1;
+            let Some(hit) = geo.intersect(&ray) else {
+                if let Some(env) = scene.environment {
+                    let light = &scene.lights[env as usize];
+                    if let crate::light::Light::Constant { radiance } = light {
+                        let w = if prev_delta {
+                            1.0
+                        } else if !use_brdf_hits {
+                            0.0
+                        } else if !use_nee {
+                            1.0
+                        } else {
+                            let lp = light.pdf(geo, prev_p, prev_ng, ray.d, Vec3::ZERO, Vec3::ZERO);
+                            power_heuristic(prev_pdf, lp * select_pdf)
+                        };
+                        l += beta * *radiance * w;
+                    }
+                }
+                break;
+            };
+
+            // Emission from an area light that was hit.
+            let light_id = scene.shape_light[hit.shape as usize];
+            if light_id != u32::MAX {
+                let light = &scene.lights[light_id as usize];
+                let le = light.emitted(hit.ng, -ray.d);
+                if le != Rgb::ZERO {
+                    let w = if prev_delta {
+                        1.0
+                    } else if !use_brdf_hits {
+                        0.0
+                    } else if !use_nee {
+                        1.0
+                    } else {
+                        let lp = light.pdf(geo, prev_p, prev_ng, ray.d, hit.p, hit.ng);
+                        power_heuristic(prev_pdf, lp * select_pdf)
+                    };
+                    l += beta * le * w;
+                }
+            }
+            if depth + 1 >= max_depth || (direct_only && !prev_delta) {
+                break;
+            }
+            let mat = scene.shape_material[hit.shape as usize];
+            if mat == u32::MAX {
+                break; // a pure emitter: absorbs everything
+            }
+            let brdf = &*scene.materials[mat as usize];
+
+            // Two-sided shading: orient the normals towards the arriving direction.
+            let wi_world = -ray.d;
+            let (mut ng, mut ns) = (hit.ng, hit.ns);
+            if wi_world.dot(ng) < 0.0 {
+                ng = -ng;
+                ns = -ns;
+            }
+            if wi_world.dot(ns) <= 0.0 {
+                ns = ng;
+            }
+            let frame = if brdf.needs_frame() {
+                Frame::from_tangent_normal_or_any(hit.dpdu, ns)
+            } else {
+                Frame::from_normal(ns)
+            };
+            let wi = frame.to_local(wi_world);
+            let is_delta = brdf.is_delta();
+
+            // Next-event estimation.
+            let u_light = sampler.next_2d();
+            let u_pos = sampler.next_2d();
+            if !is_delta && n_lights > 0 && use_nee {
+                let idx = ((u_light.x * n_lights as f32) as usize).min(n_lights - 1);
+                let light = &scene.lights[idx];
+                if let Some(ls) = light.sample(geo, hit.p, ng, u_pos) {
+                    let wo = frame.to_local(ls.wi);
+                    if ls.wi.dot(ng) > 0.0 && wo.z > 0.0 {
+                        let f = brdf.eval(wi, wo, hit.uv);
+                        if f != Rgb::ZERO {
+                            *rays += 1;
+                            if !geo.occluded(&ls.shadow) {
+                                let contrib = if light.is_delta() {
+                                    f * wo.z * ls.li / select_pdf
+                                } else {
+                                    let pl = ls.pdf * select_pdf;
+                                    let w = if use_brdf_hits {
+                                        power_heuristic(pl, brdf.pdf(wi, wo, hit.uv))
+                                    } else {
+                                        1.0
+                                    };
+                                    f * wo.z * ls.li * (w / pl)
+                                };
+                                l += beta * contrib;
+                            }
+                        }
+                    }
+                }
+            }
+
+            // Continue the path by sampling the BRDF.
+            let u_brdf = sampler.next_2d();
+            let Some(bs) = brdf.sample(wi, u_brdf, hit.uv) else {
+                break;
+            };
+            let wo_world = frame.to_world(bs.wo);
+            if wo_world.dot(ng) <= 0.0 || bs.weight == Rgb::ZERO {
+                break; // below the geometric surface: no transmission, no light leaks
+            }
+            beta *= bs.weight;
+            prev_pdf = bs.pdf;
+            prev_delta = is_delta;
+            prev_p = hit.p;
+            prev_ng = ng;
+            ray = spawn_ray(hit.p, ng, wo_world);
+            depth += 1;
+
+            if depth >= self.rr_depth {
+                let q = max_channel(beta).min(0.95);
+                if sampler.next_1d() >= q {
+                    break;
+                }
+                beta /= q;
+            }
+        }
+        l
+    }
+}

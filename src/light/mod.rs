@@ -1,0 +1,192 @@
+//! Lights: point lights, one-sided area lights on rectangles and spheres, constant environments.
+
+use crate::geometry::bvh::{Geometry, ShapeRef};
+use crate::geometry::Ray;
+use crate::math::sampling::{
+    cosine_hemisphere, cosine_hemisphere_pdf, uniform_cone, uniform_cone_pdf,
+};
+use crate::math::{Frame, Rgb, Vec2, Vec3};
+
+/// A light source.
+#[derive(Clone, Debug)]
+pub enum Light {
+    /// Isotropic point light; `intensity` in W/sr.
+    Point {
+        /// Position.
+        position: Vec3,
+        /// Radiant intensity.
+        intensity: Rgb,
+    },
+    /// Uniform radiance leaving the front side (along the normal) of a shape.
+    Area {
+        /// Index of the emitting shape in the geometry.
+        shape: u32,
+        /// Emitted radiance.
+        radiance: Rgb,
+    },
+    /// Uniform radiance arriving from every direction at infinity.
+    Constant {
+        /// Environment radiance.
+        radiance: Rgb,
+    },
+}
+
+/// A light sample seen from a shading point.
+#[derive(Clone, Copy, Debug)]
+pub struct LightSample {
+    /// Unit direction from the shading point to the light.
+    pub wi: Vec3,
+    /// Incident radiance (or intensity / distance² for point lights).
+    pub li: Rgb,
+    /// Solid-angle density of `wi` (∞ for point lights).
+    pub pdf: f32,
+    /// The shadow ray to test (from the offset shading point).
+    pub shadow: Ray,
+}
+
+impl Light {
+    /// Whether the light is a delta light (cannot be hit by rays).
+    pub fn is_delta(&self) -> bool {
+        matches!(self, Light::Point { .. })
+    }
+
+    /// Samples incident light at `p` (geometric normal `ng`, oriented to the side being lit).
+    pub fn sample(&self, geo: &Geometry, p: Vec3, ng: Vec3, u: Vec2) -> Option<LightSample> {
+        match self {
+            Light::Point {
+                position,
+                intensity,
+            } => {
+                let d = *position - p;
+                let dist2 = d.length_squared();
+                if dist2 == 0.0 {
+                    return None;
+                }
+                let shadow = crate::geometry::spawn_ray_to(p, ng, *position);
+                Some(LightSample {
+                    wi: d / dist2.sqrt(),
+                    li: *intensity / dist2,
+                    pdf: f32::INFINITY,
+                    shadow,
+                })
+            }
+            Light::Constant { radiance } => {
+                let frame = Frame::from_normal(ng);
+                let local = cosine_hemisphere(u);
+                let pdf = cosine_hemisphere_pdf(local.z);
+                if pdf <= 0.0 {
+                    return None;
+                }
+                let wi = frame.to_world(local);
+                Some(LightSample {
+                    wi,
+                    li: *radiance,
+                    pdf,
+                    shadow: crate::geometry::spawn_ray(p, ng, wi),
+                })
+            }
+            Light::Area { shape, radiance } => {
+                let (q, nl, pdf_area_or_sa, solid_angle) = sample_shape(geo, *shape, p, u)?;
+                let d = q - p;
+                let dist2 = d.length_squared();
+                let dist = dist2.sqrt();
+                let wi = d / dist;
+                let cos_l = -wi.dot(nl);
+                if cos_l <= 0.0 || dist2 == 0.0 {
+                    return None; // one-sided: the back of the light emits nothing
+                }
+                let pdf = if solid_angle {
+                    pdf_area_or_sa
+                } else {
+                    pdf_area_or_sa * dist2 / cos_l
+                };
+                if !(pdf > 0.0 && pdf.is_finite()) {
+                    return None;
+                }
+                let shadow = crate::geometry::spawn_ray_to(p, ng, q);
+                Some(LightSample {
+                    wi,
+                    li: *radiance,
+                    pdf,
+                    shadow,
+                })
+            }
+        }
+    }
+
+    /// Solid-angle density with which [`Light::sample`] would pick direction `wi` from `p`,
+    /// given that the ray hits this light's shape at `q` with normal `nl` (area lights), or
+    /// escapes (environment).
+    pub fn pdf(&self, geo: &Geometry, p: Vec3, ng: Vec3, wi: Vec3, q: Vec3, nl: Vec3) -> f32 {
+        match self {
+            Light::Point { .. } => 0.0,
+            Light::Constant { .. } => cosine_hemisphere_pdf(wi.dot(ng)),
+            Light::Area { shape, .. } => {
+                let cos_l = -wi.dot(nl);
+                if cos_l <= 0.0 {
+                    return 0.0;
+                }
+                match geo.shapes[*shape as usize] {
+                    ShapeRef::Rect(i) => {
+                        let dist2 = (q - p).length_squared();
+                        dist2 / (cos_l * geo.rects[i as usize].area())
+                    }
+                    ShapeRef::Sphere(i) => {
+                        let s = &geo.spheres[i as usize];
+                        let r = s.radius.unwrap_or(1.0);
+                        let d2 = (s.center - p).length_squared();
+                        if d2 <= r * r {
+                            return 0.0;
+                        }
+                        let cos_max = (1.0 - r * r / d2).max(0.0).sqrt();
+                        uniform_cone_pdf(cos_max)
+                    }
+                    ShapeRef::Mesh(_) => 0.0,
+                }
+            }
+        }
+    }
+
+    /// Radiance emitted towards direction `w` (pointing away from the light) from a point with
+    /// normal `nl` on this light's shape.
+    pub fn emitted(&self, nl: Vec3, w: Vec3) -> Rgb {
+        match self {
+            Light::Area { radiance, .. } if nl.dot(w) > 0.0 => *radiance,
+            _ => Rgb::ZERO,
+        }
+    }
+}
+
+/// Samples a point on `shape` as seen from `p`: (point, normal, density, density is per solid angle).
+fn sample_shape(geo: &Geometry, shape: u32, p: Vec3, u: Vec2) -> Option<(Vec3, Vec3, f32, bool)> {
+    match geo.shapes[shape as usize] {
+        ShapeRef::Rect(i) => {
+            let r = &geo.rects[i as usize];
+            let q = r.point(2.0 * u.x - 1.0, 2.0 * u.y - 1.0);
+            Some((q, r.n, 1.0 / r.area(), false))
+        }
+        ShapeRef::Sphere(i) => {
+            // Uniform sampling of the cone the sphere subtends (its visible cap).
+            let s = &geo.spheres[i as usize];
+            let r = s.radius?;
+            let to_c = s.center - p;
+            let d2 = to_c.length_squared();
+            if d2 <= r * r {
+                return None; // inside a one-sided, outward-emitting sphere: nothing arrives
+            }
+            let d = d2.sqrt();
+            let cos_max = (1.0 - r * r / d2).max(0.0).sqrt();
+            let frame = Frame::from_normal(to_c / d);
+            let local = uniform_cone(u, cos_max);
+            let w = frame.to_world(local);
+            // Hit point on the sphere along w (the nearer root), robust near the silhouette.
+            let b = w.dot(to_c);
+            let h2 = (r * r - (d2 - b * b)).max(0.0);
+            let t = b - h2.sqrt();
+            let q = p + w * t;
+            let n = (q - s.center).normalize();
+            Some((q, n, uniform_cone_pdf(cos_max), true))
+        }
+        ShapeRef::Mesh(_) => None,
+    }
+}

@@ -1,0 +1,115 @@
+//! Rendering: tiles over rayon, deterministic per-pixel sample streams, NaN/Inf guarding, a
+//! progress bar on terminals.
+
+use crate::camera::Camera;
+use crate::film::{Filter, Image};
+use crate::integrator::Integrator;
+use crate::math::sampler::Sampler;
+use crate::math::{Rgb, Vec2};
+use crate::scene::Scene;
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Side of a square render tile, in pixels.
+const TILE: u32 = 16;
+
+/// How to render.
+#[derive(Clone, Copy, Debug)]
+pub struct RenderOptions {
+    /// Samples per pixel.
+    pub spp: u32,
+    /// Seed of the sample streams.
+    pub seed: u64,
+    /// Pixel filter.
+    pub filter: Filter,
+    /// Show a progress bar (only shown when stderr is a terminal).
+    pub progress: bool,
+}
+
+/// Counters gathered while rendering.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RenderStats {
+    /// Camera samples taken.
+    pub samples: u64,
+    /// Rays traced (camera, bounce and shadow).
+    pub rays: u64,
+    /// Samples dropped because they were NaN or infinite.
+    pub nan_samples: u64,
+}
+
+/// Renders `scene` through `camera` into a `width` × `height` image.
+pub fn render(
+    scene: &Scene,
+    camera: &Camera,
+    integrator: &Integrator,
+    width: u32,
+    height: u32,
+    opts: &RenderOptions,
+) -> (Image, RenderStats) {
+    let tiles_x = width.div_ceil(TILE);
+    let tiles_y = height.div_ceil(TILE);
+    let n_tiles = (tiles_x * tiles_y) as u64;
+    let bar = if opts.progress && std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+        let b = ProgressBar::new(n_tiles);
+        b.set_style(
+            ProgressStyle::with_template(
+                "{bar:40.cyan/blue} {percent:>3}% {elapsed_precise} eta {eta}",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        b
+    } else {
+        ProgressBar::hidden()
+    };
+    let rays = AtomicU64::new(0);
+    let nans = AtomicU64::new(0);
+    let tiles: Vec<(u32, Vec<Rgb>)> = (0..tiles_x * tiles_y)
+        .into_par_iter()
+        .map(|tile| {
+            let (tx, ty) = (tile % tiles_x, tile / tiles_x);
+            let (x0, y0) = (tx * TILE, ty * TILE);
+            let (x1, y1) = ((x0 + TILE).min(width), (y0 + TILE).min(height));
+            let mut out = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize);
+            let (mut tile_rays, mut tile_nans) = (0u64, 0u64);
+            for y in y0..y1 {
+                for x in x0..x1 {
+                    let mut sum = Rgb::ZERO;
+                    for s in 0..opts.spp {
+                        let mut sampler = Sampler::new(opts.seed, x, y, s);
+                        let film =
+                            Vec2::new(x as f32, y as f32) + opts.filter.offset(sampler.next_2d());
+                        let l =
+                            integrator.li(scene, camera.ray(film), &mut sampler, &mut tile_rays);
+                        if l.is_finite() && l.min_element() >= 0.0 {
+                            sum += l;
+                        } else {
+                            tile_nans += 1;
+                        }
+                    }
+                    out.push(sum / opts.spp as f32);
+                }
+            }
+            rays.fetch_add(tile_rays, Ordering::Relaxed);
+            nans.fetch_add(tile_nans, Ordering::Relaxed);
+            bar.inc(1);
+            (tile, out)
+        })
+        .collect();
+    bar.finish_and_clear();
+    let mut image = Image::new(width, height);
+    for (tile, px) in tiles {
+        let (x0, y0) = ((tile % tiles_x) * TILE, (tile / tiles_x) * TILE);
+        let w = (x0 + TILE).min(width) - x0;
+        for (i, p) in px.into_iter().enumerate() {
+            let (x, y) = (x0 + i as u32 % w, y0 + i as u32 / w);
+            image.pixels[(y * width + x) as usize] = p;
+        }
+    }
+    let stats = RenderStats {
+        samples: width as u64 * height as u64 * opts.spp as u64,
+        rays: rays.into_inner(),
+        nan_samples: nans.into_inner(),
+    };
+    (image, stats)
+}
