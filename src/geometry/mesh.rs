@@ -153,6 +153,36 @@ impl Mesh {
         }
     }
 
+    /// Writes the mesh as Wavefront OBJ text (positions, normals and uvs when present).
+    pub fn to_obj(&self) -> String {
+        use std::fmt::Write;
+        let mut s = String::new();
+        for p in &self.positions {
+            let _ = writeln!(s, "v {} {} {}", p.x, p.y, p.z);
+        }
+        for n in &self.normals {
+            let _ = writeln!(s, "vn {} {} {}", n.x, n.y, n.z);
+        }
+        for t in &self.uvs {
+            let _ = writeln!(s, "vt {} {}", t.x, t.y);
+        }
+        let (hn, ht) = (!self.normals.is_empty(), !self.uvs.is_empty());
+        for tri in &self.triangles {
+            s.push('f');
+            for &i in tri {
+                let i = i + 1;
+                let _ = match (ht, hn) {
+                    (true, true) => write!(s, " {i}/{i}/{i}"),
+                    (true, false) => write!(s, " {i}/{i}"),
+                    (false, true) => write!(s, " {i}//{i}"),
+                    (false, false) => write!(s, " {i}"),
+                };
+            }
+            s.push('\n');
+        }
+        s
+    }
+
     /// Total surface area.
     pub fn area(&self) -> f32 {
         (0..self.triangles.len() as u32)

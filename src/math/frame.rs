@@ -32,7 +32,7 @@ impl Frame {
     pub fn from_tangent_normal(tangent: Vec3, n: Vec3) -> Option<Frame> {
         let t = tangent - n * n.dot(tangent);
         let len2 = t.length_squared();
-        if !(len2 > 1e-12 * tangent.length_squared().max(1e-30)) || !len2.is_finite() {
+        if len2.is_nan() || len2 <= 1e-12 * tangent.length_squared().max(1e-30) || !len2.is_finite() {
             return None;
         }
         let t = t / len2.sqrt();
@@ -80,7 +80,7 @@ mod tests {
         let mut s = 1u32;
         for _ in 0..10_000 {
             s = s.wrapping_mul(1664525).wrapping_add(1013904223);
-            let a = (s >> 8) as f32 / 16777216.0 * 6.283;
+            let a = (s >> 8) as f32 / 16777216.0 * std::f32::consts::TAU;
             s = s.wrapping_mul(1664525).wrapping_add(1013904223);
             let z = (s >> 8) as f32 / 16777216.0 * 2.0 - 1.0;
             let r = (1.0 - z * z).max(0.0).sqrt();

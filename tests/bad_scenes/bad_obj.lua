@@ -1,0 +1,2 @@
+-- expect: bad_obj.lua: shapes[1].file: 
+return { shapes = { { type = "mesh", file = "bad.obj" } } }

@@ -1,0 +1,3 @@
+-- expect: dofile.lua:2:
+dofile("/etc/passwd")
+return {}

@@ -1,0 +1,3 @@
+-- expect: infinite_loop.lua:2: 
+while true do end
+return {}

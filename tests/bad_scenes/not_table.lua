@@ -1,0 +1,2 @@
+-- expect: not_table.lua: the scene must return a table
+return 42

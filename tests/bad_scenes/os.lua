@@ -1,0 +1,3 @@
+-- expect: os.lua:2:
+os.execute("touch /tmp/lustre_pwned")
+return {}

@@ -1,0 +1,5 @@
+-- expect: syntax.lua:3:
+return {
+  film = { width = 10 
+  camera = {},
+}

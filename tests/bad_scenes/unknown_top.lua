@@ -1,0 +1,2 @@
+-- expect: unknown_top.lua: camra: unknown key; did you mean "camera"
+return { camra = {} }

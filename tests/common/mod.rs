@@ -1,0 +1,22 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use lustre::film::Image;
+use lustre::render::{render, RenderOptions, RenderStats};
+use lustre::scene::{load, LoadOptions};
+use std::path::Path;
+
+/// Writes `text` as `name` into `dir` and returns the path.
+pub fn write(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// Loads and renders a scene file with `threads` workers.
+pub fn render_file(path: &Path, spp: u32, seed: u64, threads: usize) -> (Image, RenderStats) {
+    let loaded = load(path, &LoadOptions::default()).unwrap_or_else(|e| panic!("{e:#}"));
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    let opts = RenderOptions { spp, seed, filter: loaded.film.filter, progress: false };
+    pool.install(|| render(&loaded.scene, &loaded.camera, &loaded.integrator, loaded.film.width, loaded.film.height, &opts))
+}

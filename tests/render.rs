@@ -1,0 +1,103 @@
+//! Whole-renderer properties checked against analytic answers.
+
+mod common;
+use common::{render_file, write};
+use lustre::geometry::mesh::Mesh;
+use lustre::math::Vec3;
+
+const FURNACE: &str = r#"
+return {
+  film = { width = 48, height = 32 },
+  camera = { origin = {0, 0, 4}, target = {0, 0, 0}, fov = 50 },
+  integrator = { type = "INTEGRATOR" },
+  lights = { { type = "constant", radiance = {1, 1, 1} } },
+  materials = { white = { type = "lambert", reflectance = ALBEDO } },
+  shapes = { { type = "sphere", radius = 1, material = "white" } },
+}
+"#;
+
+#[test]
+fn white_furnace_renders_the_environment_everywhere() {
+    // A convex Lambert sphere of albedo ρ inside a uniform environment of radiance 1 reflects
+    // exactly ρ (one bounce, then the environment): every pixel is 1 where the background or a
+    // white sphere is seen, ρ on a grey one.
+    let dir = tempfile::tempdir().unwrap();
+    for (integrator, albedo) in [("path", 1.0f32), ("direct", 1.0), ("path", 0.5)] {
+        let text = FURNACE.replace("INTEGRATOR", integrator).replace("ALBEDO", &albedo.to_string());
+        let path = write(dir.path(), "furnace.lua", &text);
+        let (img, stats) = render_file(&path, 16, 1, 2);
+        assert_eq!(stats.nan_samples, 0);
+        let center = img.get(24, 16);
+        let mut pure = 0;
+        for p in &img.pixels {
+            // Silhouette pixels average sphere and background samples.
+            assert!(p.x > albedo - 1e-3 && p.x < 1.0 + 1e-3, "{integrator}, ρ = {albedo}: pixel {p}");
+            assert!((p.x - p.y).abs() < 1e-5 && (p.y - p.z).abs() < 1e-5);
+            pure += usize::from((p.x - albedo).abs() < 1e-3 || (p.x - 1.0).abs() < 1e-3);
+        }
+        assert!(pure * 10 > img.pixels.len() * 9, "{integrator}: only {pure} exact pixels");
+        assert!((center.x - albedo).abs() < 1e-3, "{integrator}: center {center}");
+        assert!((img.get(0, 0).x - 1.0).abs() < 1e-5);
+    }
+}
+
+const SPHERES_SMALL: &str = r#"
+return {
+  film = { width = 40, height = 30 },
+  camera = { origin = {0, 2, 6}, target = {0, 0.6, 0}, fov = 45 },
+  integrator = { type = "path" },
+  lights = {
+    { type = "point", position = {-2, 4, 3}, intensity = {20, 20, 20} },
+    { type = "area", radiance = {4, 4, 4}, shape = { type = "rectangle", to_world = { {scale = 0.5}, {rotate = {1, 0, 0, 90}}, {translate = {1, 3, 1}} } } },
+    { type = "constant", radiance = {0.1, 0.1, 0.1} },
+  },
+  materials = { grey = { type = "lambert", reflectance = {0.6, 0.5, 0.4} }, chrome = { type = "mirror" } },
+  shapes = {
+    { type = "rectangle", to_world = { {scale = 4}, {rotate = {1, 0, 0, -90}} }, material = "grey" },
+    { type = "sphere", center = {-0.8, 0.6, 0}, radius = 0.6, material = "grey" },
+    { type = "sphere", center = {0.8, 0.6, 0}, radius = 0.6, material = "chrome" },
+  },
+}
+"#;
+
+#[test]
+fn same_seed_gives_bit_identical_images_on_one_and_two_threads() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = write(dir.path(), "s.lua", SPHERES_SMALL);
+    let (a, sa) = render_file(&path, 8, 42, 1);
+    let (b, sb) = render_file(&path, 8, 42, 2);
+    assert_eq!(sa, sb);
+    assert!(a.pixels.iter().zip(&b.pixels).all(|(x, y)| x.to_array().map(f32::to_bits) == y.to_array().map(f32::to_bits)));
+    let (c, _) = render_file(&path, 8, 43, 2);
+    assert_ne!(a, c, "a different seed must change the noise");
+    assert!(a.mean().min_element() > 0.01, "the scene should be lit: {}", a.mean());
+}
+
+#[test]
+fn tessellated_sphere_mesh_renders_like_the_analytic_sphere() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = Mesh::uv_sphere(Vec3::new(0.0, 0.0, 0.0), 1.0, 192, 384);
+    std::fs::write(dir.path().join("ball.obj"), mesh.to_obj()).unwrap();
+    let scene = |shape: &str| {
+        format!(
+            r#"return {{
+  film = {{ width = 64, height = 64 }},
+  camera = {{ origin = {{0, 0.5, 4}}, target = {{0, 0, 0}}, fov = 40 }},
+  integrator = {{ type = "direct" }},
+  lights = {{ {{ type = "point", position = {{2, 3, 3}}, intensity = {{10, 10, 10}} }},
+             {{ type = "constant", radiance = {{0.2, 0.2, 0.2}} }} }},
+  materials = {{ m = {{ type = "lambert", reflectance = {{0.8, 0.8, 0.8}} }} }},
+  shapes = {{ {shape} }},
+}}"#
+        )
+    };
+    let a = write(dir.path(), "analytic.lua", &scene(r#"{ type = "sphere", radius = 1, material = "m" }"#));
+    let b = write(dir.path(), "mesh.lua", &scene(r#"{ type = "mesh", file = "ball.obj", material = "m" }"#));
+    let (ia, _) = render_file(&a, 64, 7, 2);
+    let (ib, _) = render_file(&b, 64, 7, 2);
+    let (ma, mb) = (ia.mean(), ib.mean());
+    assert!(((ma - mb).abs() / ma).max_element() < 0.01, "means {ma} vs {mb}");
+    // Away from the silhouette the two agree within noise; count the pixels that do not.
+    let bad = ia.pixels.iter().zip(&ib.pixels).filter(|(x, y)| (**x - **y).abs().max_element() > 0.05).count();
+    assert!(bad < ia.pixels.len() / 50, "{bad} of {} pixels differ", ia.pixels.len());
+}
