@@ -5,7 +5,9 @@
 //! vertex), `wo` the other one (towards the light, or the sampled continuation); both point away
 //! from the surface. `uv` is the surface parameterization, for color maps.
 
+pub mod check;
 pub mod lambert;
+pub mod microfacet;
 pub mod mirror;
 
 use crate::math::{Rgb, Vec2, Vec3};
@@ -52,6 +54,7 @@ pub static BRDFS: Registry<BrdfRef> = Registry {
     entries: &[
         Entry { name: "lambert", doc: "ideal diffuse reflector", build: lambert::build },
         Entry { name: "mirror", doc: "smooth perfect conductor (a delta BRDF)", build: mirror::build },
+        Entry { name: "microfacet", doc: "rough perfect conductor (GGX or Beckmann)", build: microfacet::build },
     ],
 };
 

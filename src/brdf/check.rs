@@ -1,0 +1,632 @@
+//! A test harness for BRDFs: a χ² goodness-of-fit test of `sample` against `pdf`, and checks of
+//! the sample weight, energy conservation (white furnace), reciprocity and numeric sanity.
+//!
+//! Every check takes a `&dyn Brdf`, an incident direction in the local frame and a seed, and is
+//! deterministic. Random numbers come from [`Pcg32`], independent uniform points (not the
+//! renderer's low-discrepancy sampler, whose correlations would void the χ² statistics).
+//!
+//! The χ² test (design §3, as in Mitsuba 3 and pbrt-v4): directions are binned over (φ, cos θ),
+//! bins of equal solid angle, with an odd number of cos θ bins on the full sphere so that no bin
+//! edge sits at cos θ = 0. Expected counts come from integrating `pdf` over each bin with adaptive
+//! tensor Gauss–Legendre quadrature (a bin that straddles the horizon is integrated in two parts, as
+//! BRDF densities jump there). Calls of `sample` that return `None` form one more cell, whose
+//! expected count is the density mass missing from the sphere (1 − ∫ pdf). Cells with an expected
+//! count below 5 are pooled; the p-value is the upper tail of the χ² distribution. A test passes
+//! when p ≥ the Šidák-corrected significance 1 − (1 − 0.01)^{1/n} for the n tests the caller
+//! runs, and no sample failed outright: a returned sample whose reported pdf is not positive and
+//! finite, whose `pdf()` is zero or differs from the reported pdf by more than
+//! [`Chi2Config::pdf_tolerance`], whose weight is not finite or negative, or whose direction is
+//! not a unit vector.
+//!
+//! The quadrature refines each bin until its quadrants agree to 0.01 / samples (absolute
+//! probability, at most 12 levels), which resolves lobes down to α ≈ 0.05 on the default 51 × 100
+//! grid; for sharper lobes raise [`Chi2Config::cos_bins`] / [`Chi2Config::phi_bins`] (the
+//! χ² test also loses power when a whole lobe falls into a few bins).
+
+// `!(x > 0.0)` is deliberate throughout: NaN must take the rejecting branch.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+use super::Brdf;
+use crate::math::{Vec2, Vec3};
+use statrs::function::gamma::checked_gamma_ur;
+use std::f64::consts::PI;
+
+/// The surface parameterization point passed to the BRDF in all checks.
+const UV: Vec2 = Vec2::new(0.5, 0.5);
+
+/// A small PCG32 generator (O'Neill's XSH-RR variant): independent uniform numbers for tests.
+#[derive(Clone, Debug)]
+pub struct Pcg32 {
+    state: u64,
+    inc: u64,
+}
+
+impl Pcg32 {
+    /// A generator for `seed` on the stream `stream` (different streams are independent).
+    pub fn new(seed: u64, stream: u64) -> Pcg32 {
+        let mut r = Pcg32 {
+            state: 0,
+            inc: (stream << 1) | 1,
+        };
+        r.next_u32();
+        r.state = r.state.wrapping_add(seed);
+        r.next_u32();
+        r
+    }
+
+    /// The next uniform 32-bit integer.
+    pub fn next_u32(&mut self) -> u32 {
+        let old = self.state;
+        self.state = old
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(self.inc);
+        let xorshifted = (((old >> 18) ^ old) >> 27) as u32;
+        xorshifted.rotate_right((old >> 59) as u32)
+    }
+
+    /// A uniform f32 in [0, 1) (24 random bits).
+    pub fn next_f32(&mut self) -> f32 {
+        (self.next_u32() >> 8) as f32 * (1.0 / 16_777_216.0)
+    }
+
+    /// A uniform f64 in [0, 1) (53 random bits).
+    pub fn next_f64(&mut self) -> f64 {
+        let hi = (self.next_u32() as u64) << 21;
+        let lo = (self.next_u32() >> 11) as u64;
+        (hi | lo) as f64 * (1.0 / 9_007_199_254_740_992.0)
+    }
+
+    /// A uniform point of [0, 1)².
+    pub fn next_2d(&mut self) -> Vec2 {
+        Vec2::new(self.next_f32(), self.next_f32())
+    }
+
+    /// A uniform direction on the unit sphere.
+    pub fn sphere(&mut self) -> Vec3 {
+        let z = 1.0 - 2.0 * self.next_f64();
+        let r = (1.0 - z * z).max(0.0).sqrt();
+        let phi = 2.0 * PI * self.next_f64();
+        Vec3::new((r * phi.cos()) as f32, (r * phi.sin()) as f32, z as f32)
+    }
+
+    /// A uniform direction on the upper hemisphere (z > 0).
+    pub fn hemisphere(&mut self) -> Vec3 {
+        loop {
+            let w = self.sphere();
+            if w.z != 0.0 {
+                return Vec3::new(w.x, w.y, w.z.abs());
+            }
+        }
+    }
+}
+
+/// A direction from spherical angles in degrees: `theta` from the normal, `phi` about it from +x.
+pub fn direction(theta_deg: f64, phi_deg: f64) -> Vec3 {
+    let (t, p) = (theta_deg.to_radians(), phi_deg.to_radians());
+    Vec3::new(
+        (t.sin() * p.cos()) as f32,
+        (t.sin() * p.sin()) as f32,
+        t.cos() as f32,
+    )
+}
+
+/// The Šidák-corrected significance level for `tests` independent tests at overall level `alpha`.
+pub fn sidak_threshold(alpha: f64, tests: usize) -> f64 {
+    -((-alpha).ln_1p() / tests.max(1) as f64).exp_m1()
+}
+
+/// The region of directions the χ² test bins.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Domain {
+    /// The whole sphere, cos θ ∈ [−1, 1] (use an odd number of cos θ bins).
+    Sphere,
+    /// The upper hemisphere, cos θ ∈ [0, 1]; a sample below it fails the test.
+    UpperHemisphere,
+}
+
+/// Settings of [`chi2_test_with`].
+#[derive(Clone, Debug)]
+pub struct Chi2Config {
+    /// Number of `sample` calls.
+    pub samples: usize,
+    /// Seed of the random numbers.
+    pub seed: u64,
+    /// Bins along cos θ (odd on the full sphere, so no edge sits at cos θ = 0).
+    pub cos_bins: usize,
+    /// Bins along φ ∈ [0, 2π).
+    pub phi_bins: usize,
+    /// Region that is binned.
+    pub domain: Domain,
+    /// Cells with an expected count below this are pooled (5 is customary).
+    pub min_expected: f64,
+    /// Largest accepted relative difference between a sample's pdf and `pdf()` at its direction.
+    pub pdf_tolerance: f64,
+}
+
+impl Default for Chi2Config {
+    fn default() -> Chi2Config {
+        Chi2Config {
+            samples: 1_000_000,
+            seed: 1,
+            cos_bins: 51,
+            phi_bins: 100,
+            domain: Domain::Sphere,
+            min_expected: 5.0,
+            pdf_tolerance: 1e-3,
+        }
+    }
+}
+
+/// The outcome of a χ² test.
+#[derive(Clone, Debug)]
+pub struct Chi2Result {
+    /// The χ² statistic over the pooled cells.
+    pub chi2: f64,
+    /// Degrees of freedom (pooled cells − 1).
+    pub dof: usize,
+    /// Probability of a statistic at least this large if `sample` follows `pdf`.
+    pub p_value: f64,
+    /// Number of `sample` calls.
+    pub samples: usize,
+    /// Fraction of `sample` calls that returned `None`.
+    pub none_fraction: f64,
+    /// ∫ pdf over the binned domain: ≤ 1, and 1 − the below-horizon loss for reflection models.
+    pub pdf_integral: f64,
+    /// Largest relative difference between a sample's pdf and `pdf()` at its direction.
+    pub max_pdf_rel_error: f64,
+    /// Number of samples that failed outright.
+    pub bad_samples: usize,
+    /// Descriptions of the first few outright failures.
+    pub failures: Vec<String>,
+}
+
+impl Chi2Result {
+    /// Whether the test passes at overall level 0.01 when the caller runs `tests` tests.
+    pub fn passed(&self, tests: usize) -> bool {
+        self.bad_samples == 0
+            && self.failures.is_empty()
+            && self.p_value >= sidak_threshold(0.01, tests)
+    }
+
+    /// A one-paragraph report, for assertion messages.
+    pub fn summary(&self) -> String {
+        let mut s = format!(
+            "chi2 = {:.1}, dof = {}, p = {:.3e}, samples = {}, none = {:.4}, integral(pdf) = {:.6}, \
+             max pdf rel error = {:.2e}, bad samples = {}",
+            self.chi2,
+            self.dof,
+            self.p_value,
+            self.samples,
+            self.none_fraction,
+            self.pdf_integral,
+            self.max_pdf_rel_error,
+            self.bad_samples
+        );
+        for f in &self.failures {
+            s.push_str("\n  ");
+            s.push_str(f);
+        }
+        s
+    }
+}
+
+/// The χ² test with the default settings ([`Chi2Config::default`]), `samples` calls and `seed`.
+pub fn chi2_test(brdf: &dyn Brdf, wi: Vec3, samples: usize, seed: u64) -> Chi2Result {
+    chi2_test_with(
+        brdf,
+        wi,
+        &Chi2Config {
+            samples,
+            seed,
+            ..Chi2Config::default()
+        },
+    )
+}
+
+/// The χ² goodness-of-fit test of `brdf.sample` against `brdf.pdf` for the incident direction `wi`.
+pub fn chi2_test_with(brdf: &dyn Brdf, wi: Vec3, cfg: &Chi2Config) -> Chi2Result {
+    let nz = cfg.cos_bins.max(1);
+    let nphi = cfg.phi_bins.max(1);
+    let (zmin, zmax) = match cfg.domain {
+        Domain::Sphere => (-1.0, 1.0),
+        Domain::UpperHemisphere => (0.0, 1.0),
+    };
+    let mut failures = Vec::new();
+    let mut bad = 0usize;
+    let mut fail = |msg: String, failures: &mut Vec<String>| {
+        bad += 1;
+        if failures.len() < 8 {
+            failures.push(msg);
+        }
+    };
+    if brdf.is_delta() {
+        failures.push("a delta BRDF has no density to test".into());
+    }
+
+    // Histogram of the samples.
+    let mut observed = vec![0u64; nz * nphi + 1];
+    let none_cell = nz * nphi;
+    let mut rng = Pcg32::new(cfg.seed, 0x5851_f42d);
+    let mut max_pdf_err = 0.0f64;
+    for i in 0..cfg.samples {
+        let u = rng.next_2d();
+        let Some(s) = brdf.sample(wi, u, UV) else {
+            observed[none_cell] += 1;
+            continue;
+        };
+        let wo = s.wo;
+        let len = wo.length();
+        if !wo.is_finite() || (len - 1.0).abs() > 1e-3 {
+            fail(
+                format!("sample {i} (u = {u}): direction {wo} is not a unit vector"),
+                &mut failures,
+            );
+            continue;
+        }
+        if !(s.pdf > 0.0 && s.pdf.is_finite()) {
+            fail(
+                format!("sample {i} (u = {u}): wo = {wo}, reported pdf {}", s.pdf),
+                &mut failures,
+            );
+            continue;
+        }
+        if !s.weight.is_finite() || s.weight.min_element() < 0.0 {
+            fail(
+                format!("sample {i} (u = {u}): wo = {wo}, weight {}", s.weight),
+                &mut failures,
+            );
+            continue;
+        }
+        let p = brdf.pdf(wi, wo, UV);
+        if !(p > 0.0 && p.is_finite()) {
+            fail(
+                format!("sample {i} (u = {u}): wo = {wo}, pdf() = {p} at a sampled direction"),
+                &mut failures,
+            );
+            continue;
+        }
+        let err = (s.pdf as f64 - p as f64).abs() / (s.pdf.max(p) as f64);
+        max_pdf_err = max_pdf_err.max(err);
+        if err > cfg.pdf_tolerance {
+            fail(
+                format!(
+                    "sample {i} (u = {u}): wo = {wo}, reported pdf {} but pdf() = {p}",
+                    s.pdf
+                ),
+                &mut failures,
+            );
+            continue;
+        }
+        let z = wo.z as f64;
+        if z < zmin {
+            fail(
+                format!("sample {i} (u = {u}): wo = {wo} is below the binned domain"),
+                &mut failures,
+            );
+            continue;
+        }
+        let iz = (((z - zmin) / (zmax - zmin) * nz as f64) as usize).min(nz - 1);
+        let phi = (wo.y as f64).atan2(wo.x as f64).rem_euclid(2.0 * PI);
+        let ip = ((phi / (2.0 * PI) * nphi as f64) as usize).min(nphi - 1);
+        observed[iz * nphi + ip] += 1;
+    }
+
+    // Expected counts from the integrated density.
+    let n = cfg.samples as f64;
+    let pdf = |w: Vec3| brdf.pdf(wi, w, UV) as f64;
+    let tol = 0.01 / n.max(1.0);
+    let dz = (zmax - zmin) / nz as f64;
+    let dphi = 2.0 * PI / nphi as f64;
+    let mut mass = vec![0.0f64; nz * nphi + 1];
+    for iz in 0..nz {
+        let (z0, z1) = (zmin + iz as f64 * dz, zmin + (iz + 1) as f64 * dz);
+        for ip in 0..nphi {
+            let (p0, p1) = (ip as f64 * dphi, (ip + 1) as f64 * dphi);
+            mass[iz * nphi + ip] = integrate_bin(&pdf, z0, z1, p0, p1, tol);
+        }
+    }
+    let integral: f64 = mass[..none_cell].iter().sum();
+    mass[none_cell] = (1.0 - integral).max(0.0);
+
+    // Pool the cells with small expected counts, then the statistic.
+    let mut cells: Vec<(f64, u64)> = mass
+        .iter()
+        .map(|m| m * n)
+        .zip(observed.iter().copied())
+        .collect();
+    cells.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut pooled: Vec<(f64, u64)> = Vec::new();
+    let (mut pool_e, mut pool_o) = (0.0f64, 0u64);
+    for &(e, o) in &cells {
+        if e < cfg.min_expected {
+            pool_e += e;
+            pool_o += o;
+        } else {
+            pooled.push((e, o));
+        }
+    }
+    if pool_e > 0.0 || pool_o > 0 {
+        if pool_e < cfg.min_expected && !pooled.is_empty() {
+            // Too small on its own: merge with the smallest regular cell.
+            pooled[0].0 += pool_e;
+            pooled[0].1 += pool_o;
+        } else {
+            pooled.push((pool_e, pool_o));
+        }
+    }
+    let mut chi2 = 0.0;
+    for &(e, o) in &pooled {
+        let d = o as f64 - e;
+        if e > 0.0 {
+            chi2 += d * d / e;
+        } else if o > 0 {
+            chi2 = f64::INFINITY;
+            failures.push(format!("{o} samples fell where the integrated pdf is zero"));
+        }
+    }
+    let dof = pooled.len().saturating_sub(1);
+    let p_value = if dof == 0 || chi2 <= 0.0 {
+        1.0
+    } else if !chi2.is_finite() {
+        0.0
+    } else {
+        checked_gamma_ur(dof as f64 / 2.0, chi2 / 2.0).unwrap_or(0.0)
+    };
+    Chi2Result {
+        chi2,
+        dof,
+        p_value,
+        samples: cfg.samples,
+        none_fraction: observed[none_cell] as f64 / n.max(1.0),
+        pdf_integral: integral,
+        max_pdf_rel_error: max_pdf_err,
+        bad_samples: bad,
+        failures,
+    }
+}
+
+/// 5-point Gauss–Legendre nodes and weights on [−1, 1].
+const GL5: [(f64, f64); 5] = [
+    (-0.906_179_845_938_664, 0.236_926_885_056_189_1),
+    (-0.538_469_310_105_683, 0.478_628_670_499_366_5),
+    (0.0, 0.568_888_888_888_888_9),
+    (0.538_469_310_105_683, 0.478_628_670_499_366_5),
+    (0.906_179_845_938_664, 0.236_926_885_056_189_1),
+];
+
+/// Tensor Gauss–Legendre estimate of ∫∫ f over the (cos θ, φ) rectangle (dω = dz dφ).
+fn gauss_cell(f: &dyn Fn(Vec3) -> f64, z0: f64, z1: f64, p0: f64, p1: f64) -> f64 {
+    let (zc, zh) = (0.5 * (z0 + z1), 0.5 * (z1 - z0));
+    let (pc, ph) = (0.5 * (p0 + p1), 0.5 * (p1 - p0));
+    let mut sum = 0.0;
+    for &(xz, wz) in &GL5 {
+        let z = zc + zh * xz;
+        let r = (1.0 - z * z).max(0.0).sqrt();
+        for &(xp, wp) in &GL5 {
+            let phi = pc + ph * xp;
+            let w = Vec3::new((r * phi.cos()) as f32, (r * phi.sin()) as f32, z as f32);
+            sum += wz * wp * f(w);
+        }
+    }
+    sum * zh * ph
+}
+
+/// Adaptive refinement: splits into quadrants until they agree with the parent within `tol`.
+#[allow(clippy::too_many_arguments)]
+fn adapt(
+    f: &dyn Fn(Vec3) -> f64,
+    z0: f64,
+    z1: f64,
+    p0: f64,
+    p1: f64,
+    whole: f64,
+    tol: f64,
+    depth: u32,
+) -> f64 {
+    let (zm, pm) = (0.5 * (z0 + z1), 0.5 * (p0 + p1));
+    let quads = [
+        (z0, zm, p0, pm),
+        (zm, z1, p0, pm),
+        (z0, zm, pm, p1),
+        (zm, z1, pm, p1),
+    ];
+    let parts = quads.map(|(a, b, c, d)| gauss_cell(f, a, b, c, d));
+    let sum: f64 = parts.iter().sum();
+    const MIN_DEPTH: u32 = 1;
+    const MAX_DEPTH: u32 = 12;
+    if depth >= MAX_DEPTH || (depth >= MIN_DEPTH && (sum - whole).abs() <= tol) {
+        return sum;
+    }
+    quads
+        .iter()
+        .zip(parts)
+        .map(|(&(a, b, c, d), part)| adapt(f, a, b, c, d, part, 0.5 * tol, depth + 1))
+        .sum()
+}
+
+/// ∫∫ f dz dφ over one bin to an absolute tolerance, split at the horizon z = 0 if it straddles it.
+fn integrate_bin(f: &dyn Fn(Vec3) -> f64, z0: f64, z1: f64, p0: f64, p1: f64, tol: f64) -> f64 {
+    let one = |a: f64, b: f64, t: f64| adapt(f, a, b, p0, p1, gauss_cell(f, a, b, p0, p1), t, 0);
+    if z0 < 0.0 && z1 > 0.0 {
+        one(z0, 0.0, 0.5 * tol) + one(0.0, z1, 0.5 * tol)
+    } else {
+        one(z0, z1, tol)
+    }
+}
+
+/// ∫ f dω over the sphere or upper hemisphere by adaptive quadrature on a 51 × 100 grid of
+/// (cos θ, φ) cells, to about `tol` absolute (e.g. the normalization of a distribution).
+pub fn integrate_sphere(f: &dyn Fn(Vec3) -> f64, domain: Domain, tol: f64) -> f64 {
+    let (nz, nphi) = (51usize, 100usize);
+    let (zmin, zmax) = match domain {
+        Domain::Sphere => (-1.0, 1.0),
+        Domain::UpperHemisphere => (0.0, 1.0),
+    };
+    let dz = (zmax - zmin) / nz as f64;
+    let dphi = 2.0 * PI / nphi as f64;
+    let cell_tol = tol / (nz * nphi) as f64;
+    let mut sum = 0.0;
+    for iz in 0..nz {
+        let (z0, z1) = (zmin + iz as f64 * dz, zmin + (iz + 1) as f64 * dz);
+        for ip in 0..nphi {
+            sum += integrate_bin(
+                f,
+                z0,
+                z1,
+                ip as f64 * dphi,
+                (ip + 1) as f64 * dphi,
+                cell_tol,
+            );
+        }
+    }
+    sum
+}
+
+/// Checks that each sampled weight equals `eval · cos θo / pdf` within relative 1e-3 over `n`
+/// samples; returns the largest relative difference, or a description of the first mismatch.
+pub fn weight_matches_eval(brdf: &dyn Brdf, wi: Vec3, n: usize, seed: u64) -> Result<f64, String> {
+    let mut rng = Pcg32::new(seed, 0xda3e_39cb);
+    let mut worst = 0.0f64;
+    for i in 0..n {
+        let u = rng.next_2d();
+        let Some(s) = brdf.sample(wi, u, UV) else {
+            continue;
+        };
+        if brdf.is_delta() {
+            continue;
+        }
+        let f = brdf.eval(wi, s.wo, UV);
+        let expect = f.as_dvec3() * (s.wo.z as f64 / s.pdf as f64);
+        let got = s.weight.as_dvec3();
+        for c in 0..3 {
+            let (a, b) = (got[c], expect[c]);
+            let scale = a.abs().max(b.abs());
+            let err = if scale > 0.0 {
+                (a - b).abs() / scale
+            } else {
+                0.0
+            };
+            if !err.is_finite() || !a.is_finite() || !b.is_finite() {
+                return Err(format!(
+                    "sample {i} (u = {u}): weight {} vs eval·cos/pdf {expect}",
+                    s.weight
+                ));
+            }
+            if err > 1e-3 && (a - b).abs() > 1e-7 {
+                return Err(format!(
+                    "sample {i} (u = {u}): wo = {}, weight {} but eval·cos/pdf = {expect} (rel. error {err:.2e})",
+                    s.wo, s.weight
+                ));
+            }
+            worst = worst.max(err);
+        }
+    }
+    Ok(worst)
+}
+
+/// The white-furnace estimate of the directional albedo: the mean sample weight over `n` calls
+/// (`None` counts as zero), its largest channel; NaN if any weight is not finite.
+pub fn white_furnace(brdf: &dyn Brdf, wi: Vec3, n: usize, seed: u64) -> f64 {
+    let mut rng = Pcg32::new(seed, 0x94d0_49bb);
+    let mut sum = glam::DVec3::ZERO;
+    for _ in 0..n {
+        if let Some(s) = brdf.sample(wi, rng.next_2d(), UV) {
+            if !s.weight.is_finite() {
+                return f64::NAN;
+            }
+            sum += s.weight.as_dvec3();
+        }
+    }
+    (sum / n.max(1) as f64).max_element()
+}
+
+/// The largest relative difference |f(a, b) − f(b, a)| / max(f(a, b), f(b, a)) over `n` pairs of
+/// directions above the horizon: half uniform, half near the mirror configuration.
+pub fn reciprocity_max_error(brdf: &dyn Brdf, n: usize, seed: u64) -> f64 {
+    let mut rng = Pcg32::new(seed, 0x2545_f491);
+    let mut worst = 0.0f64;
+    for i in 0..n {
+        let a = rng.hemisphere();
+        let b = if i % 2 == 0 {
+            rng.hemisphere()
+        } else {
+            let spread = 0.2 * rng.next_f32();
+            let m = Vec3::new(-a.x, -a.y, a.z) + spread * rng.sphere();
+            match m.try_normalize() {
+                Some(m) if m.z > 0.0 => m,
+                _ => continue,
+            }
+        };
+        let fab = brdf.eval(a, b, UV).as_dvec3();
+        let fba = brdf.eval(b, a, UV).as_dvec3();
+        for c in 0..3 {
+            let scale = fab[c].abs().max(fba[c].abs());
+            if !(fab[c].is_finite() && fba[c].is_finite()) {
+                return f64::INFINITY;
+            }
+            if scale > 0.0 {
+                worst = worst.max((fab[c] - fba[c]).abs() / scale);
+            }
+        }
+    }
+    worst
+}
+
+/// Checks that `eval`, `pdf` and `sample` are finite and non-negative for `wi` (any direction,
+/// including grazing and below the horizon) over `n` random `wo` and sample points, plus the
+/// corners of the sample square; returns a description of the first problem.
+pub fn sanity_check(brdf: &dyn Brdf, wi: Vec3, n: usize, seed: u64) -> Result<(), String> {
+    let mut rng = Pcg32::new(seed, 0x1405_7b7e);
+    let top = 1.0 - f32::EPSILON / 2.0;
+    let corners = [
+        Vec2::ZERO,
+        Vec2::new(0.0, top),
+        Vec2::new(top, 0.0),
+        Vec2::splat(top),
+        Vec2::splat(0.5),
+        Vec2::new(0.5, 0.0),
+        Vec2::new(0.0, 0.5),
+    ];
+    for i in 0..n + corners.len() {
+        let u = if i < corners.len() {
+            corners[i]
+        } else {
+            rng.next_2d()
+        };
+        let wo = if i % 2 == 0 {
+            rng.sphere()
+        } else {
+            rng.hemisphere()
+        };
+        let f = brdf.eval(wi, wo, UV);
+        if !f.is_finite() || f.min_element() < 0.0 {
+            return Err(format!("eval(wi = {wi}, wo = {wo}) = {f}"));
+        }
+        let p = brdf.pdf(wi, wo, UV);
+        if !p.is_finite() || p < 0.0 {
+            return Err(format!("pdf(wi = {wi}, wo = {wo}) = {p}"));
+        }
+        if let Some(s) = brdf.sample(wi, u, UV) {
+            let ok_pdf = s.pdf > 0.0 && (s.pdf.is_finite() || brdf.is_delta());
+            let ok_w = s.weight.is_finite() && s.weight.min_element() >= 0.0;
+            let ok_wo = s.wo.is_finite() && (s.wo.length() - 1.0).abs() < 1e-3;
+            if !(ok_pdf && ok_w && ok_wo) {
+                return Err(format!(
+                    "sample(wi = {wi}, u = {u}) = wo {}, weight {}, pdf {}",
+                    s.wo, s.weight, s.pdf
+                ));
+            }
+            if !brdf.is_delta() {
+                let f = brdf.eval(wi, s.wo, UV);
+                let p = brdf.pdf(wi, s.wo, UV);
+                if !f.is_finite() || f.min_element() < 0.0 || !p.is_finite() || p <= 0.0 {
+                    return Err(format!(
+                        "at sampled wo = {} of wi = {wi}: eval {f}, pdf {p}",
+                        s.wo
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
+}
