@@ -9,13 +9,21 @@ use std::time::{Duration, Instant};
 fn expectation(path: &Path) -> String {
     let text = std::fs::read_to_string(path).unwrap();
     let first = text.lines().next().unwrap_or_default();
-    first.strip_prefix("-- expect:").unwrap_or_else(|| panic!("{}: no -- expect: line", path.display())).trim().to_string()
+    first
+        .strip_prefix("-- expect:")
+        .unwrap_or_else(|| panic!("{}: no -- expect: line", path.display()))
+        .trim()
+        .to_string()
 }
 
 /// Runs the command, killing it if it outlives `deadline` (so a regression cannot hang the suite).
 fn run_with_deadline(cmd: &mut Command, deadline: Duration) -> std::process::Output {
     use std::process::Stdio;
-    let mut child = cmd.stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+    let mut child = cmd
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
     let start = Instant::now();
     while child.try_wait().unwrap().is_none() {
         if start.elapsed() > deadline {
@@ -79,7 +87,11 @@ fn every_bad_scene_fails_cleanly() {
             problems.push("the existing output was modified".into());
         }
         if !problems.is_empty() {
-            failures.push(format!("{name}: {} — stderr: {}", problems.join(", "), stderr.trim()));
+            failures.push(format!(
+                "{name}: {} — stderr: {}",
+                problems.join(", "),
+                stderr.trim()
+            ));
         }
     }
     assert!(!Path::new("/tmp/lustre_pwned").exists(), "os.execute ran");

@@ -23,7 +23,9 @@ fn white_furnace_renders_the_environment_everywhere() {
     // white sphere is seen, ρ on a grey one.
     let dir = tempfile::tempdir().unwrap();
     for (integrator, albedo) in [("path", 1.0f32), ("direct", 1.0), ("path", 0.5)] {
-        let text = FURNACE.replace("INTEGRATOR", integrator).replace("ALBEDO", &albedo.to_string());
+        let text = FURNACE
+            .replace("INTEGRATOR", integrator)
+            .replace("ALBEDO", &albedo.to_string());
         let path = write(dir.path(), "furnace.lua", &text);
         let (img, stats) = render_file(&path, 16, 1, 2);
         assert_eq!(stats.nan_samples, 0);
@@ -31,12 +33,21 @@ fn white_furnace_renders_the_environment_everywhere() {
         let mut pure = 0;
         for p in &img.pixels {
             // Silhouette pixels average sphere and background samples.
-            assert!(p.x > albedo - 1e-3 && p.x < 1.0 + 1e-3, "{integrator}, ρ = {albedo}: pixel {p}");
+            assert!(
+                p.x > albedo - 1e-3 && p.x < 1.0 + 1e-3,
+                "{integrator}, ρ = {albedo}: pixel {p}"
+            );
             assert!((p.x - p.y).abs() < 1e-5 && (p.y - p.z).abs() < 1e-5);
             pure += usize::from((p.x - albedo).abs() < 1e-3 || (p.x - 1.0).abs() < 1e-3);
         }
-        assert!(pure * 10 > img.pixels.len() * 9, "{integrator}: only {pure} exact pixels");
-        assert!((center.x - albedo).abs() < 1e-3, "{integrator}: center {center}");
+        assert!(
+            pure * 10 > img.pixels.len() * 9,
+            "{integrator}: only {pure} exact pixels"
+        );
+        assert!(
+            (center.x - albedo).abs() < 1e-3,
+            "{integrator}: center {center}"
+        );
         assert!((img.get(0, 0).x - 1.0).abs() < 1e-5);
     }
 }
@@ -67,10 +78,18 @@ fn same_seed_gives_bit_identical_images_on_one_and_two_threads() {
     let (a, sa) = render_file(&path, 8, 42, 1);
     let (b, sb) = render_file(&path, 8, 42, 2);
     assert_eq!(sa, sb);
-    assert!(a.pixels.iter().zip(&b.pixels).all(|(x, y)| x.to_array().map(f32::to_bits) == y.to_array().map(f32::to_bits)));
+    assert!(a
+        .pixels
+        .iter()
+        .zip(&b.pixels)
+        .all(|(x, y)| x.to_array().map(f32::to_bits) == y.to_array().map(f32::to_bits)));
     let (c, _) = render_file(&path, 8, 43, 2);
     assert_ne!(a, c, "a different seed must change the noise");
-    assert!(a.mean().min_element() > 0.01, "the scene should be lit: {}", a.mean());
+    assert!(
+        a.mean().min_element() > 0.01,
+        "the scene should be lit: {}",
+        a.mean()
+    );
 }
 
 #[test]
@@ -91,13 +110,33 @@ fn tessellated_sphere_mesh_renders_like_the_analytic_sphere() {
 }}"#
         )
     };
-    let a = write(dir.path(), "analytic.lua", &scene(r#"{ type = "sphere", radius = 1, material = "m" }"#));
-    let b = write(dir.path(), "mesh.lua", &scene(r#"{ type = "mesh", file = "ball.obj", material = "m" }"#));
+    let a = write(
+        dir.path(),
+        "analytic.lua",
+        &scene(r#"{ type = "sphere", radius = 1, material = "m" }"#),
+    );
+    let b = write(
+        dir.path(),
+        "mesh.lua",
+        &scene(r#"{ type = "mesh", file = "ball.obj", material = "m" }"#),
+    );
     let (ia, _) = render_file(&a, 64, 7, 2);
     let (ib, _) = render_file(&b, 64, 7, 2);
     let (ma, mb) = (ia.mean(), ib.mean());
-    assert!(((ma - mb).abs() / ma).max_element() < 0.01, "means {ma} vs {mb}");
+    assert!(
+        ((ma - mb).abs() / ma).max_element() < 0.01,
+        "means {ma} vs {mb}"
+    );
     // Away from the silhouette the two agree within noise; count the pixels that do not.
-    let bad = ia.pixels.iter().zip(&ib.pixels).filter(|(x, y)| (**x - **y).abs().max_element() > 0.05).count();
-    assert!(bad < ia.pixels.len() / 50, "{bad} of {} pixels differ", ia.pixels.len());
+    let bad = ia
+        .pixels
+        .iter()
+        .zip(&ib.pixels)
+        .filter(|(x, y)| (**x - **y).abs().max_element() > 0.05)
+        .count();
+    assert!(
+        bad < ia.pixels.len() / 50,
+        "{bad} of {} pixels differ",
+        ia.pixels.len()
+    );
 }

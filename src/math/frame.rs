@@ -32,7 +32,8 @@ impl Frame {
     pub fn from_tangent_normal(tangent: Vec3, n: Vec3) -> Option<Frame> {
         let t = tangent - n * n.dot(tangent);
         let len2 = t.length_squared();
-        if len2.is_nan() || len2 <= 1e-12 * tangent.length_squared().max(1e-30) || !len2.is_finite() {
+        if len2.is_nan() || len2 <= 1e-12 * tangent.length_squared().max(1e-30) || !len2.is_finite()
+        {
             return None;
         }
         let t = t / len2.sqrt();

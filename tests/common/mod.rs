@@ -16,7 +16,24 @@ pub fn write(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
 /// Loads and renders a scene file with `threads` workers.
 pub fn render_file(path: &Path, spp: u32, seed: u64, threads: usize) -> (Image, RenderStats) {
     let loaded = load(path, &LoadOptions::default()).unwrap_or_else(|e| panic!("{e:#}"));
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-    let opts = RenderOptions { spp, seed, filter: loaded.film.filter, progress: false };
-    pool.install(|| render(&loaded.scene, &loaded.camera, &loaded.integrator, loaded.film.width, loaded.film.height, &opts))
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    let opts = RenderOptions {
+        spp,
+        seed,
+        filter: loaded.film.filter,
+        progress: false,
+    };
+    pool.install(|| {
+        render(
+            &loaded.scene,
+            &loaded.camera,
+            &loaded.integrator,
+            loaded.film.width,
+            loaded.film.height,
+            &opts,
+        )
+    })
 }
