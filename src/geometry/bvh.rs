@@ -155,6 +155,10 @@ pub struct Geometry {
     bvh: Option<CwBvh>,
 }
 
+/// Scenes with at most this many primitives skip the BVH: a flat loop over a handful of
+/// analytic shapes is faster than traversal (measured on `spheres.lua`: see docs/benchmarks.md).
+const FLAT_MAX: usize = 8;
+
 #[inline]
 fn to_bvh_ray(ray: &Ray) -> obvhs::ray::Ray {
     // `+ 0.0` turns −0.0 into +0.0: CwBvh traversal misses hits for −0.0 direction components.
@@ -185,18 +189,28 @@ impl Geometry {
 
     /// The closest hit along `ray`, if any.
     pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
-        let bvh = self.bvh.as_ref()?;
         let mut best = (u32::MAX, f32::INFINITY, 0.0f32, 0.0f32);
         let mut r = *ray;
-        let mut hit = obvhs::ray::RayHit::none();
-        bvh.ray_traverse(to_bvh_ray(ray), &mut hit, |bray, id| {
-            r.tmax = bray.tmax;
-            let (t, b1, b2) = self.prim_t(&self.prims[id], &r);
-            if t < best.1 {
-                best = (id as u32, t, b1, b2);
+        if self.prims.len() <= FLAT_MAX {
+            for (id, prim) in self.prims.iter().enumerate() {
+                let (t, b1, b2) = self.prim_t(prim, &r);
+                if t < r.tmax {
+                    r.tmax = t;
+                    best = (id as u32, t, b1, b2);
+                }
             }
-            t
-        });
+        } else {
+            let bvh = self.bvh.as_ref()?;
+            let mut hit = obvhs::ray::RayHit::none();
+            bvh.ray_traverse(to_bvh_ray(ray), &mut hit, |bray, id| {
+                r.tmax = bray.tmax;
+                let (t, b1, b2) = self.prim_t(&self.prims[id], &r);
+                if t < best.1 {
+                    best = (id as u32, t, b1, b2);
+                }
+                t
+            });
+        }
         if best.0 == u32::MAX {
             return None;
         }
@@ -211,6 +225,9 @@ impl Geometry {
 
     /// Whether anything blocks `ray` before `ray.tmax`.
     pub fn occluded(&self, ray: &Ray) -> bool {
+        if self.prims.len() <= FLAT_MAX {
+            return self.prims.iter().any(|p| self.prim_t(p, ray).0 < ray.tmax);
+        }
         let Some(bvh) = self.bvh.as_ref() else {
             return false;
         };

@@ -46,18 +46,38 @@ const SOBOL1: [u32; 32] = {
     v
 };
 
-#[inline]
-fn sobol1(mut index: u32) -> u32 {
-    let mut x = 0;
-    let mut i = 0;
-    while index != 0 {
-        if index & 1 != 0 {
-            x ^= SOBOL1[i];
+/// The second Sobol dimension, bit-reversed, by bytes of the index: entry `[k][b]` is the XOR
+/// of the reversed columns selected by byte `b` in position `k` (four lookups per point).
+static SOBOL1_REV_BYTES: [[u32; 256]; 4] = {
+    let mut t = [[0u32; 256]; 4];
+    let mut k = 0;
+    while k < 4 {
+        let mut b = 0;
+        while b < 256 {
+            let mut x = 0u32;
+            let mut bit = 0;
+            while bit < 8 {
+                if b & (1 << bit) != 0 {
+                    x ^= SOBOL1[k * 8 + bit].reverse_bits();
+                }
+                bit += 1;
+            }
+            t[k][b] = x;
+            b += 1;
         }
-        index >>= 1;
-        i += 1;
+        k += 1;
     }
-    x
+    t
+};
+
+/// The second Sobol dimension of point `index`, with its bits reversed.
+#[inline]
+fn sobol1_reversed(index: u32) -> u32 {
+    let t = &SOBOL1_REV_BYTES;
+    t[0][(index & 0xff) as usize]
+        ^ t[1][((index >> 8) & 0xff) as usize]
+        ^ t[2][((index >> 16) & 0xff) as usize]
+        ^ t[3][(index >> 24) as usize]
 }
 
 #[inline]
@@ -86,9 +106,12 @@ impl Sampler {
     pub fn next_2d(&mut self) -> Vec2 {
         let h = mix64(self.key ^ (self.dim as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15));
         self.dim += 1;
+        // Shuffled index, then Owen-scrambled coordinates. Dimension 0 is the van der Corput
+        // sequence (the index bit-reversed), so its scramble needs no reversal of the input;
+        // dimension 1 comes bit-reversed from the table for the same reason.
         let i = owen_scramble(self.index, h as u32);
-        let x = owen_scramble(i.reverse_bits(), (h >> 32) as u32);
-        let y = owen_scramble(sobol1(i), (h >> 16) as u32 ^ 0x5bd1_e995);
+        let x = laine_karras(i, (h >> 32) as u32).reverse_bits();
+        let y = laine_karras(sobol1_reversed(i), (h >> 16) as u32 ^ 0x5bd1_e995).reverse_bits();
         Vec2::new(to_unit(x), to_unit(y))
     }
 
@@ -129,6 +152,19 @@ mod tests {
         assert_ne!(a, Sampler::new(1, 1, 0, 0).next_2d());
         assert_ne!(a, Sampler::new(2, 0, 0, 0).next_2d());
         assert_eq!(a, Sampler::new(1, 0, 0, 0).next_2d());
+    }
+
+    #[test]
+    fn table_sobol_matches_the_matrix_product() {
+        for i in [0u32, 1, 2, 3, 7, 255, 256, 12345, 0xdead_beef, u32::MAX] {
+            let mut x = 0;
+            for (bit, col) in SOBOL1.iter().enumerate() {
+                if i & (1 << bit) != 0 {
+                    x ^= col;
+                }
+            }
+            assert_eq!(sobol1_reversed(i), x.reverse_bits(), "index {i}");
+        }
     }
 
     #[test]
