@@ -1,4 +1,5 @@
-//! All primitives of a scene (sphere, rectangle and triangle) in one obvhs compressed wide BVH.
+//! All primitives of a scene (sphere, rectangle and triangle) in one obvhs BVH: the compressed
+//! wide CwBvh by default (faster to trace than Bvh2 here: see docs/benchmarks.md), Bvh2 on request.
 
 use super::mesh::{intersect_triangle, Mesh};
 use super::rectangle::Rectangle;
@@ -7,6 +8,7 @@ use super::{Hit, Ray};
 use crate::math::Vec3;
 use glam::Vec3A;
 use obvhs::aabb::Aabb;
+use obvhs::bvh2::{builder::build_bvh2, Bvh2};
 use obvhs::cwbvh::{builder::build_cwbvh, CwBvh};
 use obvhs::BvhBuildParams;
 use std::time::Duration;
@@ -34,6 +36,29 @@ pub enum ShapeRef {
     Rect(u32),
     /// Index into the meshes.
     Mesh(u32),
+}
+
+/// Which obvhs BVH to build.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AccelKind {
+    /// Compressed 8-wide BVH (the default).
+    CwBvh,
+    /// Binary BVH.
+    Bvh2,
+}
+
+enum Accel {
+    Cw(CwBvh),
+    Two(Bvh2),
+}
+
+impl Accel {
+    fn primitive_indices(&self) -> &[u32] {
+        match self {
+            Accel::Cw(b) => &b.primitive_indices,
+            Accel::Two(b) => &b.primitive_indices,
+        }
+    }
 }
 
 /// Collects shapes, then builds the BVH.
@@ -69,8 +94,13 @@ impl GeometryBuilder {
         self.shapes.len() as u32 - 1
     }
 
-    /// Builds the BVH over every primitive.
+    /// Builds the default BVH (CwBvh) over every primitive.
     pub fn build(self) -> Geometry {
+        self.build_with(AccelKind::CwBvh)
+    }
+
+    /// Builds the chosen kind of BVH over every primitive.
+    pub fn build_with(self, kind: AccelKind) -> Geometry {
         let mut prims = Vec::new();
         let mut prim_shape = Vec::new();
         let mut aabbs = Vec::new();
@@ -107,25 +137,20 @@ impl GeometryBuilder {
                 }
             }
         }
-        let bvh = (!prims.is_empty()).then(|| {
-            build_cwbvh(
-                &aabbs,
-                BvhBuildParams::medium_build(),
-                &mut Duration::default(),
-            )
+        let params = BvhBuildParams::medium_build();
+        let bvh = (!prims.is_empty()).then(|| match kind {
+            AccelKind::CwBvh => Accel::Cw(build_cwbvh(&aabbs, params, &mut Duration::default())),
+            AccelKind::Bvh2 => Accel::Two(build_bvh2(&aabbs, params, &mut Duration::default())),
         });
         // Reorder primitives once so traversal callback ids index them directly.
         let (prims, prim_shape) = match &bvh {
-            Some(b) => (
-                b.primitive_indices
-                    .iter()
-                    .map(|&i| prims[i as usize])
-                    .collect(),
-                b.primitive_indices
-                    .iter()
-                    .map(|&i| prim_shape[i as usize])
-                    .collect(),
-            ),
+            Some(b) => {
+                let order = b.primitive_indices();
+                (
+                    order.iter().map(|&i| prims[i as usize]).collect(),
+                    order.iter().map(|&i| prim_shape[i as usize]).collect(),
+                )
+            }
             None => (prims, prim_shape),
         };
         Geometry {
@@ -152,7 +177,7 @@ pub struct Geometry {
     pub shapes: Vec<ShapeRef>,
     prims: Vec<Prim>,
     prim_shape: Vec<u32>,
-    bvh: Option<CwBvh>,
+    bvh: Option<Accel>,
 }
 
 /// Scenes with at most this many primitives skip the BVH: a flat loop over a handful of
@@ -192,35 +217,52 @@ impl Geometry {
         let mut best = (u32::MAX, f32::INFINITY, 0.0f32, 0.0f32);
         let mut r = *ray;
         if self.prims.len() <= FLAT_MAX {
-            for (id, prim) in self.prims.iter().enumerate() {
-                let (t, b1, b2) = self.prim_t(prim, &r);
-                if t < r.tmax {
-                    r.tmax = t;
-                    best = (id as u32, t, b1, b2);
-                }
-            }
+            return self.intersect_flat(ray);
         } else {
             let bvh = self.bvh.as_ref()?;
             let mut hit = obvhs::ray::RayHit::none();
-            bvh.ray_traverse(to_bvh_ray(ray), &mut hit, |bray, id| {
+            let callback = |bray: &obvhs::ray::Ray, id: usize| {
                 r.tmax = bray.tmax;
                 let (t, b1, b2) = self.prim_t(&self.prims[id], &r);
                 if t < best.1 {
                     best = (id as u32, t, b1, b2);
                 }
                 t
-            });
+            };
+            match bvh {
+                Accel::Cw(b) => b.ray_traverse(to_bvh_ray(ray), &mut hit, callback),
+                Accel::Two(b) => b.ray_traverse(to_bvh_ray(ray), &mut hit, callback),
+            };
         }
         if best.0 == u32::MAX {
             return None;
         }
         let (id, t, b1, b2) = best;
+        Some(self.hit_record(ray, id, t, b1, b2))
+    }
+
+    /// The closest hit by testing every primitive (used for tiny scenes, and as the reference
+    /// the BVH is tested against).
+    pub fn intersect_flat(&self, ray: &Ray) -> Option<Hit> {
+        let mut best = (u32::MAX, 0.0f32, 0.0f32);
+        let mut r = *ray;
+        for (id, prim) in self.prims.iter().enumerate() {
+            let (t, b1, b2) = self.prim_t(prim, &r);
+            if t < r.tmax {
+                r.tmax = t;
+                best = (id as u32, b1, b2);
+            }
+        }
+        (best.0 != u32::MAX).then(|| self.hit_record(ray, best.0, r.tmax, best.1, best.2))
+    }
+
+    fn hit_record(&self, ray: &Ray, id: u32, t: f32, b1: f32, b2: f32) -> Hit {
         let shape = self.prim_shape[id as usize];
-        Some(match self.prims[id as usize] {
+        match self.prims[id as usize] {
             Prim::Sphere(i) => self.spheres[i as usize].hit(ray, t, shape),
             Prim::Rect(i) => self.rects[i as usize].hit(ray, t, shape),
             Prim::Tri { mesh, tri, .. } => self.meshes[mesh as usize].hit(tri, t, b1, b2, shape),
-        })
+        }
     }
 
     /// Whether anything blocks `ray` before `ray.tmax`.
@@ -231,6 +273,10 @@ impl Geometry {
         let Some(bvh) = self.bvh.as_ref() else {
             return false;
         };
-        !bvh.ray_traverse_miss(to_bvh_ray(ray), |_, id| self.prim_t(&self.prims[id], ray).0)
+        let callback = |_: &obvhs::ray::Ray, id: usize| self.prim_t(&self.prims[id], ray).0;
+        !match bvh {
+            Accel::Cw(b) => b.ray_traverse_miss(to_bvh_ray(ray), callback),
+            Accel::Two(b) => b.ray_traverse_miss(to_bvh_ray(ray), callback),
+        }
     }
 }
