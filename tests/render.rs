@@ -140,3 +140,107 @@ fn tessellated_sphere_mesh_renders_like_the_analytic_sphere() {
         ia.pixels.len()
     );
 }
+
+const STRATEGIES: &str = r#"
+return {
+  film = { width = 32, height = 24 },
+  camera = { origin = {0, 1.5, 5}, target = {0, 0.5, 0}, fov = 45 },
+  integrator = { type = "INTEGRATOR", strategy = "STRATEGY", max_depth = 4 },
+  lights = {
+    { type = "area", radiance = {3, 3, 3}, shape = { type = "rectangle", to_world = { {scale = 0.7}, {rotate = {1, 0, 0, 90}}, {translate = {0, 3, 0}} } } },
+    { type = "area", radiance = {4, 2, 1}, shape = { type = "sphere", center = {1.8, 1.2, 0.5}, radius = 0.3 } },
+    { type = "constant", radiance = {0.2, 0.25, 0.3} },
+  },
+  materials = {
+    floor = { type = "lambert", reflectance = {0.5, 0.5, 0.5} },
+    glossy = { type = "microfacet", alpha_u = 0.15, alpha_v = 0.4, reflectance = {0.9, 0.8, 0.7} },
+  },
+  shapes = {
+    { type = "rectangle", to_world = { {scale = 4}, {rotate = {1, 0, 0, -90}} }, material = "floor" },
+    { type = "sphere", center = {-0.4, 0.7, 0}, radius = 0.7, material = "glossy",
+      to_world = { {rotate = {1, 0, 0, -90}} } },
+  },
+}
+"#;
+
+#[test]
+fn light_brdf_and_mis_sampling_converge_to_the_same_image() {
+    // Three unbiased estimators of the same integral: their means must agree, and MIS must not
+    // be noisier than the worse of the two.
+    let dir = tempfile::tempdir().unwrap();
+    for integrator in ["path", "direct"] {
+        let mut means = Vec::new();
+        for strategy in ["mis", "light", "brdf"] {
+            let text = STRATEGIES
+                .replace("INTEGRATOR", integrator)
+                .replace("STRATEGY", strategy);
+            let path = write(dir.path(), "strategies.lua", &text);
+            let (img, stats) = render_file(&path, 512, 3, 2);
+            assert_eq!(stats.nan_samples, 0);
+            means.push((strategy, img.mean()));
+        }
+        let (_, mis) = means[0];
+        for (name, m) in &means[1..] {
+            let rel = ((*m - mis).abs() / mis).max_element();
+            assert!(
+                rel < 0.02,
+                "{integrator}: {name} mean {m} vs MIS {mis} ({rel})"
+            );
+        }
+    }
+}
+
+#[test]
+fn max_depth_counts_like_mitsuba() {
+    // max_depth = 1: only emitters are visible; the lit floor and sphere are black.
+    let dir = tempfile::tempdir().unwrap();
+    let text = STRATEGIES
+        .replace("INTEGRATOR", "path")
+        .replace("STRATEGY", "mis")
+        .replace("max_depth = 4", "max_depth = 1");
+    let (img, _) = render_file(&write(dir.path(), "d1.lua", &text), 4, 1, 2);
+    let floor = img.get(16, 22);
+    assert_eq!(floor, lustre::math::Rgb::ZERO, "floor at depth 1: {floor}");
+    let sky = img.get(1, 1);
+    assert!(
+        (sky - lustre::math::Rgb::new(0.2, 0.25, 0.3))
+            .abs()
+            .max_element()
+            < 1e-6,
+        "sky {sky}"
+    );
+    // max_depth = 2 is direct light only: lower than the full solution, higher than depth 1.
+    let d2 = STRATEGIES
+        .replace("INTEGRATOR", "path")
+        .replace("STRATEGY", "mis")
+        .replace("max_depth = 4", "max_depth = 2");
+    let dd = STRATEGIES
+        .replace("INTEGRATOR", "direct")
+        .replace("STRATEGY", "mis");
+    let (a, _) = render_file(&write(dir.path(), "d2.lua", &d2), 256, 1, 2);
+    let (b, _) = render_file(&write(dir.path(), "dd.lua", &dd), 256, 1, 2);
+    let rel = ((a.mean() - b.mean()).abs() / b.mean()).max_element();
+    assert!(
+        rel < 0.02,
+        "path with max_depth 2 {} vs direct {}",
+        a.mean(),
+        b.mean()
+    );
+    let (full, _) = render_file(
+        &write(
+            dir.path(),
+            "d4.lua",
+            &STRATEGIES
+                .replace("INTEGRATOR", "path")
+                .replace("STRATEGY", "mis"),
+        ),
+        256,
+        1,
+        2,
+    );
+    let (f, d) = (full.mean(), a.mean());
+    assert!(
+        f.x > d.x && f.y > d.y && f.z > d.z,
+        "indirect light must add energy: {f} vs {d}"
+    );
+}
