@@ -4,6 +4,9 @@
 //! values ([`scene`]), then *built* into render-ready objects (BVH, BRDFs, lights) and rendered
 //! ([`render`]). See `docs/` and the README for the scene language and the command line.
 
+// `!(x > 0.0)` is the idiom that also rejects NaN; clippy's suggested rewrite would hide that.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod brdf;
 pub mod camera;
 pub mod cli;

@@ -38,6 +38,8 @@ fn run_with_deadline(cmd: &mut Command, deadline: Duration) -> std::process::Out
 #[test]
 fn every_bad_scene_fails_cleanly() {
     let dir = Path::new("tests/bad_scenes");
+    let pwned = Path::new("/tmp/lustre_pwned");
+    let _ = std::fs::remove_file(pwned);
     let out_dir = tempfile::tempdir().unwrap();
     let out = out_dir.path().join("keep.png");
     let mut scenes: Vec<_> = std::fs::read_dir(dir)
@@ -94,6 +96,6 @@ fn every_bad_scene_fails_cleanly() {
             ));
         }
     }
-    assert!(!Path::new("/tmp/lustre_pwned").exists(), "os.execute ran");
     assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+    assert!(!pwned.exists(), "os.execute ran");
 }

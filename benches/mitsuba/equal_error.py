@@ -127,10 +127,10 @@ def measure(tool, make_cmd, spps, repeats, ref, cwd=None, scene=""):
     return rows
 
 
-def time_for_error(rows, target):
-    """Seconds at which a tool reaches RMSE `target`, from its (seconds, RMSE) rows, interpolated in
+def time_for_error(rows, target, key="seconds"):
+    """Seconds at which a tool reaches RMSE `target`, from its (rows[key], RMSE) rows, interpolated in
     log-log space. Returns (seconds, how) with how in {'interpolated', 'extrapolated'}."""
-    pts = sorted((r["seconds"], r["rmse"]) for r in rows if r["rmse"] > 0 and r["seconds"] > 0)
+    pts = sorted((r[key], r["rmse"]) for r in rows if r["rmse"] > 0 and r[key] > 0)
     if len(pts) < 2:
         return None, "too few points"
     lt = [math.log(t) for t, _ in pts]
@@ -189,6 +189,7 @@ def main(argv=None):
     ap.add_argument("--skip-mitsuba", action="store_true", help="re-use Mitsuba rows from --csv")
     ap.add_argument("--skip-lustre", action="store_true", help="re-use Lustre rows from --csv")
     ap.add_argument("--csv", default=None)
+    ap.add_argument("--reuse-csv", default=None, help="CSV the --skip-* rows come from (default --csv)")
     a = ap.parse_args(argv)
 
     os.makedirs(OUT, exist_ok=True)
@@ -198,6 +199,7 @@ def main(argv=None):
     samplers = [s.strip() for s in a.sampler.split(",") if s.strip()]
     at = lst(a.at) if a.at else mspps
     path = a.csv or os.path.join(OUT, f"{a.scene}_equal_error.csv")
+    reuse = a.reuse_csv or path
     if not os.path.exists(os.path.join(ROOT, "scenes", a.scene + ".lua")):
         print(f"note: {ROOT}/scenes/{a.scene}.lua not found (Lustre needs it)")
     ref = ensure_reference(a.scene, a.ref_spp, a.rebuild_ref)
@@ -211,8 +213,8 @@ def main(argv=None):
 
     rows = []
     if a.skip_mitsuba:
-        rows += read_rows(path, lambda t: t.startswith("mitsuba"))
-        print(f"Mitsuba: re-using {len(rows)} rows from {path}")
+        rows += read_rows(reuse, lambda t: t.startswith("mitsuba"))
+        print(f"Mitsuba: re-using {len(rows)} rows from {reuse}")
     else:
         for s in samplers:
             print(f"Mitsuba 3 llvm_ad_rgb, sampler {s} (whole process):")
@@ -223,8 +225,8 @@ def main(argv=None):
     binary = os.path.abspath(binary)
     lrows = []
     if a.skip_lustre:
-        lrows = read_rows(path, lambda t: t == "lustre")
-        print(f"Lustre: re-using {len(lrows)} rows from {path}")
+        lrows = read_rows(reuse, lambda t: t == "lustre")
+        print(f"Lustre: re-using {len(lrows)} rows from {reuse}")
     elif os.path.isfile(binary) and os.access(binary, os.X_OK):
         print(f"Lustre {binary} (whole process):")
         lrows = measure("lustre", lambda spp, seed, out: lustre_cmd(binary, a.scene, spp, seed, out,
@@ -255,11 +257,15 @@ def main(argv=None):
                 if t is None:
                     print(f"  X={x}: {how}")
                     continue
+                tc, _ = time_for_error(lrows, m["rmse"], key="cpu_seconds")
                 ratios.append({"mitsuba": tool, "spp": x, "mitsuba_seconds": m["seconds"],
                                "mitsuba_rmse": m["rmse"], "lustre_seconds": t,
-                               "speedup": m["seconds"] / t, "how": how})
+                               "speedup": m["seconds"] / t, "how": how,
+                               "mitsuba_cpu_seconds": m["cpu_seconds"], "lustre_cpu_seconds": tc,
+                               "speedup_cpu": m["cpu_seconds"] / tc if tc else float("nan")})
                 print(f"  X={x:5d}: Mitsuba {m['seconds']:.3f} s at RMSE {m['rmse']:.5g}; "
-                      f"Lustre {t:.3f} s ({how}); speedup {m['seconds'] / t:.2f}x")
+                      f"Lustre {t:.3f} s ({how}); speedup {m['seconds'] / t:.2f}x "
+                      f"(CPU time: {m['cpu_seconds']:.2f} s vs {tc:.2f} s, {ratios[-1]['speedup_cpu']:.2f}x)")
 
     with open(path, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=FIELDS, extrasaction="ignore")

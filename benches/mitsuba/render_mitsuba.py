@@ -60,6 +60,9 @@ def main(argv=None):
     scene = twins.load(a.scene, spp=spp, sampler=a.sampler, width=a.width, height=a.height,
                        seed=a.seed, max_depth=a.max_depth, samples_per_pass=spp_pass)
     t_load = time.perf_counter()
+    eff = scene.sensors()[0].sampler().sample_count()
+    if eff != spp:   # ldsampler rounds up to a power of 4, stratified/multijitter to a product of two
+        print(f"render_mitsuba.py: note: sampler {a.sampler} uses {eff} spp, not {spp}", file=sys.stderr)
 
     img = mi.render(scene, spp=spp, seed=a.seed)
     dr.eval(img)
@@ -77,7 +80,7 @@ def main(argv=None):
         print(f"{t_end - T0:.3f}")
     else:
         print(f"scene={a.scene} variant={a.variant} sampler={a.sampler} spp={spp} "
-              f"size={w}x{h} seed={a.seed} spp_per_pass={spp_pass or spp} -> {out}")
+              f"(effective {eff}) size={w}x{h} seed={a.seed} spp_per_pass={spp_pass or spp} -> {out}")
         print(f"seconds: import={t_import - T0:.3f} load={t_load - t_import:.3f} "
               f"render={t_render - t_load:.3f} write={t_end - t_render:.3f} total={t_end - T0:.3f}")
 

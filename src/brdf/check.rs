@@ -24,7 +24,6 @@
 //! χ² test also loses power when a whole lobe falls into a few bins).
 
 // `!(x > 0.0)` is deliberate throughout: NaN must take the rejecting branch.
-#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use super::Brdf;
 use crate::math::{Vec2, Vec3};

@@ -39,7 +39,6 @@
 //! negative value.
 
 // `!(x > 0.0)` is deliberate throughout: NaN must take the rejecting branch.
-#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use super::{Brdf, BrdfRef, BrdfSample};
 use crate::math::{Rgb, Vec2, Vec3};

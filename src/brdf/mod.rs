@@ -37,6 +37,10 @@ pub trait Brdf: Send + Sync {
     fn needs_frame(&self) -> bool {
         false
     }
+    /// Whether the BRDF reads `uv` (color maps) or the tangent: only then do hits compute them.
+    fn needs_uv(&self) -> bool {
+        self.needs_frame()
+    }
     /// Whether the BRDF is a Dirac delta (eval and pdf are zero; only sampling works).
     fn is_delta(&self) -> bool {
         false

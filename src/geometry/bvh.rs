@@ -265,6 +265,16 @@ impl Geometry {
         }
     }
 
+    /// Computes the uv parameterization and ∂p/∂u, ∂p/∂v of a hit if they are still pending.
+    #[inline]
+    pub fn fill_uv(&self, hit: &mut Hit) {
+        if let Some(po) = hit.uv_pending.take() {
+            if let ShapeRef::Sphere(i) = self.shapes[hit.shape as usize] {
+                (hit.uv, hit.dpdu, hit.dpdv) = self.spheres[i as usize].uv_frame(po);
+            }
+        }
+    }
+
     /// Whether anything blocks `ray` before `ray.tmax`.
     pub fn occluded(&self, ray: &Ray) -> bool {
         if self.prims.len() <= FLAT_MAX {

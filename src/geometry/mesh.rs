@@ -150,6 +150,7 @@ impl Mesh {
             dpdu,
             dpdv,
             shape,
+            uv_pending: None,
         }
     }
 

@@ -55,6 +55,9 @@ pub struct Hit {
     pub dpdv: Vec3,
     /// Index of the shape (scene-level) that was hit.
     pub shape: u32,
+    /// For spheres: the unit-sphere point, when `uv`, `dpdu` and `dpdv` are not computed yet
+    /// (call [`bvh::Geometry::fill_uv`]); `None` when they are valid.
+    pub uv_pending: Option<Vec3>,
 }
 
 /// Relative size of the offset that moves a ray origin off a surface: a few hundred ulps of the

@@ -98,6 +98,7 @@ impl Rectangle {
             dpdu: 2.0 * self.ex,
             dpdv: 2.0 * self.ey,
             shape,
+            uv_pending: None,
         }
     }
 }

@@ -78,42 +78,43 @@ impl Sphere {
         }
     }
 
-    /// Surface data at object-space point direction `po` (re-projected on the unit sphere).
-    pub fn surface(&self, po: Vec3) -> (Vec3, Vec3, Vec2, Vec3, Vec3) {
-        let po = po.normalize();
-        let p = self.to_world.point(po);
+    /// Parameterization at the unit-sphere point `po`: (uv, ∂p/∂u, ∂p/∂v) in world space.
+    /// Only hits on materials that use uvs or a tangent pay for it (see [`Hit::uv_pending`]).
+    pub fn uv_frame(&self, po: Vec3) -> (Vec2, Vec3, Vec3) {
         let phi = po.y.atan2(po.x);
         let phi = if phi < 0.0 { phi + 2.0 * PI } else { phi };
         let cos_t = po.z.clamp(-1.0, 1.0);
-        let theta = cos_t.acos();
-        let uv = Vec2::new(phi / (2.0 * PI), theta / PI);
-        let sin_t = theta.sin();
-        let (sp, cp) = phi.sin_cos();
+        let uv = Vec2::new(phi / (2.0 * PI), cos_t.acos() / PI);
+        let r = (po.x * po.x + po.y * po.y).sqrt();
         let dpdu_o = Vec3::new(-2.0 * PI * po.y, 2.0 * PI * po.x, 0.0);
-        let dpdv_o = PI * Vec3::new(cos_t * cp, cos_t * sp, -sin_t);
-        let n = self.to_world.normal(po);
+        // ∂p/∂v = π (cos θ cos φ, cos θ sin φ, −sin θ), from the point itself (no trig).
+        let dpdv_o = if r > 0.0 {
+            PI * Vec3::new(cos_t * po.x / r, cos_t * po.y / r, -r)
+        } else {
+            PI * Vec3::new(cos_t, 0.0, 0.0)
+        };
         (
-            p,
-            n,
             uv,
             self.to_world.vector(dpdu_o),
             self.to_world.vector(dpdv_o),
         )
     }
 
-    /// Full hit record for a hit at distance `t`.
+    /// Hit record for a hit at distance `t`; the uv frame is left for [`Sphere::uv_frame`].
     pub fn hit(&self, ray: &Ray, t: f32, shape: u32) -> Hit {
-        let po = self.to_object.transform_point3(ray.at(t));
-        let (p, n, uv, dpdu, dpdv) = self.surface(po);
+        // Re-project onto the surface so the next ray starts on it.
+        let po = self.to_object.transform_point3(ray.at(t)).normalize();
+        let n = self.to_world.normal(po);
         Hit {
             t,
-            p,
+            p: self.to_world.point(po),
             ng: n,
             ns: n,
-            uv,
-            dpdu,
-            dpdv,
+            uv: Vec2::ZERO,
+            dpdu: Vec3::ZERO,
+            dpdv: Vec3::ZERO,
             shape,
+            uv_pending: Some(po),
         }
     }
 

@@ -102,7 +102,7 @@ impl Integrator {
 
         loop {
             *rays += 1;
-            let Some(hit) = geo.intersect(&ray) else {
+            let Some(mut hit) = geo.intersect(&ray) else {
                 if let Some(env) = scene.environment {
                     let light = &scene.lights[env as usize];
                     if let crate::light::Light::Constant { radiance } = light {
@@ -149,6 +149,9 @@ impl Integrator {
                 break; // a pure emitter: absorbs everything
             }
             let brdf = &*scene.materials[mat as usize];
+            if brdf.needs_uv() {
+                geo.fill_uv(&mut hit);
+            }
 
             // Two-sided shading: orient the normals towards the arriving direction.
             let wi_world = -ray.d;

@@ -25,7 +25,7 @@ pub enum LightDesc {
     /// An area light with its shape and the shape's optional material.
     Area {
         /// The emitting shape.
-        shape: ShapeDesc,
+        shape: Box<ShapeDesc>,
         /// Material of the emitter's surface (`None` = black).
         material: Option<(String, Value)>,
         /// Emitted radiance.
@@ -87,7 +87,7 @@ fn area(p: &mut Params) -> Result<LightDesc> {
         _ => {}
     }
     Ok(LightDesc::Area {
-        shape,
+        shape: Box::new(shape),
         material,
         radiance,
     })

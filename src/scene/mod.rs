@@ -325,7 +325,7 @@ fn build(top: &mut Params, deps: &mut Vec<PathBuf>) -> Result<Loaded> {
                     None => NONE,
                     Some((mpath, v)) => mats.resolve(&mpath, Some(v), false)?,
                 };
-                let id = add_shape(&mut geo, shape);
+                let id = add_shape(&mut geo, *shape);
                 shape_material.push(mat);
                 shape_light.push(index);
                 Light::Area {
