@@ -11,6 +11,7 @@ pub mod brdf;
 pub mod camera;
 pub mod cli;
 pub mod film;
+pub mod framemap;
 pub mod geometry;
 pub mod integrator;
 pub mod light;

@@ -3,13 +3,14 @@
 
 use crate::camera::Camera;
 use crate::film::{Filter, Image};
-use crate::integrator::Integrator;
+use crate::integrator::{Counters, Integrator};
 use crate::math::sampler::Sampler;
 use crate::math::{Rgb, Vec2};
 use crate::scene::Scene;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Mutex;
 
 /// Side of a square render tile, in pixels.
 const TILE: u32 = 16;
@@ -36,6 +37,8 @@ pub struct RenderStats {
     pub rays: u64,
     /// Samples dropped because they were NaN or infinite.
     pub nan_samples: u64,
+    /// Shading frames that fell back to the plain frame (degenerate tangent or frame-map value).
+    pub frame_fallbacks: u64,
 }
 
 /// Renders `scene` through `camera` into a `width` × `height` image.
@@ -62,7 +65,7 @@ pub fn render(
     } else {
         ProgressBar::hidden()
     };
-    let rays = AtomicU64::new(0);
+    let counters = Mutex::new(Counters::default());
     let nans = AtomicU64::new(0);
     let tiles: Vec<(u32, Vec<Rgb>)> = (0..tiles_x * tiles_y)
         .into_par_iter()
@@ -71,7 +74,7 @@ pub fn render(
             let (x0, y0) = (tx * TILE, ty * TILE);
             let (x1, y1) = ((x0 + TILE).min(width), (y0 + TILE).min(height));
             let mut out = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize);
-            let (mut tile_rays, mut tile_nans) = (0u64, 0u64);
+            let (mut tc, mut tile_nans) = (Counters::default(), 0u64);
             for y in y0..y1 {
                 for x in x0..x1 {
                     let mut sum = Rgb::ZERO;
@@ -79,8 +82,7 @@ pub fn render(
                         let mut sampler = Sampler::new(opts.seed, x, y, s);
                         let film =
                             Vec2::new(x as f32, y as f32) + opts.filter.offset(sampler.next_2d());
-                        let l =
-                            integrator.li(scene, camera.ray(film), &mut sampler, &mut tile_rays);
+                        let l = integrator.li(scene, camera.ray(film), &mut sampler, &mut tc);
                         if l.is_finite() && l.min_element() >= 0.0 {
                             sum += l;
                         } else {
@@ -90,7 +92,7 @@ pub fn render(
                     out.push(sum / opts.spp as f32);
                 }
             }
-            rays.fetch_add(tile_rays, Ordering::Relaxed);
+            *counters.lock().unwrap_or_else(|e| e.into_inner()) += tc;
             nans.fetch_add(tile_nans, Ordering::Relaxed);
             bar.inc(1);
             (tile, out)
@@ -106,9 +108,11 @@ pub fn render(
             image.pixels[(y * width + x) as usize] = p;
         }
     }
+    let counters = counters.into_inner().unwrap_or_else(|e| e.into_inner());
     let stats = RenderStats {
         samples: width as u64 * height as u64 * opts.spp as u64,
-        rays: rays.into_inner(),
+        rays: counters.rays,
+        frame_fallbacks: counters.frame_fallbacks,
         nan_samples: nans.into_inner(),
     };
     (image, stats)

@@ -17,6 +17,9 @@ pub struct Mesh {
     pub uvs: Vec<Vec2>,
     /// Triangles as vertex indices.
     pub triangles: Vec<[u32; 3]>,
+    /// Smooth per-vertex tangents (∂p/∂u directions), computed only for shapes whose material
+    /// or frame map needs a frame ([`Mesh::compute_tangents`]); empty otherwise.
+    pub tangents: Vec<Vec3>,
 }
 
 impl Mesh {
@@ -141,6 +144,11 @@ impl Mesh {
                 (uv, f.t, f.b)
             }
         };
+        let dpdu = if self.tangents.is_empty() {
+            dpdu
+        } else {
+            b0 * self.tangents[idx[0]] + b1 * self.tangents[idx[1]] + b2 * self.tangents[idx[2]]
+        };
         Hit {
             t,
             p,
@@ -152,6 +160,64 @@ impl Mesh {
             shape,
             uv_pending: None,
         }
+    }
+
+    /// Computes smooth per-vertex tangents from the uvs: each face's ∂p/∂u, weighted by the
+    /// corner angle at the vertex (as MikkTSpace weights), summed, made orthogonal to the vertex
+    /// normal and normalized. Faces with degenerate uvs contribute nothing; a vertex left without
+    /// a tangent gets an arbitrary one around its normal. Without uvs, nothing is computed (hits
+    /// then use the per-face edge directions).
+    pub fn compute_tangents(&mut self) {
+        if self.uvs.is_empty() || !self.tangents.is_empty() {
+            return;
+        }
+        let mut acc = vec![Vec3::ZERO; self.positions.len()];
+        let mut face_n = vec![Vec3::ZERO; self.positions.len()];
+        for tri in &self.triangles {
+            let idx = tri.map(|i| i as usize);
+            let [p0, p1, p2] = idx.map(|i| self.positions[i]);
+            let [t0, t1, t2] = idx.map(|i| self.uvs[i]);
+            let (e1, e2) = (p1 - p0, p2 - p0);
+            let (d1, d2) = (t1 - t0, t2 - t0);
+            let det = d1.x * d2.y - d1.y * d2.x;
+            let n = e1.cross(e2);
+            let Some(t) = ((d2.y * e1 - d1.y * e2) * det.signum()).try_normalize() else {
+                continue;
+            };
+            if det.abs() <= 1e-20 {
+                continue;
+            }
+            let corners = [(p0, p1, p2), (p1, p2, p0), (p2, p0, p1)];
+            for (k, (a, b, c)) in corners.into_iter().enumerate() {
+                let angle = (b - a)
+                    .normalize_or_zero()
+                    .dot((c - a).normalize_or_zero())
+                    .clamp(-1.0, 1.0)
+                    .acos();
+                acc[idx[k]] += t * angle;
+                face_n[idx[k]] += n;
+            }
+        }
+        self.tangents = acc
+            .into_iter()
+            .enumerate()
+            .map(|(i, t)| {
+                let n = if self.normals.is_empty() {
+                    face_n[i].normalize_or_zero()
+                } else {
+                    self.normals[i]
+                };
+                Frame::from_tangent_normal(t, n)
+                    .map(|f| f.t)
+                    .unwrap_or_else(|| {
+                        if n == Vec3::ZERO {
+                            Vec3::X
+                        } else {
+                            Frame::from_normal(n).t
+                        }
+                    })
+            })
+            .collect();
     }
 
     /// Writes the mesh as Wavefront OBJ text (positions, normals and uvs when present).

@@ -1,13 +1,64 @@
 //! Integrators: `path` (unidirectional path tracing with next-event estimation and MIS) and
 //! `direct` (Whitted-style direct lighting, recursing only through delta BRDFs).
 
-use crate::geometry::{spawn_ray, Ray};
+use crate::framemap::perturb;
+use crate::geometry::{spawn_ray, Hit, Ray};
 use crate::math::sampler::Sampler;
 use crate::math::sampling::power_heuristic;
 use crate::math::{max_channel, Frame, Rgb, Vec3};
 use crate::scene::params::Params;
+use crate::scene::shading::{ShapeShading, Tangent};
 use crate::scene::Scene;
 use anyhow::Result;
+
+/// Per-thread event counts, summed into the render statistics.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Counters {
+    /// Rays traced (camera, bounce and shadow).
+    pub rays: u64,
+    /// Shading frames that were degenerate (bad tangent or frame-map value) and fell back.
+    pub frame_fallbacks: u64,
+}
+
+impl std::ops::AddAssign for Counters {
+    fn add_assign(&mut self, o: Counters) {
+        self.rays += o.rays;
+        self.frame_fallbacks += o.frame_fallbacks;
+    }
+}
+
+/// The shading frame at a hit: the plain frame (tangent from ∂p/∂u or the shape's override,
+/// Gram–Schmidt against the shading normal), then the shape's frame map. Degenerate inputs fall
+/// back to a valid frame and are counted.
+fn shading_frame(shading: &ShapeShading, hit: &Hit, ns: Vec3, counters: &mut Counters) -> Frame {
+    let tangent = match shading.tangent {
+        Tangent::Fixed(t) => t,
+        _ => hit.dpdu,
+    };
+    let mut plain = Frame::from_tangent_normal(tangent, ns).unwrap_or_else(|| {
+        counters.frame_fallbacks += 1;
+        Frame::from_normal(ns)
+    });
+    if let Tangent::Angle(a) = shading.tangent {
+        let (s, c) = a.sin_cos();
+        let t = plain.t * c + plain.b * s;
+        plain = Frame {
+            t,
+            b: plain.n.cross(t),
+            n: plain.n,
+        };
+    }
+    match &shading.frame_map {
+        None => plain,
+        Some(map) => {
+            let (t, n) = map.eval(hit.uv, hit.p);
+            perturb(&plain, t, n).unwrap_or_else(|| {
+                counters.frame_fallbacks += 1;
+                plain
+            })
+        }
+    }
+}
 
 /// Which light transport to compute.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -73,8 +124,14 @@ impl Integrator {
         })
     }
 
-    /// Radiance arriving along `ray`; `rays` counts every ray traced.
-    pub fn li(&self, scene: &Scene, mut ray: Ray, sampler: &mut Sampler, rays: &mut u64) -> Rgb {
+    /// Radiance arriving along `ray`; `counters` gathers rays traced and frame fallbacks.
+    pub fn li(
+        &self,
+        scene: &Scene,
+        mut ray: Ray,
+        sampler: &mut Sampler,
+        counters: &mut Counters,
+    ) -> Rgb {
         let geo = &scene.geometry;
         let n_lights = scene.lights.len();
         let select_pdf = if n_lights > 0 {
@@ -101,7 +158,7 @@ impl Integrator {
         let use_nee = self.strategy != Strategy::Brdf;
 
         loop {
-            *rays += 1;
+            counters.rays += 1;
             let Some(mut hit) = geo.intersect(&ray) else {
                 if let Some(env) = scene.environment {
                     let light = &scene.lights[env as usize];
@@ -149,7 +206,9 @@ impl Integrator {
                 break; // a pure emitter: absorbs everything
             }
             let brdf = &*scene.materials[mat as usize];
-            if brdf.needs_uv() {
+            let shading = &scene.shape_shading[hit.shape as usize];
+            let needs_frame = brdf.needs_frame() || shading.maps_frame();
+            if needs_frame || brdf.needs_uv() {
                 geo.fill_uv(&mut hit);
             }
 
@@ -163,8 +222,8 @@ impl Integrator {
             if wi_world.dot(ns) <= 0.0 {
                 ns = ng;
             }
-            let frame = if brdf.needs_frame() {
-                Frame::from_tangent_normal_or_any(hit.dpdu, ns)
+            let frame = if needs_frame {
+                shading_frame(shading, &hit, ns, counters)
             } else {
                 Frame::from_normal(ns)
             };
@@ -182,7 +241,7 @@ impl Integrator {
                     if ls.wi.dot(ng) > 0.0 && wo.z > 0.0 {
                         let f = brdf.eval(wi, wo, hit.uv);
                         if f != Rgb::ZERO {
-                            *rays += 1;
+                            counters.rays += 1;
                             if !geo.occluded(&ls.shadow) {
                                 let contrib = if light.is_delta() {
                                     f * wo.z * ls.li / select_pdf

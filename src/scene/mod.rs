@@ -4,6 +4,7 @@
 pub mod lights;
 pub mod overrides;
 pub mod params;
+pub mod shading;
 pub mod shapes;
 pub mod value;
 
@@ -39,6 +40,8 @@ pub struct Scene {
     pub materials: Vec<BrdfRef>,
     /// Material names, by index (inline materials get their key path).
     pub material_names: Vec<String>,
+    /// Tangent override and frame map per shape.
+    pub shape_shading: Vec<shading::ShapeShading>,
     /// Lights.
     pub lights: Vec<Light>,
     /// Index of the constant environment light, if any.
@@ -74,8 +77,12 @@ pub struct Loaded {
     pub dependencies: Vec<PathBuf>,
     /// Seconds spent running Lua and converting its result.
     pub load_seconds: f64,
-    /// Seconds spent building (BVH, materials).
+    /// Seconds spent building (BVH, materials, baked maps).
     pub build_seconds: f64,
+    /// Seconds of the build spent baking frame maps.
+    pub bake_seconds: f64,
+    /// Lua calls made while baking maps.
+    pub bake_lua_calls: u64,
 }
 
 /// How to load a scene.
@@ -132,9 +139,23 @@ pub fn load(path: &Path, opts: &LoadOptions) -> Result<Loaded> {
     let t1 = Instant::now();
     let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
     let mut top = Params::new(&file, "", root).with_dir(&dir);
-    let built = build(&mut top, &mut dependencies)?;
+    let origin = crate::framemap::lua::Origin {
+        scene: path.to_path_buf(),
+        overrides: opts.overrides.clone(),
+        time_limit: opts.time_limit,
+        key_path: String::new(),
+    };
+    let mut shading = shading::ShadingContext {
+        sandbox: &sandbox,
+        origin,
+        bake_seconds: 0.0,
+        lua_calls: 0,
+    };
+    let built = build(&mut top, &mut dependencies, &mut shading)?;
     top.finish()?;
     Ok(Loaded {
+        bake_seconds: shading.bake_seconds,
+        bake_lua_calls: shading.lua_calls,
         build_seconds: t1.elapsed().as_secs_f64(),
         load_seconds,
         dependencies,
@@ -229,7 +250,11 @@ fn list_of(p: &mut Params, key: &str) -> Result<Vec<Value>> {
     }
 }
 
-fn build(top: &mut Params, deps: &mut Vec<PathBuf>) -> Result<Loaded> {
+fn build(
+    top: &mut Params,
+    deps: &mut Vec<PathBuf>,
+    shading: &mut shading::ShadingContext,
+) -> Result<Loaded> {
     let file = top.file().to_string();
     let mut film_p = top
         .child("film")?
@@ -272,6 +297,7 @@ fn build(top: &mut Params, deps: &mut Vec<PathBuf>) -> Result<Loaded> {
     let mut geo = GeometryBuilder::default();
     let mut shape_material = Vec::new();
     let mut shape_light = Vec::new();
+    let mut shape_shading = Vec::new();
     let add_shape = |geo: &mut GeometryBuilder, s: ShapeDesc| match s {
         ShapeDesc::Sphere(s) => geo.add_sphere(s),
         ShapeDesc::Rect(r) => geo.add_rect(r),
@@ -286,10 +312,18 @@ fn build(top: &mut Params, deps: &mut Vec<PathBuf>) -> Result<Loaded> {
                 deps.push(scene_dir.join(f));
             }
         }
-        let shape = SHAPES.build(&mut sp, None)?;
+        let sh = shading.read(&mut sp)?;
+        let needs_tangents = sh.maps_frame() || mats.list[mat as usize].needs_frame();
+        let mut shape = SHAPES.build(&mut sp, None)?;
+        if let ShapeDesc::Mesh(m) = &mut shape {
+            if needs_tangents {
+                m.compute_tangents();
+            }
+        }
         add_shape(&mut geo, shape);
         shape_material.push(mat);
         shape_light.push(NONE);
+        shape_shading.push(sh);
     }
 
     let mut lights = Vec::new();
@@ -328,6 +362,7 @@ fn build(top: &mut Params, deps: &mut Vec<PathBuf>) -> Result<Loaded> {
                 let id = add_shape(&mut geo, *shape);
                 shape_material.push(mat);
                 shape_light.push(index);
+                shape_shading.push(shading::ShapeShading::default());
                 Light::Area {
                     shape: id,
                     radiance,
@@ -339,6 +374,7 @@ fn build(top: &mut Params, deps: &mut Vec<PathBuf>) -> Result<Loaded> {
         geometry: geo.build(),
         shape_material,
         shape_light,
+        shape_shading,
         materials: mats.list,
         material_names: mats.names,
         lights,
@@ -352,5 +388,7 @@ fn build(top: &mut Params, deps: &mut Vec<PathBuf>) -> Result<Loaded> {
         dependencies: vec![],
         load_seconds: 0.0,
         build_seconds: 0.0,
+        bake_seconds: 0.0,
+        bake_lua_calls: 0,
     })
 }

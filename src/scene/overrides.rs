@@ -63,6 +63,19 @@ pub fn apply(root: &mut BTreeMap<String, Value>, spec: &str, sandbox: &Sandbox) 
     result
 }
 
+/// The value at a key path (`shapes[2].frame_map`), if there is one.
+pub fn get<'a>(root: &'a Value, path: &str) -> Option<&'a Value> {
+    let mut cur = root;
+    for step in parse_path(path).ok()? {
+        cur = match (step, cur) {
+            (Step::Key(k), Value::Table(t)) => t.get(&k)?,
+            (Step::Index(n), Value::List(l)) => l.get(n)?,
+            _ => return None,
+        };
+    }
+    Some(cur)
+}
+
 fn set_in(slot: &mut Value, steps: &[Step], value: Value, path: &str) -> Result<()> {
     let Some((first, rest)) = steps.split_first() else {
         *slot = value;

@@ -282,6 +282,24 @@ impl Params {
         self.vec3_opt(key)
     }
 
+    /// A 2-vector `{u, v}` or a single number for both, if present.
+    pub fn vec2_or_number(&mut self, key: &str) -> Result<Option<glam::Vec2>> {
+        if let Some(Value::Number(x)) = self.map.get(key) {
+            let x = *x;
+            self.take(key);
+            if !x.is_finite() {
+                return Err(self.error_at(
+                    key,
+                    &format!("expected a finite number, got {}", show_number(x)),
+                ));
+            }
+            return Ok(Some(glam::Vec2::splat(x as f32)));
+        }
+        Ok(self
+            .numbers(key, 2)?
+            .map(|v| glam::Vec2::new(v[0] as f32, v[1] as f32)))
+    }
+
     /// A color: `{r, g, b}` or a single number for grey; components must be ≥ 0.
     pub fn color_or(&mut self, key: &str, default: Rgb) -> Result<Rgb> {
         let c = self.vec3_or_number(key)?.unwrap_or(default);

@@ -60,6 +60,14 @@ impl Sandbox {
             .eval()
             .map_err(|e| ScriptError(e.to_string()))
     }
+    /// Calls a function.
+    pub fn call<R: mlua::FromLuaMulti>(
+        &self,
+        f: &mlua::Function,
+        args: impl mlua::IntoLuaMulti,
+    ) -> Result<R, ScriptError> {
+        f.call::<R>(args).map_err(|e| ScriptError(e.to_string()))
+    }
     /// The VM.
     pub fn lua(&self) -> &mlua::Lua {
         &self.lua

@@ -1,0 +1,136 @@
+//! Frame maps written in Lua: `function(u, v [, x, y, z])` returning the perturbed tangent and
+//! normal in plain-frame coordinates, either as six numbers `tx, ty, tz, nx, ny, nz` (fastest)
+//! or as two tables `{tx, ty, tz}, {nx, ny, nz}` (a single table sets the tangent only).
+//!
+//! Baked maps (the default) are sampled once at load through the scene's own VM. Exact maps
+//! evaluate Lua at every shading point, in one VM per worker thread: each thread re-runs the
+//! scene script in a fresh sandbox and finds the function at the same key path.
+
+use super::FrameMap;
+use crate::math::{Vec2, Vec3};
+use crate::scene::value::Value;
+use crate::script::{Sandbox, SandboxOptions};
+use mlua::{Function, MultiValue};
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Duration;
+
+/// Reads a Lua frame-map result; `None` if it is not one of the accepted shapes.
+pub fn parse_result(values: &MultiValue) -> Option<(Vec3, Vec3)> {
+    let num = |v: &mlua::Value| match v {
+        mlua::Value::Number(x) => Some(*x as f32),
+        mlua::Value::Integer(i) => Some(*i as f32),
+        _ => None,
+    };
+    let vec = |v: &mlua::Value| match v {
+        mlua::Value::Table(t) => {
+            let c: Vec<f32> = (1..=3)
+                .filter_map(|i| t.raw_get::<mlua::Value>(i).ok().as_ref().and_then(num))
+                .collect();
+            (c.len() == 3).then(|| Vec3::new(c[0], c[1], c[2]))
+        }
+        _ => None,
+    };
+    let v: Vec<&mlua::Value> = values.iter().collect();
+    match v.len() {
+        n if n >= 6 && num(v[0]).is_some() => {
+            let c: Vec<f32> = v[..6].iter().filter_map(|x| num(x)).collect();
+            (c.len() == 6).then(|| (Vec3::new(c[0], c[1], c[2]), Vec3::new(c[3], c[4], c[5])))
+        }
+        1 => vec(v[0]).map(|t| (t, Vec3::Z)),
+        n if n >= 2 => Some((vec(v[0])?, vec(v[1])?)),
+        _ => None,
+    }
+}
+
+/// Calls a Lua frame map once through `sandbox` (time-limited).
+pub fn call(
+    sandbox: &Sandbox,
+    f: &Function,
+    uv: Vec2,
+    p: Vec3,
+    with_point: bool,
+) -> Result<Option<(Vec3, Vec3)>, crate::script::ScriptError> {
+    let r: MultiValue = if with_point {
+        sandbox.call(f, (uv.x, uv.y, p.x, p.y, p.z))?
+    } else {
+        sandbox.call(f, (uv.x, uv.y))?
+    };
+    Ok(parse_result(&r))
+}
+
+/// Where to find the function again: the scene, the overrides, and the key path.
+#[derive(Clone, Debug)]
+pub struct Origin {
+    /// The scene file.
+    pub scene: PathBuf,
+    /// `--set` overrides applied after the script ran.
+    pub overrides: Vec<String>,
+    /// Time limit per call.
+    pub time_limit: Duration,
+    /// Key path of the function (`shapes[2].frame_map`).
+    pub key_path: String,
+}
+
+static NEXT_ID: AtomicU64 = AtomicU64::new(1);
+
+thread_local! {
+    static VMS: RefCell<HashMap<u64, Option<(Sandbox, Function)>>> = RefCell::new(HashMap::new());
+}
+
+/// A Lua frame map evaluated at every shading point (`mode = "exact"`).
+pub struct Exact {
+    id: u64,
+    origin: Origin,
+    with_point: bool,
+}
+
+impl Exact {
+    /// A map whose function lives at `origin`; `with_point` passes the point too.
+    pub fn new(origin: Origin, with_point: bool) -> Exact {
+        Exact {
+            id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
+            origin,
+            with_point,
+        }
+    }
+
+    fn instantiate(&self) -> Option<(Sandbox, Function)> {
+        let mut opts = SandboxOptions::for_scene(&self.origin.scene);
+        opts.time_limit = self.origin.time_limit;
+        let sandbox = Sandbox::new(opts).ok()?;
+        let ret = sandbox.run_file(&self.origin.scene).ok()?;
+        let Some(Value::Table(mut root)) = Value::from_lua(ret, "").ok()? else {
+            return None;
+        };
+        for o in &self.origin.overrides {
+            crate::scene::overrides::apply(&mut root, o, &sandbox).ok()?;
+        }
+        match crate::scene::overrides::get(&Value::Table(root), &self.origin.key_path)? {
+            Value::Function(f) => Some((sandbox, f.clone())),
+            _ => None,
+        }
+    }
+}
+
+impl FrameMap for Exact {
+    fn eval(&self, uv: Vec2, p: Vec3) -> (Vec3, Vec3) {
+        VMS.with(|vms| {
+            let mut vms = vms.borrow_mut();
+            let entry = vms.entry(self.id).or_insert_with(|| self.instantiate());
+            match entry {
+                Some((sb, f)) => call(sb, f, uv, p, self.with_point)
+                    .ok()
+                    .flatten()
+                    .unwrap_or((Vec3::ZERO, Vec3::ZERO)),
+                None => (Vec3::ZERO, Vec3::ZERO),
+            }
+        })
+    }
+
+    fn needs_point(&self) -> bool {
+        self.with_point
+    }
+}

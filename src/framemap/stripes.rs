@@ -1,0 +1,48 @@
+//! `stripes`: the paper's Fig. 5 map — the tangent takes one of two directions on alternating
+//! stripes, so a highlight follows the stripes on one set and crosses them on the other.
+//!
+//! Parameters:
+//! - `count` (number > 0, default 8): stripes per unit of the parameter.
+//! - `direction` (string, default `"u"`): `"u"` — stripes alternate along u; `"v"` — along v.
+//! - `angles` ({a, b}, degrees, default {0, 90}): tangent angle on even and odd stripes.
+
+use super::{rotated_tangent, FrameMap, FrameMapRef};
+use crate::math::{Vec2, Vec3};
+use crate::scene::params::Params;
+use anyhow::Result;
+use std::sync::Arc;
+
+/// Alternating stripes of two tangent directions.
+pub struct Stripes {
+    count: f32,
+    along_v: bool,
+    tangents: [Vec3; 2],
+}
+
+/// Builds a [`Stripes`] from its parameters.
+pub fn build(p: &mut Params) -> Result<FrameMapRef> {
+    let count = p.positive_or("count", 8.0)? as f32;
+    let along_v = p.choice("direction", &["u", "v"])? == "v";
+    let angles = p.numbers("angles", 2)?.unwrap_or(vec![0.0, 90.0]);
+    let tangents = [0, 1].map(|i| rotated_tangent((angles[i] as f32).to_radians()));
+    Ok(Arc::new(Stripes {
+        count,
+        along_v,
+        tangents,
+    }))
+}
+
+impl Stripes {
+    /// Which stripe (0 or 1) the parameter value falls in.
+    #[inline]
+    pub fn stripe(&self, uv: Vec2) -> usize {
+        let x = if self.along_v { uv.y } else { uv.x };
+        ((x * self.count).floor() as i64).rem_euclid(2) as usize
+    }
+}
+
+impl FrameMap for Stripes {
+    fn eval(&self, uv: Vec2, _p: Vec3) -> (Vec3, Vec3) {
+        (self.tangents[self.stripe(uv)], Vec3::Z)
+    }
+}

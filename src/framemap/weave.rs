@@ -1,0 +1,219 @@
+//! `weave`: a woven cloth. A pattern matrix says, cell by cell, whether the warp thread (running
+//! along v) or the weft thread (along u) lies on top; threads are round in cross-section (the
+//! normal tilts across them) and rise over and dive under their crossings (the tangent and the
+//! normal tilt along them), so both the tangent *and* the normal are mapped (the paper's Fig. 6).
+//!
+//! Parameters:
+//! - `pattern` (string or matrix, default `"plain"`): `"plain"`, `"twill"` (2/2 twill),
+//!   `"satin"` (5-harness satin), or a list of rows of 0/1 (1 = warp on top); rows run along v,
+//!   columns along u.
+//! - `tiles` (number or {u, v}, default {8, 8}): pattern repeats per unit of u and v.
+//! - `width` (number in (0, 1], default 0.85): thread width as a fraction of a cell.
+//! - `bulge` (degrees in [0, 89], default 35): normal tilt at a thread's edge (its roundness).
+//! - `crossing` (degrees in [0, 60], default 12): tilt of a thread where it dives under.
+
+use super::{FrameMap, FrameMapRef};
+use crate::math::{Vec2, Vec3, PI};
+use crate::scene::params::Params;
+use crate::scene::value::Value;
+use anyhow::{anyhow, Result};
+use std::sync::Arc;
+
+/// A weave pattern with thread shape parameters.
+pub struct Weave {
+    rows: usize,
+    cols: usize,
+    /// Row-major, `true` = warp (along v) on top.
+    warp_up: Vec<bool>,
+    tiles: Vec2,
+    width: f32,
+    sin_bulge: f32,
+    crossing: f32,
+}
+
+/// The named patterns, as rows of 0/1 (1 = warp on top).
+pub fn named_pattern(name: &str) -> Option<Vec<Vec<u8>>> {
+    match name {
+        "plain" => Some(vec![vec![1, 0], vec![0, 1]]),
+        "twill" => Some(
+            (0..4)
+                .map(|r| (0..4).map(|c| u8::from((c + 4 - r) % 4 < 2)).collect())
+                .collect(),
+        ),
+        "satin" => Some(
+            (0..5)
+                .map(|r| (0..5).map(|c| u8::from(c != (2 * r) % 5)).collect())
+                .collect(),
+        ),
+        _ => None,
+    }
+}
+
+fn pattern(p: &mut Params) -> Result<Vec<Vec<u8>>> {
+    let bad = |p: &Params, msg: &str| p.error_at("pattern", msg);
+    match p.take("pattern") {
+        None => Ok(named_pattern("plain").unwrap_or_default()),
+        Some(Value::Str(s)) => named_pattern(&s).ok_or_else(|| {
+            bad(
+                p,
+                &format!(
+                    "unknown pattern {s:?}{}",
+                    crate::plugin::suggest(&s, &["plain", "twill", "satin"])
+                ),
+            )
+        }),
+        Some(Value::List(rows)) => {
+            let mut out = Vec::new();
+            for row in &rows {
+                let Value::List(cells) = row else {
+                    return Err(bad(p, "expected a list of rows of 0/1"));
+                };
+                let mut r = Vec::new();
+                for c in cells {
+                    match c {
+                        Value::Number(x) if *x == 0.0 || *x == 1.0 => r.push(*x as u8),
+                        other => {
+                            return Err(bad(
+                                p,
+                                &format!("cells must be 0 or 1, got {}", other.show()),
+                            ))
+                        }
+                    }
+                }
+                out.push(r);
+            }
+            let cols = out.first().map_or(0, Vec::len);
+            if cols == 0 || out.iter().any(|r| r.len() != cols) {
+                return Err(bad(p, "rows must be non-empty and of equal length"));
+            }
+            Ok(out)
+        }
+        Some(v) => Err(anyhow!(bad(
+            p,
+            &format!("expected a pattern name or matrix, got {}", v.show())
+        ))),
+    }
+}
+
+/// Builds a [`Weave`] from its parameters.
+pub fn build(p: &mut Params) -> Result<FrameMapRef> {
+    let pat = pattern(p)?;
+    let tiles = p.vec2_or_number("tiles")?.unwrap_or(Vec2::splat(8.0));
+    if tiles.min_element() <= 0.0 {
+        return Err(p.error_at("tiles", "expected repeats > 0"));
+    }
+    let width = p.number_in("width", 0.85, 1e-3, 1.0)? as f32;
+    let bulge = p.number_in("bulge", 35.0, 0.0, 89.0)? as f32;
+    let crossing = p.number_in("crossing", 12.0, 0.0, 60.0)? as f32;
+    Ok(Arc::new(Weave::new(&pat, tiles, width, bulge, crossing)))
+}
+
+impl Weave {
+    /// A weave from a 0/1 matrix (1 = warp on top), repeats, width and angles in degrees.
+    pub fn new(
+        pattern: &[Vec<u8>],
+        tiles: Vec2,
+        width: f32,
+        bulge_deg: f32,
+        crossing_deg: f32,
+    ) -> Weave {
+        Weave {
+            rows: pattern.len(),
+            cols: pattern[0].len(),
+            warp_up: pattern.iter().flatten().map(|&c| c == 1).collect(),
+            tiles,
+            width,
+            sin_bulge: bulge_deg.to_radians().sin(),
+            crossing: crossing_deg.to_radians(),
+        }
+    }
+
+    /// Tangent and normal of a thread running along `along` (unit, in the tangent plane) at
+    /// across-coordinate `x` ∈ [−1, 1] and along-coordinate `s` ∈ [0, 1] within its cell;
+    /// `over` says whether it lies on top here (it rises) or underneath (it dips).
+    fn thread(&self, along: Vec3, x: f32, s: f32, over: bool) -> (Vec3, Vec3) {
+        let alpha = (x * self.sin_bulge).clamp(-1.0, 1.0).asin();
+        let slope = (PI * s).cos() * self.crossing;
+        let beta = if over { slope } else { -slope };
+        let (sb, cb) = beta.sin_cos();
+        let t = along * cb + Vec3::Z * sb;
+        let across = Vec3::Z.cross(along);
+        let up = t.cross(across);
+        let (sa, ca) = alpha.sin_cos();
+        (t, across * sa + up * ca)
+    }
+}
+
+impl FrameMap for Weave {
+    fn eval(&self, uv: Vec2, _p: Vec3) -> (Vec3, Vec3) {
+        let gu = uv.x * self.tiles.x * self.cols as f32;
+        let gv = uv.y * self.tiles.y * self.rows as f32;
+        let (ci, cj) = (gu.floor(), gv.floor());
+        let (su, sv) = (gu - ci, gv - cj);
+        let i = (ci as i64).rem_euclid(self.cols as i64) as usize;
+        let j = (cj as i64).rem_euclid(self.rows as i64) as usize;
+        let warp_on_top = self.warp_up[j * self.cols + i];
+        // Across-coordinates of the warp (across u) and weft (across v) threads in this cell.
+        let xw = (su - 0.5) * 2.0 / self.width;
+        let xf = (sv - 0.5) * 2.0 / self.width;
+        let warp = |over| self.thread(Vec3::Y, xw, sv, over);
+        let weft = |over| self.thread(Vec3::X, xf, su, over);
+        match (warp_on_top, xw.abs() <= 1.0, xf.abs() <= 1.0) {
+            (true, true, _) => warp(true),
+            (false, _, true) => weft(true),
+            (true, false, true) => weft(false),
+            (false, true, false) => warp(false),
+            _ => (if warp_on_top { Vec3::Y } else { Vec3::X }, Vec3::Z), // a gap between threads
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn threads_follow_the_pattern_and_frames_stay_valid() {
+        let w = Weave::new(&named_pattern("plain").unwrap(), Vec2::ONE, 0.9, 35.0, 12.0);
+        // Cell (0, 0) has the warp on top: tangent along v (local y) at the thread's middle.
+        let (t, n) = w.eval(Vec2::new(0.25, 0.25), Vec3::ZERO);
+        assert!(t.y > 0.99 && (n - Vec3::Z).length() < 1e-5, "{t} {n}");
+        // Cell (1, 0) has the weft on top: tangent along u.
+        let (t, _) = w.eval(Vec2::new(0.75, 0.25), Vec3::ZERO);
+        assert!(t.x > 0.99, "{t}");
+        // Near a thread's edge the normal tilts across it; along it, the tangent tilts.
+        let (_, n) = w.eval(Vec2::new(0.25 + 0.2, 0.25), Vec3::ZERO);
+        assert!(n.x > 0.3, "{n}");
+        let (t, _) = w.eval(Vec2::new(0.25, 0.05), Vec3::ZERO);
+        assert!(t.z > 0.1, "{t}");
+        for k in 0..1000 {
+            let uv = Vec2::new((k as f32 * 0.618).fract(), (k as f32 * 0.377).fract());
+            let (t, n) = w.eval(uv, Vec3::ZERO);
+            assert!((t.length() - 1.0).abs() < 1e-4 && (n.length() - 1.0).abs() < 1e-4);
+            assert!(t.dot(n).abs() < 1e-4 && n.z > 0.0, "{uv}: {t} {n}");
+        }
+    }
+
+    #[test]
+    fn named_patterns_have_their_structure() {
+        let twill = named_pattern("twill").unwrap();
+        assert_eq!(
+            twill,
+            vec![
+                vec![1, 1, 0, 0],
+                vec![0, 1, 1, 0],
+                vec![0, 0, 1, 1],
+                vec![1, 0, 0, 1]
+            ]
+        );
+        let satin = named_pattern("satin").unwrap();
+        assert!(satin
+            .iter()
+            .all(|r| r.iter().filter(|&&c| c == 0).count() == 1));
+        let cols: Vec<usize> = satin
+            .iter()
+            .map(|r| r.iter().position(|&c| c == 0).unwrap())
+            .collect();
+        assert_eq!(cols, vec![0, 2, 4, 1, 3]);
+    }
+}

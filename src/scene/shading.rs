@@ -1,0 +1,212 @@
+//! Per-shape shading-frame settings: the `tangent` override and the `frame_map`.
+//!
+//! - `tangent`: a number (degrees: rotate the plain tangent about the normal), a direction
+//!   `{x, y, z}` (world space; projected onto the tangent plane), or a frame map.
+//! - `frame_map`: a built-in map table (`{ type = "stripes", … }`), a Lua function
+//!   `function(u, v) … end`, or a table `{ fn = function(u, v) … end, point = false }`; any of
+//!   them may carry `mode` (`"bake"` or `"exact"`) and `resolution` (texels per side of the bake,
+//!   default 512). Lua maps are baked by default (no Lua runs while rendering); built-in maps are
+//!   exact by default (they are cheap and baking only loses detail) unless `mode = "bake"`.
+
+use super::params::Params;
+use super::value::Value;
+use crate::framemap::baked::Baked;
+use crate::framemap::lua::{self, Exact, Origin};
+use crate::framemap::{FrameMapRef, FRAME_MAPS};
+use crate::math::{Vec2, Vec3};
+use crate::script::Sandbox;
+use anyhow::{anyhow, Result};
+use std::time::{Duration, Instant};
+
+/// How a hit's plain tangent is chosen before any frame map applies.
+#[derive(Clone, Copy, Debug, Default)]
+pub enum Tangent {
+    /// ∂p/∂u (or the mesh's smooth per-vertex tangent).
+    #[default]
+    Plain,
+    /// A fixed world-space direction.
+    Fixed(Vec3),
+    /// The plain tangent rotated by this angle (radians) about the normal.
+    Angle(f32),
+}
+
+/// The shading-frame settings of one shape.
+#[derive(Clone, Default)]
+pub struct ShapeShading {
+    /// Tangent override.
+    pub tangent: Tangent,
+    /// Frame map applied on top of the (overridden) plain frame.
+    pub frame_map: Option<FrameMapRef>,
+}
+
+impl ShapeShading {
+    /// Whether hits on this shape need a full frame even for isotropic materials.
+    pub fn maps_frame(&self) -> bool {
+        self.frame_map.is_some()
+    }
+}
+
+/// What building shading settings needs: the scene's VM and where the scene came from.
+pub struct ShadingContext<'a> {
+    /// The VM that ran the scene (bakes and validation calls go through it).
+    pub sandbox: &'a Sandbox,
+    /// Scene file, overrides and time limit, for exact maps' per-thread VMs.
+    pub origin: Origin,
+    /// Seconds spent baking maps.
+    pub bake_seconds: f64,
+    /// Lua calls made while baking.
+    pub lua_calls: u64,
+}
+
+impl ShadingContext<'_> {
+    /// Reads `tangent` and `frame_map` from a shape's bag.
+    pub fn read(&mut self, p: &mut Params) -> Result<ShapeShading> {
+        let mut out = ShapeShading::default();
+        if let Some(v) = p.take("tangent") {
+            match v {
+                Value::Number(deg) if deg.is_finite() => {
+                    out.tangent = Tangent::Angle((deg as f32).to_radians())
+                }
+                Value::List(ref l) if l.len() == 3 => {
+                    let c: Vec<f32> = l
+                        .iter()
+                        .filter_map(|x| {
+                            if let Value::Number(x) = x {
+                                Some(*x as f32)
+                            } else {
+                                None
+                            }
+                        })
+                        .collect();
+                    let t = (c.len() == 3)
+                        .then(|| Vec3::new(c[0], c[1], c[2]))
+                        .and_then(Vec3::try_normalize);
+                    out.tangent = Tangent::Fixed(t.ok_or_else(|| {
+                        p.error_at(
+                            "tangent",
+                            &format!("expected a non-zero direction, got {}", v.show()),
+                        )
+                    })?);
+                }
+                v @ (Value::Table(_) | Value::Function(_)) => {
+                    out.frame_map = Some(self.frame_map(p, "tangent", v)?)
+                }
+                v => {
+                    return Err(p.error_at(
+                        "tangent",
+                        &format!(
+                            "expected degrees, a direction {{x, y, z}} or a frame map, got {}",
+                            v.show()
+                        ),
+                    ))
+                }
+            }
+        }
+        if let Some(v) = p.take("frame_map") {
+            if out.frame_map.is_some() {
+                return Err(p.error_at(
+                    "frame_map",
+                    "give either a frame map or a tangent frame map, not both",
+                ));
+            }
+            out.frame_map = Some(self.frame_map(p, "frame_map", v)?);
+        }
+        Ok(out)
+    }
+
+    fn frame_map(&mut self, parent: &Params, key: &str, v: Value) -> Result<FrameMapRef> {
+        let path = parent.key_path(key);
+        let (mut p, func, func_path) = match v {
+            Value::Function(f) => (
+                Params::new(parent.file(), &path, Default::default()),
+                Some(f),
+                path.clone(),
+            ),
+            v => {
+                let mut p = Params::from_value(parent.file(), &path, v)?.with_dir(parent.dir());
+                let f = match p.take("fn") {
+                    None => None,
+                    Some(Value::Function(f)) => Some(f),
+                    Some(other) => {
+                        return Err(p.error_at(
+                            "fn",
+                            &format!("expected a Lua function, got {}", other.show()),
+                        ))
+                    }
+                };
+                (p, f, format!("{path}.fn"))
+            }
+        };
+        let mode = if p.has("mode") {
+            Some(p.choice("mode", &["bake", "exact"])?)
+        } else {
+            None
+        };
+        let res = p.integer_or("resolution", 512, 1, 16384)? as usize;
+        match func {
+            Some(f) => {
+                if p.has("type") {
+                    p.choice("type", &["lua"])?;
+                }
+                let with_point = p.bool_or("point", false)?;
+                p.finish()?;
+                if mode.as_deref() == Some("exact") || with_point {
+                    // Validate once now, so a broken map fails at load with its line.
+                    lua::call(self.sandbox, &f, Vec2::splat(0.5), Vec3::ZERO, with_point)?
+                        .ok_or_else(|| {
+                            anyhow!(
+                                "{}: {func_path}: a frame map must return a tangent and a normal",
+                                p.file()
+                            )
+                        })?;
+                    let origin = Origin {
+                        key_path: func_path,
+                        ..self.origin.clone()
+                    };
+                    Ok(std::sync::Arc::new(Exact::new(origin, with_point)))
+                } else {
+                    self.bake_lua(&p, &func_path, &f, res)
+                }
+            }
+            None => {
+                let map = FRAME_MAPS.build(&mut p, None)?;
+                if mode.as_deref() == Some("bake") {
+                    let t0 = Instant::now();
+                    let baked = Baked::from_map(&*map, res, res).into_ref();
+                    self.bake_seconds += t0.elapsed().as_secs_f64();
+                    Ok(baked)
+                } else {
+                    Ok(map)
+                }
+            }
+        }
+    }
+
+    fn bake_lua(
+        &mut self,
+        p: &Params,
+        path: &str,
+        f: &mlua::Function,
+        res: usize,
+    ) -> Result<FrameMapRef> {
+        let t0 = Instant::now();
+        let mut texels = Vec::with_capacity(res * res);
+        for i in 0..res * res {
+            let uv = Vec2::new(
+                ((i % res) as f32 + 0.5) / res as f32,
+                ((i / res) as f32 + 0.5) / res as f32,
+            );
+            let r = lua::call(self.sandbox, f, uv, Vec3::ZERO, false)?;
+            let r = r.ok_or_else(|| {
+                anyhow!("{}: {path}: at (u, v) = ({}, {}): a frame map must return a tangent and a normal", p.file(), uv.x, uv.y)
+            })?;
+            texels.push(r);
+        }
+        self.lua_calls += (res * res) as u64;
+        self.bake_seconds += t0.elapsed().as_secs_f64();
+        Ok(Baked::from_texels(res, res, texels).into_ref())
+    }
+}
+
+/// The default per-call time limit for map functions.
+pub const MAP_TIME_LIMIT: Duration = Duration::from_secs(2);
