@@ -14,4 +14,6 @@ pub mod math;
 
 pub mod scene;
 
+pub mod script;
+
 pub mod plugin;

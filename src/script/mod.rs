@@ -1,0 +1,140 @@
+//! A sandboxed Lua 5.4 VM for scene, frame-map, microsurface and batch scripts.
+//!
+//! [`Sandbox`] owns an `mlua::Lua` with only the safe libraries (see [`sandbox`]), a file-based
+//! `require` restricted to the search path ([`require`]), and memory and time limits ([`limits`]).
+//! Every failure comes back as a [`ScriptError`] whose message names the file and line the way the
+//! user would write them: `scene.lua:12: attempt to call a nil value (global 'f')`.
+//!
+//! ```no_run
+//! # use lustre::script::{Sandbox, SandboxOptions};
+//! # use std::path::Path;
+//! let scene = Path::new("scenes/fig5.lua");
+//! let sb = Sandbox::new(SandboxOptions::for_scene(scene))?;
+//! let value = sb.run_file(scene)?;                 // the table the scene returns
+//! let deps = sb.dependencies();                    // scene + every module it required
+//! # Ok::<(), lustre::script::ScriptError>(())
+//! ```
+
+pub mod error;
+pub mod limits;
+pub mod options;
+pub mod require;
+pub mod sandbox;
+
+#[cfg(test)]
+mod tests;
+
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+
+use mlua::{FromLuaMulti, Function, IntoLuaMulti, Lua};
+
+pub use error::{ErrorKind, ScriptError};
+pub use options::{SandboxOptions, DEFAULT_MEMORY_LIMIT, DEFAULT_TIME_LIMIT};
+
+use limits::Deadline;
+use require::{lock, Modules, SharedModules};
+
+/// A sandboxed Lua state with a module loader, a memory limit and a time limit.
+pub struct Sandbox {
+    /// The Lua state.
+    lua: Lua,
+    /// The options it was made with.
+    opts: SandboxOptions,
+    /// The time limit shared with the hook.
+    deadline: Arc<Deadline>,
+    /// The module loader's state shared with `require`.
+    modules: SharedModules,
+}
+
+impl Sandbox {
+    /// Creates the Lua state, installs the sandboxed globals, `require`, and both limits.
+    pub fn new(opts: SandboxOptions) -> Result<Sandbox, ScriptError> {
+        let internal = |e: mlua::Error| {
+            ScriptError::new(
+                ErrorKind::Runtime,
+                format!("cannot set up the Lua sandbox: {e}"),
+            )
+        };
+        let lua = sandbox::new_state().map_err(internal)?;
+        let cwd = std::env::current_dir().unwrap_or_default();
+        let modules = Arc::new(Mutex::new(Modules {
+            search_path: opts.search_path.clone(),
+            cwd,
+            ..Modules::default()
+        }));
+        require::install(&lua, modules.clone()).map_err(internal)?;
+        let deadline = Deadline::new(opts.time_limit);
+        limits::install(&lua, deadline.clone()).map_err(internal)?;
+        lua.set_memory_limit(opts.memory_limit).map_err(internal)?;
+        Ok(Sandbox {
+            lua,
+            opts,
+            deadline,
+            modules,
+        })
+    }
+
+    /// Runs a script file under the time limit and returns its return value.
+    pub fn run_file(&self, path: &Path) -> Result<mlua::Value, ScriptError> {
+        let (shown, canon) = {
+            let mut m = lock(&self.modules);
+            (m.display(path), m.record(path))
+        };
+        let src = std::fs::read(path).map_err(|e| {
+            ScriptError::new(
+                ErrorKind::Io,
+                format!("{shown}: cannot read the script: {e}"),
+            )
+        })?;
+        lock(&self.modules).loading.push(canon);
+        let result = self.with_time_limit(|| {
+            self.lua
+                .load(require::skip_shebang(src))
+                .set_name(format!("@{shown}"))
+                .call(())
+        });
+        lock(&self.modules).loading.pop();
+        result.map_err(|e| self.error(e, &shown))
+    }
+
+    /// Calls a Lua function (e.g. a frame map the script returned) under the time limit.
+    pub fn call<R: FromLuaMulti>(
+        &self,
+        f: &Function,
+        args: impl IntoLuaMulti,
+    ) -> Result<R, ScriptError> {
+        self.with_time_limit(|| f.call::<R>(args)).map_err(|e| {
+            let info = f.info();
+            self.error(e, info.short_src.as_deref().unwrap_or("lua"))
+        })
+    }
+
+    /// Runs `f` with the deadline armed `time_limit` from now (nested calls keep the earlier
+    /// deadline). Lua code run by `f` that passes it fails with a time-limit error.
+    pub fn with_time_limit<R>(&self, f: impl FnOnce() -> R) -> R {
+        let _armed = self.deadline.arm();
+        f()
+    }
+
+    /// Converts a Lua error raised while running `script` into a user-facing [`ScriptError`].
+    pub fn error(&self, err: mlua::Error, script: &str) -> ScriptError {
+        ScriptError::from_lua(err, script, self.opts.memory_limit)
+    }
+
+    /// The underlying Lua state.
+    pub fn lua(&self) -> &Lua {
+        &self.lua
+    }
+
+    /// The options the sandbox was made with.
+    pub fn options(&self) -> &SandboxOptions {
+        &self.opts
+    }
+
+    /// Every file loaded so far (scripts run and modules required, transitively), canonical paths
+    /// in first-load order; files that failed to parse are included, so a watcher sees fixes.
+    pub fn dependencies(&self) -> Vec<PathBuf> {
+        lock(&self.modules).dependencies.clone()
+    }
+}
