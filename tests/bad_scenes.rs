@@ -79,6 +79,9 @@ fn every_bad_scene_fails_cleanly() {
         if stderr.contains("panicked") || stderr.contains("RUST_BACKTRACE") {
             problems.push("panicked".into());
         }
+        if stderr.contains("stack traceback") || stderr.matches(&*expect).count() > 1 {
+            problems.push("the message repeats itself or carries a Lua traceback".into());
+        }
         if !stderr.contains(&expect) {
             problems.push(format!("message lacks {expect:?}"));
         }

@@ -54,6 +54,27 @@ impl SceneArgs {
     }
 }
 
+/// An error and its causes, each shown once. A script error's message is complete (file, line,
+/// reason), so the raw Lua error and traceback beneath it are not shown.
+pub fn describe(e: &anyhow::Error) -> String {
+    let mut msg = String::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        let is_script = cause.downcast_ref::<crate::script::ScriptError>().is_some();
+        if msg.contains(&text) {
+            continue;
+        }
+        if !msg.is_empty() {
+            msg.push_str(": ");
+        }
+        msg.push_str(&text);
+        if is_script {
+            break;
+        }
+    }
+    msg
+}
+
 /// Parses the arguments and runs the command; returns the process exit code.
 pub fn main() -> i32 {
     let cli = match Cli::try_parse() {
@@ -71,7 +92,7 @@ pub fn main() -> i32 {
     match result {
         Ok(()) => 0,
         Err(e) => {
-            eprintln!("lustre: {e:#}");
+            eprintln!("lustre: {}", describe(&e));
             1
         }
     }

@@ -128,17 +128,17 @@ impl Weave {
         }
     }
 
-    /// Tangent and normal of a thread running along `along` (unit, in the tangent plane) at
-    /// across-coordinate `x` ∈ [−1, 1] and along-coordinate `s` ∈ [0, 1] within its cell;
+    /// Tangent and normal of a thread running along `along` (unit, in the tangent plane; `across`
+    /// is the in-plane direction across it) at across-coordinate `x` ∈ [−1, 1] and along-coordinate `s` ∈ [0, 1] within its cell;
     /// `over` says whether it lies on top here (it rises) or underneath (it dips).
-    fn thread(&self, along: Vec3, x: f32, s: f32, over: bool) -> (Vec3, Vec3) {
+    fn thread(&self, along: Vec3, across: Vec3, x: f32, s: f32, over: bool) -> (Vec3, Vec3) {
         let alpha = (x * self.sin_bulge).clamp(-1.0, 1.0).asin();
         let slope = (PI * s).cos() * self.crossing;
         let beta = if over { slope } else { -slope };
         let (sb, cb) = beta.sin_cos();
         let t = along * cb + Vec3::Z * sb;
-        let across = Vec3::Z.cross(along);
-        let up = t.cross(across);
+        let up = across.cross(t);
+        let up = if up.z < 0.0 { -up } else { up };
         let (sa, ca) = alpha.sin_cos();
         (t, across * sa + up * ca)
     }
@@ -156,8 +156,8 @@ impl FrameMap for Weave {
         // Across-coordinates of the warp (across u) and weft (across v) threads in this cell.
         let xw = (su - 0.5) * 2.0 / self.width;
         let xf = (sv - 0.5) * 2.0 / self.width;
-        let warp = |over| self.thread(Vec3::Y, xw, sv, over);
-        let weft = |over| self.thread(Vec3::X, xf, su, over);
+        let warp = |over| self.thread(Vec3::Y, Vec3::X, xw, sv, over);
+        let weft = |over| self.thread(Vec3::X, Vec3::Y, xf, su, over);
         match (warp_on_top, xw.abs() <= 1.0, xf.abs() <= 1.0) {
             (true, true, _) => warp(true),
             (false, _, true) => weft(true),

@@ -1,4 +1,3 @@
--- expect: memory
-local t = {}
-local i = 0
-while true do i = i + 1; t[i] = string.rep("x", 1024) .. i end
+-- expect: memory limit
+local t, s = {}, "x"
+while true do t[#t + 1] = s; s = s .. s .. tostring(#t) end

@@ -1,4 +1,4 @@
--- expect: syntax.lua:3:
+-- expect: syntax.lua:4:
 return {
   film = { width = 10 
   camera = {},
