@@ -9,6 +9,7 @@ pub mod check;
 pub mod lambert;
 pub mod microfacet;
 pub mod mirror;
+pub mod phong_aniso;
 
 use crate::math::{Rgb, Vec2, Vec3};
 use crate::plugin::{Entry, Registry};
@@ -70,6 +71,11 @@ pub static BRDFS: Registry<BrdfRef> = Registry {
             name: "microfacet",
             doc: "rough perfect conductor (GGX or Beckmann)",
             build: microfacet::build,
+        },
+        Entry {
+            name: "phong_aniso",
+            doc: "Ashikhmin–Shirley anisotropic Phong: Schlick-Fresnel specular lobe over a diffuse base",
+            build: phong_aniso::build,
         },
     ],
 };
