@@ -20,3 +20,4 @@ pub mod plugin;
 pub mod render;
 pub mod scene;
 pub mod script;
+pub mod texture;

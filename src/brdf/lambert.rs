@@ -1,37 +1,33 @@
 //! `lambert`: the ideal diffuse reflector, f = reflectance / π, cosine-weighted sampling.
 //!
 //! Parameters:
-//! - `reflectance` (color, default `{0.5, 0.5, 0.5}`): diffuse albedo, each channel in [0, 1].
+//! - `reflectance` (color or color map, default `{0.5, 0.5, 0.5}`): diffuse albedo, each channel
+//!   in [0, 1].
 
 use super::{same_hemisphere_up, Brdf, BrdfRef, BrdfSample};
 use crate::math::sampling::{cosine_hemisphere, cosine_hemisphere_pdf};
 use crate::math::{Rgb, Vec2, Vec3, INV_PI};
 use crate::scene::params::Params;
+use crate::texture::Texture;
 use anyhow::Result;
 use std::sync::Arc;
 
 /// The Lambertian BRDF.
 pub struct Lambert {
     /// Diffuse albedo.
-    pub reflectance: Rgb,
+    pub reflectance: Texture,
 }
 
 /// Builds a [`Lambert`] from its parameters.
 pub fn build(p: &mut Params) -> Result<BrdfRef> {
-    let reflectance = p.color_or("reflectance", Rgb::splat(0.5))?;
-    if reflectance.max_element() > 1.0 {
-        return Err(p.error_at(
-            "reflectance",
-            &format!("expected components in [0, 1], got {reflectance}"),
-        ));
-    }
+    let reflectance = p.texture_or("reflectance", Rgb::splat(0.5), 1.0)?;
     Ok(Arc::new(Lambert { reflectance }))
 }
 
 impl Brdf for Lambert {
-    fn eval(&self, wi: Vec3, wo: Vec3, _uv: Vec2) -> Rgb {
+    fn eval(&self, wi: Vec3, wo: Vec3, uv: Vec2) -> Rgb {
         if same_hemisphere_up(wi, wo) {
-            self.reflectance * INV_PI
+            self.reflectance.at(uv) * INV_PI
         } else {
             Rgb::ZERO
         }
@@ -45,7 +41,7 @@ impl Brdf for Lambert {
         }
     }
 
-    fn sample(&self, wi: Vec3, u: Vec2, _uv: Vec2) -> Option<BrdfSample> {
+    fn sample(&self, wi: Vec3, u: Vec2, uv: Vec2) -> Option<BrdfSample> {
         if wi.z <= 0.0 {
             return None;
         }
@@ -53,12 +49,16 @@ impl Brdf for Lambert {
         let pdf = cosine_hemisphere_pdf(wo.z);
         (pdf > 0.0).then_some(BrdfSample {
             wo,
-            weight: self.reflectance,
+            weight: self.reflectance.at(uv),
             pdf,
         })
     }
 
-    fn albedo(&self, _uv: Vec2) -> Rgb {
-        self.reflectance
+    fn needs_uv(&self) -> bool {
+        !self.reflectance.is_constant()
+    }
+
+    fn albedo(&self, uv: Vec2) -> Rgb {
+        self.reflectance.at(uv)
     }
 }

@@ -2,7 +2,8 @@
 //! anisotropic GGX or Beckmann distribution of microfacet normals and visible-normal sampling.
 //!
 //! Parameters:
-//! - `reflectance` (color, default `{1, 1, 1}`): scale on the reflected radiance, each channel in [0, 1].
+//! - `reflectance` (color or color map, default `{1, 1, 1}`): scale on the reflected radiance,
+//!   each channel in [0, 1].
 //! - `distribution` (string, default `"ggx"`): `"ggx"` (Trowbridge–Reitz) or `"beckmann"`.
 //! - `alpha` (number in [1e-4, 1], default 0.1): roughness along both axes.
 //! - `alpha_u`, `alpha_v` (numbers in [1e-4, 1]): roughness along the tangent (local x) and the
@@ -43,6 +44,7 @@
 use super::{Brdf, BrdfRef, BrdfSample};
 use crate::math::{Rgb, Vec2, Vec3};
 use crate::scene::params::Params;
+use crate::texture::Texture;
 use anyhow::Result;
 use glam::{DVec2, DVec3};
 use statrs::function::erf::{erf_inv, erfc};
@@ -77,7 +79,7 @@ pub enum Shadowing {
 #[derive(Clone, Debug)]
 pub struct Microfacet {
     /// Scale on the reflected radiance.
-    pub reflectance: Rgb,
+    pub reflectance: Texture,
     /// The normal distribution.
     pub distribution: Distribution,
     /// The masking–shadowing form.
@@ -90,13 +92,7 @@ pub struct Microfacet {
 
 /// Builds a [`Microfacet`] from its parameters.
 pub fn build(p: &mut Params) -> Result<BrdfRef> {
-    let reflectance = p.color_or("reflectance", Rgb::ONE)?;
-    if reflectance.max_element() > 1.0 {
-        return Err(p.error_at(
-            "reflectance",
-            &format!("expected components in [0, 1], got {reflectance}"),
-        ));
-    }
+    let reflectance = p.texture_or("reflectance", Rgb::ONE, 1.0)?;
     let distribution = match p.choice("distribution", &["ggx", "beckmann"])?.as_str() {
         "beckmann" => Distribution::Beckmann,
         _ => Distribution::Ggx,
@@ -146,7 +142,7 @@ impl Microfacet {
         shadowing: Shadowing,
         alpha_u: f64,
         alpha_v: f64,
-        reflectance: Rgb,
+        reflectance: impl Into<Texture>,
     ) -> Microfacet {
         let clamp = |a: f64| {
             if a.is_nan() {
@@ -156,7 +152,7 @@ impl Microfacet {
             }
         };
         Microfacet {
-            reflectance,
+            reflectance: reflectance.into(),
             distribution,
             shadowing,
             alpha_u: clamp(alpha_u),
@@ -395,7 +391,7 @@ fn scaled(c: Rgb, s: f64) -> Rgb {
 }
 
 impl Brdf for Microfacet {
-    fn eval(&self, wi: Vec3, wo: Vec3, _uv: Vec2) -> Rgb {
+    fn eval(&self, wi: Vec3, wo: Vec3, uv: Vec2) -> Rgb {
         let (wi, wo) = (wi.as_dvec3(), wo.as_dvec3());
         if !(wi.z > 0.0 && wo.z > 0.0) {
             return Rgb::ZERO;
@@ -404,7 +400,7 @@ impl Brdf for Microfacet {
             return Rgb::ZERO;
         };
         let f = self.d(h) * self.g2(wi, wo) / (4.0 * wi.z * wo.z);
-        scaled(self.reflectance, f)
+        scaled(self.reflectance.at(uv), f)
     }
 
     fn pdf(&self, wi: Vec3, wo: Vec3, _uv: Vec2) -> f32 {
@@ -412,7 +408,7 @@ impl Brdf for Microfacet {
         p.min(f32::MAX as f64) as f32
     }
 
-    fn sample(&self, wi: Vec3, u: Vec2, _uv: Vec2) -> Option<BrdfSample> {
+    fn sample(&self, wi: Vec3, u: Vec2, uv: Vec2) -> Option<BrdfSample> {
         let wi64 = wi.as_dvec3();
         if !(wi64.z > 0.0) || !wi64.is_finite() {
             return None;
@@ -431,7 +427,7 @@ impl Brdf for Microfacet {
         if !(pdf > 0.0) {
             return None;
         }
-        let weight = scaled(self.reflectance, self.weight_factor(wi64, wo64));
+        let weight = scaled(self.reflectance.at(uv), self.weight_factor(wi64, wo64));
         Some(BrdfSample { wo, weight, pdf })
     }
 
@@ -439,7 +435,11 @@ impl Brdf for Microfacet {
         self.alpha_u != self.alpha_v
     }
 
-    fn albedo(&self, _uv: Vec2) -> Rgb {
-        self.reflectance
+    fn needs_uv(&self) -> bool {
+        self.needs_frame() || !self.reflectance.is_constant()
+    }
+
+    fn albedo(&self, uv: Vec2) -> Rgb {
+        self.reflectance.at(uv)
     }
 }

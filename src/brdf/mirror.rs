@@ -1,29 +1,25 @@
 //! `mirror`: a smooth perfect conductor (Fresnel reflectance 1, the paper's η → ∞), a delta BRDF.
 //!
 //! Parameters:
-//! - `reflectance` (color, default `{1, 1, 1}`): scale on the reflected radiance, each channel in [0, 1].
+//! - `reflectance` (color or color map, default `{1, 1, 1}`): scale on the reflected radiance,
+//!   each channel in [0, 1].
 
 use super::{Brdf, BrdfRef, BrdfSample};
 use crate::math::{Rgb, Vec2, Vec3};
 use crate::scene::params::Params;
+use crate::texture::Texture;
 use anyhow::Result;
 use std::sync::Arc;
 
 /// The perfect specular reflector.
 pub struct Mirror {
     /// Reflectance scale.
-    pub reflectance: Rgb,
+    pub reflectance: Texture,
 }
 
 /// Builds a [`Mirror`] from its parameters.
 pub fn build(p: &mut Params) -> Result<BrdfRef> {
-    let reflectance = p.color_or("reflectance", Rgb::ONE)?;
-    if reflectance.max_element() > 1.0 {
-        return Err(p.error_at(
-            "reflectance",
-            &format!("expected components in [0, 1], got {reflectance}"),
-        ));
-    }
+    let reflectance = p.texture_or("reflectance", Rgb::ONE, 1.0)?;
     Ok(Arc::new(Mirror { reflectance }))
 }
 
@@ -36,14 +32,14 @@ impl Brdf for Mirror {
         0.0
     }
 
-    fn sample(&self, wi: Vec3, _u: Vec2, _uv: Vec2) -> Option<BrdfSample> {
+    fn sample(&self, wi: Vec3, _u: Vec2, uv: Vec2) -> Option<BrdfSample> {
         if wi.z <= 0.0 {
             return None;
         }
         let wo = Vec3::new(-wi.x, -wi.y, wi.z);
         Some(BrdfSample {
             wo,
-            weight: self.reflectance,
+            weight: self.reflectance.at(uv),
             pdf: f32::INFINITY,
         })
     }
@@ -52,7 +48,11 @@ impl Brdf for Mirror {
         true
     }
 
-    fn albedo(&self, _uv: Vec2) -> Rgb {
-        self.reflectance
+    fn needs_uv(&self) -> bool {
+        !self.reflectance.is_constant()
+    }
+
+    fn albedo(&self, uv: Vec2) -> Rgb {
+        self.reflectance.at(uv)
     }
 }

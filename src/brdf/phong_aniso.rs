@@ -7,9 +7,10 @@
 //! - `nu` (number in [0, 1e7], default 100): Phong exponent along the tangent (local x); larger
 //!   is sharper (the lobe's angular width along x is about 1/√nu).
 //! - `nv` (number in [0, 1e7], default 100): Phong exponent along the binormal (local y).
-//! - `rs` (color, default `{0.05, 0.05, 0.05}`): specular reflectance at normal incidence (the
-//!   Schlick R0), each channel in [0, 1].
-//! - `rd` (color, default `{0.5, 0.5, 0.5}`): diffuse reflectance, each channel in [0, 1].
+//! - `rs` (color or color map, default `{0.05, 0.05, 0.05}`): specular reflectance at normal
+//!   incidence (the Schlick R0), each channel in [0, 1].
+//! - `rd` (color or color map, default `{0.5, 0.5, 0.5}`): diffuse reflectance, each channel in
+//!   [0, 1].
 //!
 //! The model (local shading frame, k1 = wi, k2 = wo, h = (k1 + k2)/|k1 + k2|, k·h = k1·h = k2·h):
 //!
@@ -33,7 +34,7 @@
 //! normal incidence), the specular lobe is picked with probability max(s / (s + d), 0.1), and
 //! with probability 1 when d = 0 (no diffuse term at all). The floor exists because Schlick's
 //! term brightens the lobe towards grazing and a sharp lobe is where sampling matters most. It is
-//! a function of the parameters only (of rs and rd at the hit once they become color maps), so
+//! a function of the parameters only (of rs and rd at the hit when they are color maps), so
 //! `pdf` = p · pdf_spec + (1 − p) · cos θo/π is exact and the sample weight is
 //! f · cos θo / pdf with that full mixture density.
 //!
@@ -56,6 +57,7 @@ use super::{Brdf, BrdfRef, BrdfSample};
 use crate::math::sampling::cosine_hemisphere;
 use crate::math::{Rgb, Vec2, Vec3};
 use crate::scene::params::Params;
+use crate::texture::Texture;
 use anyhow::Result;
 use glam::DVec3;
 use std::f64::consts::{FRAC_1_PI, FRAC_PI_2, PI};
@@ -99,8 +101,12 @@ pub struct PhongAniso {
     pub nu: f64,
     /// Exponent along the binormal (local y).
     pub nv: f64,
-    /// The colors (constant for now; [`PhongAniso::colors`] is the one place that reads them).
-    colors: Colors,
+    /// Specular reflectance (Schlick's R0).
+    rs: Texture,
+    /// Diffuse reflectance.
+    rd: Texture,
+    /// The colors when neither is mapped.
+    constant: Option<Colors>,
     /// √((nu+1)(nv+1)), the lobe normalization.
     norm: f64,
 }
@@ -109,22 +115,15 @@ pub struct PhongAniso {
 pub fn build(p: &mut Params) -> Result<BrdfRef> {
     let nu = p.number_in("nu", 100.0, 0.0, MAX_EXPONENT)?;
     let nv = p.number_in("nv", 100.0, 0.0, MAX_EXPONENT)?;
-    let mut color = |key: &str, default: f32| -> Result<Rgb> {
-        let c = p.color_or(key, Rgb::splat(default))?;
-        if c.max_element() > 1.0 {
-            return Err(p.error_at(key, &format!("expected components in [0, 1], got {c}")));
-        }
-        Ok(c)
-    };
-    let rs = color("rs", 0.05)?;
-    let rd = color("rd", 0.5)?;
+    let rs = p.texture_or("rs", Rgb::splat(0.05), 1.0)?;
+    let rd = p.texture_or("rd", Rgb::splat(0.5), 1.0)?;
     Ok(Arc::new(PhongAniso::new(nu, nv, rs, rd)))
 }
 
 impl PhongAniso {
     /// The model with exponents `nu`, `nv` (clamped to [0, [`MAX_EXPONENT`]]) and colors
     /// `rs`, `rd` (clamped to [0, 1]).
-    pub fn new(nu: f64, nv: f64, rs: Rgb, rd: Rgb) -> PhongAniso {
+    pub fn new(nu: f64, nv: f64, rs: impl Into<Texture>, rd: impl Into<Texture>) -> PhongAniso {
         let clamp = |x: f64| {
             if x.is_nan() {
                 100.0
@@ -132,27 +131,29 @@ impl PhongAniso {
                 x.clamp(0.0, MAX_EXPONENT)
             }
         };
-        let unit = |c: Rgb| {
-            let c = c.clamp(Rgb::ZERO, Rgb::ONE);
-            if c.is_finite() {
-                c
-            } else {
-                Rgb::ZERO
-            }
-        };
         let (nu, nv) = (clamp(nu), clamp(nv));
+        let (rs, rd) = (rs.into(), rd.into());
+        let constant = match (rs.constant(), rd.constant()) {
+            (Some(s), Some(d)) => Some(Colors::new(unit(s), unit(d))),
+            _ => None,
+        };
         PhongAniso {
             nu,
             nv,
-            colors: Colors::new(unit(rs), unit(rd)),
+            rs,
+            rd,
+            constant,
             norm: ((nu + 1.0) * (nv + 1.0)).sqrt(),
         }
     }
 
-    /// The colors at the surface point `uv` (constant today; a color map plugs in here).
+    /// The colors (and the mixture probability) at the surface point `uv`.
     #[inline]
-    pub fn colors(&self, _uv: Vec2) -> Colors {
-        self.colors
+    pub fn colors(&self, uv: Vec2) -> Colors {
+        match self.constant {
+            Some(c) => c,
+            None => Colors::new(unit(self.rs.at(uv)), unit(self.rd.at(uv))),
+        }
     }
 
     /// (n·h)^e for the unit half vector `h` (0 at or below the horizon).
@@ -256,6 +257,16 @@ impl PhongAniso {
     }
 }
 
+/// `c` clamped to [0, 1], with anything non-finite as black.
+fn unit(c: Rgb) -> Rgb {
+    let c = c.clamp(Rgb::ZERO, Rgb::ONE);
+    if c.is_finite() {
+        c
+    } else {
+        Rgb::ZERO
+    }
+}
+
 /// `w` normalized, if it is finite and strictly above the horizon.
 fn unit_up(w: DVec3) -> Option<DVec3> {
     let w = w.try_normalize()?;
@@ -312,6 +323,10 @@ impl Brdf for PhongAniso {
 
     fn needs_frame(&self) -> bool {
         self.nu != self.nv
+    }
+
+    fn needs_uv(&self) -> bool {
+        self.needs_frame() || self.constant.is_none()
     }
 
     fn albedo(&self, uv: Vec2) -> Rgb {

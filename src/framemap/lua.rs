@@ -8,14 +8,9 @@
 
 use super::FrameMap;
 use crate::math::{Vec2, Vec3};
-use crate::scene::value::Value;
-use crate::script::{Sandbox, SandboxOptions};
+use crate::scene::exact::ThreadFunction;
+use crate::script::Sandbox;
 use mlua::{Function, MultiValue};
-use std::cell::RefCell;
-use std::collections::HashMap;
-use std::path::PathBuf;
-use std::sync::atomic::{AtomicU64, Ordering};
-use std::time::Duration;
 
 /// Reads a Lua frame-map result; `None` if it is not one of the accepted shapes.
 pub fn parse_result(values: &MultiValue) -> Option<(Vec3, Vec3)> {
@@ -61,29 +56,11 @@ pub fn call(
     Ok(parse_result(&r))
 }
 
-/// Where to find the function again: the scene, the overrides, and the key path.
-#[derive(Clone, Debug)]
-pub struct Origin {
-    /// The scene file.
-    pub scene: PathBuf,
-    /// `--set` overrides applied after the script ran.
-    pub overrides: Vec<String>,
-    /// Time limit per call.
-    pub time_limit: Duration,
-    /// Key path of the function (`shapes[2].frame_map`).
-    pub key_path: String,
-}
-
-static NEXT_ID: AtomicU64 = AtomicU64::new(1);
-
-thread_local! {
-    static VMS: RefCell<HashMap<u64, Option<(Sandbox, Function)>>> = RefCell::new(HashMap::new());
-}
+pub use crate::scene::exact::Origin;
 
 /// A Lua frame map evaluated at every shading point (`mode = "exact"`).
 pub struct Exact {
-    id: u64,
-    origin: Origin,
+    func: ThreadFunction,
     with_point: bool,
 }
 
@@ -91,43 +68,18 @@ impl Exact {
     /// A map whose function lives at `origin`; `with_point` passes the point too.
     pub fn new(origin: Origin, with_point: bool) -> Exact {
         Exact {
-            id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
-            origin,
+            func: ThreadFunction::new(origin),
             with_point,
-        }
-    }
-
-    fn instantiate(&self) -> Option<(Sandbox, Function)> {
-        let mut opts = SandboxOptions::for_scene(&self.origin.scene);
-        opts.time_limit = self.origin.time_limit;
-        let sandbox = Sandbox::new(opts).ok()?;
-        let ret = sandbox.run_file(&self.origin.scene).ok()?;
-        let Some(Value::Table(mut root)) = Value::from_lua(ret, "").ok()? else {
-            return None;
-        };
-        for o in &self.origin.overrides {
-            crate::scene::overrides::apply(&mut root, o, &sandbox).ok()?;
-        }
-        match crate::scene::overrides::get(&Value::Table(root), &self.origin.key_path)? {
-            Value::Function(f) => Some((sandbox, f.clone())),
-            _ => None,
         }
     }
 }
 
 impl FrameMap for Exact {
     fn eval(&self, uv: Vec2, p: Vec3) -> (Vec3, Vec3) {
-        VMS.with(|vms| {
-            let mut vms = vms.borrow_mut();
-            let entry = vms.entry(self.id).or_insert_with(|| self.instantiate());
-            match entry {
-                Some((sb, f)) => call(sb, f, uv, p, self.with_point)
-                    .ok()
-                    .flatten()
-                    .unwrap_or((Vec3::ZERO, Vec3::ZERO)),
-                None => (Vec3::ZERO, Vec3::ZERO),
-            }
-        })
+        self.func
+            .with(|sb, f| call(sb, f, uv, p, self.with_point).ok().flatten())
+            .flatten()
+            .unwrap_or((Vec3::ZERO, Vec3::ZERO))
     }
 
     fn needs_point(&self) -> bool {

@@ -1,6 +1,7 @@
 //! Scenes: Lua scene files are run in the sandbox, converted to plain [`value::Value`]s,
 //! overridden from the command line, validated through params bags, and built into a [`Scene`].
 
+pub mod exact;
 pub mod lights;
 pub mod overrides;
 pub mod params;
@@ -22,6 +23,7 @@ use params::Params;
 use shapes::{ShapeDesc, SHAPES};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 use value::Value;
 
@@ -79,7 +81,7 @@ pub struct Loaded {
     pub load_seconds: f64,
     /// Seconds spent building (BVH, materials, baked maps).
     pub build_seconds: f64,
-    /// Seconds of the build spent baking frame maps.
+    /// Seconds of the build spent baking frame and color maps.
     pub bake_seconds: f64,
     /// Lua calls made while baking maps.
     pub bake_lua_calls: u64,
@@ -138,13 +140,16 @@ pub fn load(path: &Path, opts: &LoadOptions) -> Result<Loaded> {
     let load_seconds = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
     let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
-    let mut top = Params::new(&file, "", root).with_dir(&dir);
-    let origin = crate::framemap::lua::Origin {
+    let origin = exact::Origin {
         scene: path.to_path_buf(),
         overrides: opts.overrides.clone(),
         time_limit: opts.time_limit,
         key_path: String::new(),
     };
+    let lua = Arc::new(exact::LuaContext::new(sandbox.clone(), origin.clone()));
+    let mut top = Params::new(&file, "", root)
+        .with_dir(&dir)
+        .with_lua(Some(lua.clone()));
     let mut shading = shading::ShadingContext {
         sandbox: &sandbox,
         origin,
@@ -153,9 +158,10 @@ pub fn load(path: &Path, opts: &LoadOptions) -> Result<Loaded> {
     };
     let built = build(&mut top, &mut dependencies, &mut shading)?;
     top.finish()?;
+    let colors = lua.stats();
     Ok(Loaded {
-        bake_seconds: shading.bake_seconds,
-        bake_lua_calls: shading.lua_calls,
+        bake_seconds: shading.bake_seconds + colors.seconds,
+        bake_lua_calls: shading.lua_calls + colors.lua_calls,
         build_seconds: t1.elapsed().as_secs_f64(),
         load_seconds,
         dependencies,
@@ -191,13 +197,16 @@ struct Materials {
     index: BTreeMap<String, u32>,
     list: Vec<BrdfRef>,
     names: Vec<String>,
+    lua: Option<Arc<exact::LuaContext>>,
 }
 
 impl Materials {
     fn build_all(&mut self) -> Result<()> {
         for (name, v) in std::mem::take(&mut self.table) {
             let path = format!("materials.{name}");
-            let mut p = Params::from_value(&self.file, &path, v)?.with_dir(&self.dir);
+            let mut p = Params::from_value(&self.file, &path, v)?
+                .with_dir(&self.dir)
+                .with_lua(self.lua.clone());
             let b = BRDFS.build(&mut p, None)?;
             self.index.insert(name.clone(), self.list.len() as u32);
             self.list.push(b);
@@ -227,7 +236,9 @@ impl Materials {
                 ))
             }),
             v @ Value::Table(_) => {
-                let mut mp = Params::from_value(&self.file, path, v)?.with_dir(&self.dir);
+                let mut mp = Params::from_value(&self.file, path, v)?
+                    .with_dir(&self.dir)
+                    .with_lua(self.lua.clone());
                 let b = BRDFS.build(&mut mp, None)?;
                 self.list.push(b);
                 self.names.push(path.to_string());
@@ -291,6 +302,7 @@ fn build(
         index: BTreeMap::new(),
         list: vec![],
         names: vec![],
+        lua: top.lua().cloned(),
     };
     mats.build_all()?;
 

@@ -1,12 +1,15 @@
 //! The params bag every plugin factory reads: typed getters that name the key path in errors,
 //! and a final check that rejects keys nobody read (listing the accepted ones).
 
+use super::exact::LuaContext;
 use super::value::{show_number, Value};
 use crate::math::{Rgb, Vec3};
 use crate::plugin::suggest;
+use crate::texture::Texture;
 use anyhow::{anyhow, Result};
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// A table of parameters with its location (`file`, key path) and the keys read so far.
 pub struct Params {
@@ -15,6 +18,7 @@ pub struct Params {
     dir: PathBuf,
     map: BTreeMap<String, Value>,
     read: BTreeSet<String>,
+    lua: Option<Arc<LuaContext>>,
 }
 
 impl Params {
@@ -26,6 +30,7 @@ impl Params {
             dir: PathBuf::from("."),
             map,
             read: BTreeSet::new(),
+            lua: None,
         }
     }
 
@@ -45,6 +50,28 @@ impl Params {
     pub fn with_dir(mut self, dir: &Path) -> Params {
         self.dir = dir.to_path_buf();
         self
+    }
+
+    /// Gives the bag (and its children) the scene's Lua context, for Lua color maps.
+    pub fn with_lua(mut self, lua: Option<Arc<LuaContext>>) -> Params {
+        self.lua = lua;
+        self
+    }
+
+    /// Takes the folder and the Lua context of `parent` (for a nested bag).
+    pub fn inherit(self, parent: &Params) -> Params {
+        self.with_dir(&parent.dir).with_lua(parent.lua.clone())
+    }
+
+    /// The scene's Lua context, when the bag came from a loaded scene.
+    pub fn lua(&self) -> Option<&Arc<LuaContext>> {
+        self.lua.as_ref()
+    }
+
+    /// A color parameter that may also be a color map (see [`crate::texture`]); every value
+    /// must lie in [0, `hi`].
+    pub fn texture_or(&mut self, key: &str, default: Rgb, hi: f32) -> Result<Texture> {
+        crate::texture::read(self, key, default, hi)
     }
 
     /// A file parameter resolved against the scene's folder; it must exist.
@@ -106,7 +133,7 @@ impl Params {
         match self.take(key) {
             None => Ok(None),
             Some(v) => Params::from_value(&self.file, &self.key_path(key), v)
-                .map(|c| Some(c.with_dir(&self.dir))),
+                .map(|c| Some(c.inherit(self))),
         }
     }
 

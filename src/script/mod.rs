@@ -35,7 +35,9 @@ pub use options::{SandboxOptions, DEFAULT_MEMORY_LIMIT, DEFAULT_TIME_LIMIT};
 use limits::Deadline;
 use require::{lock, Modules, SharedModules};
 
-/// A sandboxed Lua state with a module loader, a memory limit and a time limit.
+/// A sandboxed Lua state with a module loader, a memory limit and a time limit. Clones share
+/// the same state.
+#[derive(Clone)]
 pub struct Sandbox {
     /// The Lua state.
     lua: Lua,

@@ -1,0 +1,130 @@
+//! Lua functions evaluated while rendering (`mode = "exact"` maps): each worker thread re-runs
+//! the scene script once in its own sandbox and finds the function again at its key path, so
+//! no Lua state is shared between threads.
+
+use super::value::Value;
+use crate::script::{Sandbox, SandboxOptions};
+use mlua::Function;
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Mutex;
+use std::time::Duration;
+
+/// Where to find a function again: the scene, the overrides, and the key path.
+#[derive(Clone, Debug)]
+pub struct Origin {
+    /// The scene file.
+    pub scene: PathBuf,
+    /// `--set` overrides applied after the script ran.
+    pub overrides: Vec<String>,
+    /// Time limit per call.
+    pub time_limit: Duration,
+    /// Key path of the function (`shapes[2].frame_map`).
+    pub key_path: String,
+}
+
+static NEXT_ID: AtomicU64 = AtomicU64::new(1);
+
+thread_local! {
+    static VMS: RefCell<HashMap<u64, Option<(Sandbox, Function)>>> = RefCell::new(HashMap::new());
+}
+
+/// A Lua function with one instance per worker thread.
+pub struct ThreadFunction {
+    id: u64,
+    origin: Origin,
+}
+
+impl ThreadFunction {
+    /// The function found at `origin` (instantiated lazily, once per thread).
+    pub fn new(origin: Origin) -> ThreadFunction {
+        ThreadFunction {
+            id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
+            origin,
+        }
+    }
+
+    /// Where the function lives.
+    pub fn origin(&self) -> &Origin {
+        &self.origin
+    }
+
+    /// Runs `f` with this thread's sandbox and function; `None` if the scene could not be re-run
+    /// (it ran at load, so only a script that changed on disk since then fails here).
+    pub fn with<R>(&self, f: impl FnOnce(&Sandbox, &Function) -> R) -> Option<R> {
+        VMS.with(|vms| {
+            let mut vms = vms.borrow_mut();
+            let entry = vms.entry(self.id).or_insert_with(|| self.instantiate());
+            entry.as_ref().map(|(sb, func)| f(sb, func))
+        })
+    }
+
+    fn instantiate(&self) -> Option<(Sandbox, Function)> {
+        let mut opts = SandboxOptions::for_scene(&self.origin.scene);
+        opts.time_limit = self.origin.time_limit;
+        let sandbox = Sandbox::new(opts).ok()?;
+        let ret = sandbox.run_file(&self.origin.scene).ok()?;
+        let Some(Value::Table(mut root)) = Value::from_lua(ret, "").ok()? else {
+            return None;
+        };
+        for o in &self.origin.overrides {
+            super::overrides::apply(&mut root, o, &sandbox).ok()?;
+        }
+        match super::overrides::get(&Value::Table(root), &self.origin.key_path)? {
+            Value::Function(f) => Some((sandbox, f.clone())),
+            _ => None,
+        }
+    }
+}
+
+/// What building Lua maps needs: the scene's VM (bakes and validation calls go through it),
+/// where the scene came from (for exact maps' per-thread VMs), and the bake statistics.
+pub struct LuaContext {
+    /// The VM that ran the scene.
+    pub sandbox: Sandbox,
+    /// Scene file, overrides and time limit; `key_path` is empty.
+    pub origin: Origin,
+    stats: Mutex<BakeStats>,
+}
+
+/// Time and Lua calls spent baking maps at load.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct BakeStats {
+    /// Seconds spent baking.
+    pub seconds: f64,
+    /// Lua calls made while baking.
+    pub lua_calls: u64,
+}
+
+impl LuaContext {
+    /// A context over the scene's `sandbox`.
+    pub fn new(sandbox: Sandbox, origin: Origin) -> LuaContext {
+        LuaContext {
+            sandbox,
+            origin,
+            stats: Mutex::new(BakeStats::default()),
+        }
+    }
+
+    /// The origin of the function at `key_path`.
+    pub fn origin_of(&self, key_path: &str) -> Origin {
+        Origin {
+            key_path: key_path.to_string(),
+            ..self.origin.clone()
+        }
+    }
+
+    /// Adds one bake's cost.
+    pub fn record(&self, seconds: f64, lua_calls: u64) {
+        let mut s = self.stats.lock().unwrap_or_else(|e| e.into_inner());
+        s.seconds += seconds;
+        s.lua_calls += lua_calls;
+    }
+
+    /// The bake cost so far.
+    pub fn stats(&self) -> BakeStats {
+        *self.stats.lock().unwrap_or_else(|e| e.into_inner())
+    }
+}

@@ -1,0 +1,166 @@
+//! Color maps written in Lua: `function(u, v)` returning `r, g, b` (fastest), a table
+//! `{r, g, b}`, or one grey number.
+//!
+//! As a color parameter: the bare function, or `{ fn = function(u, v) … end, mode = "bake",
+//! resolution = 512 }`. Baked maps (the default) are sampled once at load on the texel centres
+//! of a `resolution`² grid through the scene's VM and filtered bilinearly with wrap-around, so no
+//! Lua runs while rendering; exact maps call Lua at every shading point, one VM per worker thread.
+
+use super::texels::Texels;
+use super::{ColorMap, ColorMapRef};
+use crate::math::{Rgb, Vec2};
+use crate::scene::exact::ThreadFunction;
+use crate::scene::params::Params;
+use crate::scene::value::Value;
+use anyhow::{anyhow, Result};
+use mlua::{Function, MultiValue};
+use std::sync::Arc;
+use std::time::Instant;
+
+/// Reads a Lua color-map result; `None` if it is not one of the accepted shapes.
+pub fn parse_result(values: &MultiValue) -> Option<Rgb> {
+    let num = |v: &mlua::Value| match v {
+        mlua::Value::Number(x) => Some(*x as f32),
+        mlua::Value::Integer(i) => Some(*i as f32),
+        _ => None,
+    };
+    let v: Vec<&mlua::Value> = values.iter().collect();
+    match v.as_slice() {
+        [r, g, b, ..] if num(r).is_some() => Some(Rgb::new(num(r)?, num(g)?, num(b)?)),
+        [mlua::Value::Table(t), ..] => {
+            let c: Vec<f32> = (1..=3)
+                .filter_map(|i| t.raw_get::<mlua::Value>(i).ok().as_ref().and_then(num))
+                .collect();
+            (c.len() == 3).then(|| Rgb::new(c[0], c[1], c[2]))
+        }
+        [x, ..] => num(x).map(Rgb::splat),
+        [] => None,
+    }
+}
+
+/// How a Lua color map is evaluated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// Sampled once at load on `resolution`² texels.
+    Bake(usize),
+    /// Lua at every shading point.
+    Exact,
+}
+
+/// Builds a Lua color map from a `{ fn = …, mode = …, resolution = … }` bag.
+pub fn from_table(p: &mut Params, hi: f32) -> Result<ColorMapRef> {
+    let f = match p.take("fn") {
+        Some(Value::Function(f)) => f,
+        other => {
+            let got = other.map_or("nothing".to_string(), |v| v.show());
+            return Err(p.error_at("fn", &format!("expected a Lua function, got {got}")));
+        }
+    };
+    if p.has("type") {
+        p.choice("type", &["lua"])?;
+    }
+    let mode = p.choice("mode", &["bake", "exact"])?;
+    let res = p.integer_or("resolution", 512, 1, 16384)? as usize;
+    let mode = if mode == "exact" {
+        Mode::Exact
+    } else {
+        Mode::Bake(res)
+    };
+    let path = p.key_path("fn");
+    build(p, &path, f, Some(mode), hi)
+}
+
+/// Builds the Lua color map `f` found at key path `path` (default mode: bake at 512²).
+pub fn build(
+    p: &Params,
+    path: &str,
+    f: Function,
+    mode: Option<Mode>,
+    hi: f32,
+) -> Result<ColorMapRef> {
+    let ctx = p.lua().ok_or_else(|| {
+        anyhow!(
+            "{}: {path}: Lua color maps need a scene loaded by Lustre",
+            p.file()
+        )
+    })?;
+    let sandbox = &ctx.sandbox;
+    let defined = match f.info().line_defined {
+        Some(n) => format!(" (the function at line {n})"),
+        None => String::new(),
+    };
+    let value_at = |uv: Vec2| -> Result<Rgb> {
+        let r: MultiValue = sandbox.call(&f, (uv.x, uv.y))?;
+        match parse_result(&r) {
+            Some(c) if c.is_finite() && c.min_element() >= 0.0 => Ok(c),
+            Some(c) => Err(anyhow!(
+                "{}: {path}: at (u, v) = ({}, {}): a color must be finite and non-negative, got {c}{defined}",
+                p.file(),
+                uv.x,
+                uv.y
+            )),
+            None => Err(anyhow!(
+                "{}: {path}: at (u, v) = ({}, {}): a color map must return r, g, b (or {{r, g, b}} or one grey number){defined}",
+                p.file(),
+                uv.x,
+                uv.y
+            )),
+        }
+    };
+    match mode.unwrap_or(Mode::Bake(512)) {
+        Mode::Exact => {
+            // Validate once now, so a broken map fails at load with its line.
+            value_at(Vec2::splat(0.5))?;
+            Ok(Arc::new(Exact {
+                func: ThreadFunction::new(ctx.origin_of(path)),
+                hi,
+            }))
+        }
+        Mode::Bake(res) => {
+            let t0 = Instant::now();
+            let mut data = Vec::with_capacity(res * res);
+            for i in 0..res * res {
+                let uv = Vec2::new(
+                    ((i % res) as f32 + 0.5) / res as f32,
+                    ((i / res) as f32 + 0.5) / res as f32,
+                );
+                data.push(value_at(uv)?);
+            }
+            ctx.record(t0.elapsed().as_secs_f64(), (res * res) as u64);
+            Ok(Arc::new(super::image::ImageTexture::new(
+                Texels::new(res, res, data),
+                Vec2::ONE,
+            )))
+        }
+    }
+}
+
+/// A Lua color map evaluated at every shading point (`mode = "exact"`); values are clamped to
+/// [0, `hi`] and anything that is not a finite color gives black.
+pub struct Exact {
+    func: ThreadFunction,
+    hi: f32,
+}
+
+impl ColorMap for Exact {
+    fn eval(&self, uv: Vec2) -> Rgb {
+        let c = self
+            .func
+            .with(|sb, f| {
+                sb.call::<MultiValue>(f, (uv.x, uv.y))
+                    .ok()
+                    .and_then(|r| parse_result(&r))
+            })
+            .flatten()
+            .unwrap_or(Rgb::ZERO);
+        if c.is_finite() {
+            c.clamp(Rgb::ZERO, Rgb::splat(self.hi))
+        } else {
+            Rgb::ZERO
+        }
+    }
+
+    fn max_value(&self) -> Option<Rgb> {
+        None
+    }
+}

@@ -1,0 +1,157 @@
+//! Color maps (Catmull-style texture mapping): any color parameter — `reflectance`, `rs`, `rd`, …
+//! — may vary over the surface parameterization (u, v).
+//!
+//! A color parameter is one of:
+//! - a constant: a number (grey) or `{r, g, b}`;
+//! - a built-in map table: `{ type = "checker" | "stripes" | "image", … }` (see each plugin);
+//! - a Lua function `function(u, v) return r, g, b end` (or a table `{r, g, b}`, or one grey
+//!   number), or a table `{ fn = function(u, v) … end, resolution = 512, mode = "bake" }`.
+//!
+//! Lua maps are baked by default: sampled once at load on `resolution`² texel centres and looked
+//! up bilinearly with wrap-around, so no Lua runs while rendering; `mode = "exact"` calls Lua at
+//! every shading point instead (one VM per worker thread).
+
+pub mod checker;
+pub mod image;
+pub mod lua;
+pub mod stripes;
+pub mod texels;
+
+use crate::math::{Rgb, Vec2};
+use crate::plugin::{Entry, Registry};
+use crate::scene::params::Params;
+use crate::scene::value::Value;
+use anyhow::Result;
+use std::sync::Arc;
+
+/// A color that varies over (u, v).
+pub trait ColorMap: Send + Sync {
+    /// The color at `uv` (finite and ≥ 0).
+    fn eval(&self, uv: Vec2) -> Rgb;
+    /// A componentwise upper bound of every value, when known at load (used to validate
+    /// reflectances); `None` for maps evaluated lazily.
+    fn max_value(&self) -> Option<Rgb>;
+}
+
+/// Shared handle to a color map.
+pub type ColorMapRef = Arc<dyn ColorMap>;
+
+/// A color parameter: a constant or a color map.
+#[derive(Clone)]
+pub enum Texture {
+    /// The same color everywhere.
+    Constant(Rgb),
+    /// A color map over (u, v).
+    Map(ColorMapRef),
+}
+
+impl Texture {
+    /// The color at `uv`.
+    #[inline]
+    pub fn at(&self, uv: Vec2) -> Rgb {
+        match self {
+            Texture::Constant(c) => *c,
+            Texture::Map(m) => m.eval(uv),
+        }
+    }
+
+    /// Whether the color is the same everywhere (then hits need no uv for it).
+    #[inline]
+    pub fn is_constant(&self) -> bool {
+        matches!(self, Texture::Constant(_))
+    }
+
+    /// The constant color, if it is one.
+    pub fn constant(&self) -> Option<Rgb> {
+        match self {
+            Texture::Constant(c) => Some(*c),
+            Texture::Map(_) => None,
+        }
+    }
+}
+
+impl From<Rgb> for Texture {
+    fn from(c: Rgb) -> Texture {
+        Texture::Constant(c)
+    }
+}
+
+impl std::fmt::Debug for Texture {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Texture::Constant(c) => write!(f, "Constant({c})"),
+            Texture::Map(_) => write!(f, "Map"),
+        }
+    }
+}
+
+/// Every built-in color map, by scene name.
+pub static COLOR_MAPS: Registry<ColorMapRef> = Registry {
+    kind: "color map",
+    entries: &[
+        Entry {
+            name: "checker",
+            doc: "a checkerboard of two colors over (u, v)",
+            build: checker::build,
+        },
+        Entry {
+            name: "stripes",
+            doc: "two colors on alternating stripes along u or v",
+            build: stripes::build,
+        },
+        Entry {
+            name: "image",
+            doc: "a PNG or EXR image texture",
+            build: image::build,
+        },
+    ],
+};
+
+/// Reads the color parameter `key` (constant or map) with a default; every value must lie in
+/// [0, `hi`] (maps evaluated lazily are clamped to it instead).
+pub fn read(p: &mut Params, key: &str, default: Rgb, hi: f32) -> Result<Texture> {
+    let is_map = matches!(p.peek(key), Some(Value::Function(_) | Value::Table(_)));
+    if !is_map {
+        let c = p.color_or(key, default)?;
+        if c.min_element() < 0.0 || c.max_element() > hi {
+            return Err(p.error_at(key, &format!("expected components in [0, {hi}], got {c}")));
+        }
+        return Ok(Texture::Constant(c));
+    }
+    let path = p.key_path(key);
+    let v = p.take(key).expect("peeked");
+    let map = match v {
+        Value::Function(f) => lua::build(p, &path, f, None, hi)?,
+        Value::Table(t) if t.contains_key("fn") => {
+            let mut child = Params::new(p.file(), &path, t).inherit(p);
+            let m = lua::from_table(&mut child, hi)?;
+            child.finish()?;
+            m
+        }
+        v => {
+            let mut child = Params::from_value(p.file(), &path, v)?.inherit(p);
+            COLOR_MAPS.build(&mut child, None)?
+        }
+    };
+    if let Some(m) = map.max_value() {
+        if m.max_element() > hi {
+            return Err(p.error_at(
+                key,
+                &format!("the color map reaches {m}; components must lie in [0, {hi}]"),
+            ));
+        }
+    }
+    Ok(Texture::Map(map))
+}
+
+/// Reads a list of exactly two colors (`{a, b}`) used by the two-color maps.
+pub(crate) fn two_colors(p: &mut Params, a: Rgb, b: Rgb) -> Result<[Rgb; 2]> {
+    let a = p.color_or("a", a)?;
+    let b = p.color_or("b", b)?;
+    for (k, c) in [("a", a), ("b", b)] {
+        if c.min_element() < 0.0 || !c.is_finite() {
+            return Err(p.error_at(k, &format!("expected non-negative components, got {c}")));
+        }
+    }
+    Ok([a, b])
+}
