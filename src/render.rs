@@ -117,3 +117,52 @@ pub fn render(
     };
     (image, stats)
 }
+
+/// Renders the first-hit AOVs `aovs` (one image each), averaging the same camera samples as
+/// [`render`] (at most `opts.spp`, capped at 64 per pixel: first hits converge fast).
+pub fn render_aovs(
+    scene: &Scene,
+    camera: &Camera,
+    width: u32,
+    height: u32,
+    opts: &RenderOptions,
+    aovs: &[crate::integrator::aov::Aov],
+) -> Vec<Image> {
+    let spp = opts.spp.clamp(1, 64);
+    let n = aovs.len();
+    let rows: Vec<Vec<Rgb>> = (0..height)
+        .into_par_iter()
+        .map(|y| {
+            let mut row = vec![Rgb::ZERO; width as usize * n];
+            let mut vals = vec![Rgb::ZERO; n];
+            let mut c = Counters::default();
+            for x in 0..width {
+                let acc = &mut row[x as usize * n..(x as usize + 1) * n];
+                for s in 0..spp {
+                    let mut sampler = Sampler::new(opts.seed, x, y, s);
+                    let film =
+                        Vec2::new(x as f32, y as f32) + opts.filter.offset(sampler.next_2d());
+                    crate::integrator::aov::eval(scene, &camera.ray(film), aovs, &mut vals, &mut c);
+                    for (a, v) in acc.iter_mut().zip(&vals) {
+                        *a += *v;
+                    }
+                }
+                for a in acc.iter_mut() {
+                    *a /= spp as f32;
+                }
+            }
+            row
+        })
+        .collect();
+    (0..n)
+        .map(|k| {
+            let mut img = Image::new(width, height);
+            for (y, row) in rows.iter().enumerate() {
+                for x in 0..width as usize {
+                    img.pixels[y * width as usize + x] = row[x * n + k];
+                }
+            }
+            img
+        })
+        .collect()
+}

@@ -5,7 +5,7 @@ mod common;
 use common::{render_file, write};
 use lustre::framemap::baked::Baked;
 use lustre::framemap::{lua, FrameMap, FRAME_MAPS};
-use lustre::math::{Vec2, Vec3};
+use lustre::math::{Rgb, Vec2, Vec3};
 use lustre::scene::params::Params;
 use lustre::scene::value::Value;
 use lustre::script::{Sandbox, SandboxOptions};
@@ -179,4 +179,117 @@ fn mesh_tangents_are_continuous_across_shared_vertices() {
             assert!(t.dot(azimuth) > 0.99, "vertex {i}: {t} vs {azimuth}");
         }
     }
+}
+
+/// A phong_aniso sphere (pole turned to +y) on a floor, for the quarter-turn tests.
+const QUARTER: &str = r#"
+return {
+  film = { width = 48, height = 40 },
+  camera = { origin = {0, 1.5, 5}, target = {0, 0.9, 0}, fov = 35 },
+  integrator = { type = "INTEGRATOR" },
+  lights = { { type = "point", position = {2, 4, 3}, intensity = 30 }, ENV },
+  materials = {
+    floor = { type = "lambert", reflectance = 0.5 },
+    m = { type = "phong_aniso", nu = NU, nv = NV, rs = 0.3, rd = {0.5, 0.3, 0.2} },
+  },
+  shapes = {
+    { type = "rectangle", to_world = { {scale = 4}, {rotate = {1, 0, 0, -90}} }, material = "floor" },
+    { type = "sphere", radius = 0.9, material = "m", to_world = { {rotate = {1, 0, 0, -90}}, {translate = {0, 0.9, 0}} } MAP },
+  },
+}"#;
+
+fn quarter_scene(
+    dir: &Path,
+    name: &str,
+    integrator: &str,
+    env: &str,
+    nu: f64,
+    nv: f64,
+    map: &str,
+) -> std::path::PathBuf {
+    let text = QUARTER
+        .replace("INTEGRATOR", integrator)
+        .replace("ENV", env)
+        .replace("NU", &nu.to_string())
+        .replace("NV", &nv.to_string())
+        .replace("MAP", map);
+    write(dir, name, &text)
+}
+
+#[test]
+fn a_quarter_turn_of_the_tangent_equals_swapped_exponents() {
+    // Under a point light the direct integrator only evaluates the BRDF (no sampling), so the
+    // two images must agree to rounding: rotating the frame by 90° turns the tangent into the
+    // binormal, and e = (nu h_t² + nv h_b²)/(1 − h_n²) sees the exponents swapped.
+    let dir = tempfile::tempdir().unwrap();
+    let swapped = quarter_scene(dir.path(), "swapped.lua", "direct", "nil", 10.0, 300.0, "");
+    let (reference, _) = render_file(&swapped, 4, 3, 2);
+    let maps = [
+        ", tangent = 90",
+        ", frame_map = { type = \"rotate\", angle = 90 }",
+        ", frame_map = { type = \"rotate\", angle = function(u, v) return 90 end }",
+        ", frame_map = { type = \"rotate\", angle = { fn = function(u, v) return 90 end, mode = \"exact\" } }",
+        ", frame_map = function(u, v) return 0, 1, 0, 0, 0, 1 end",
+        // A color map as the angle: 0.25 × 360° on both squares.
+        ", frame_map = { type = \"rotate\", angle = { type = \"checker\", a = 0.25, b = 0.25 } }",
+    ];
+    for map in maps {
+        let path = quarter_scene(dir.path(), "turned.lua", "direct", "nil", 300.0, 10.0, map);
+        let (img, stats) = render_file(&path, 4, 3, 2);
+        assert_eq!(stats.frame_fallbacks, 0, "{map}");
+        let mut worst = 0.0f32;
+        for (a, b) in img.pixels.iter().zip(&reference.pixels) {
+            worst = worst.max(((*a - *b).abs() / (b.abs() + Rgb::splat(1e-2))).max_element());
+        }
+        assert!(worst < 1e-3, "{map}: worst relative difference {worst}");
+    }
+    // A map that does not turn the tangent gives a visibly different image.
+    let plain = quarter_scene(dir.path(), "plain.lua", "direct", "nil", 300.0, 10.0, "");
+    let (img, _) = render_file(&plain, 4, 3, 2);
+    let diff: f32 = img
+        .pixels
+        .iter()
+        .zip(&reference.pixels)
+        .map(|(a, b)| (*a - *b).abs().max_element())
+        .sum();
+    assert!(
+        diff > 1.0,
+        "the test scene must be sensitive to the tangent ({diff})"
+    );
+}
+
+#[test]
+fn a_quarter_turn_also_agrees_under_path_tracing_with_sampling() {
+    // With an environment the path tracer samples the lobe, so the two images differ by noise
+    // only: their difference must be no larger than that between two seeds of the same image.
+    let dir = tempfile::tempdir().unwrap();
+    let env = "{ type = \"constant\", radiance = 0.3 }";
+    let swapped = quarter_scene(dir.path(), "s.lua", "path", env, 10.0, 300.0, "");
+    let turned = quarter_scene(
+        dir.path(),
+        "t.lua",
+        "path",
+        env,
+        300.0,
+        10.0,
+        ", tangent = 90",
+    );
+    let (a, _) = render_file(&swapped, 64, 1, 2);
+    let (a2, _) = render_file(&swapped, 64, 2, 2);
+    let (b, _) = render_file(&turned, 64, 3, 2);
+    let mse = |x: &lustre::film::Image, y: &lustre::film::Image| {
+        x.pixels
+            .iter()
+            .zip(&y.pixels)
+            .map(|(p, q)| (*p - *q).length_squared())
+            .sum::<f32>()
+            / x.pixels.len() as f32
+    };
+    let (noise, turn) = (mse(&a, &a2), mse(&a, &b));
+    assert!(
+        turn < 1.5 * noise,
+        "turned vs swapped mse {turn}, seed-to-seed {noise}"
+    );
+    let mean = |x: &lustre::film::Image| x.pixels.iter().map(|p| p.x + p.y + p.z).sum::<f32>();
+    assert!((mean(&a) / mean(&b) - 1.0).abs() < 0.01);
 }

@@ -244,3 +244,21 @@ fn max_depth_counts_like_mitsuba() {
         "indirect light must add energy: {f} vs {d}"
     );
 }
+
+#[test]
+fn sixteen_samples_fill_a_four_by_four_grid_in_every_pixel() {
+    // The paper's images use a 4 × 4 subpixel grid; the first 16 points of each pixel's
+    // (Owen-scrambled Sobol) film dimension are a (0, 4, 2)-net, so they stratify it exactly.
+    use lustre::math::sampler::Sampler;
+    for seed in [0u64, 7] {
+        for (x, y) in [(0u32, 0u32), (13, 250), (511, 511)] {
+            let mut cells = [0u32; 16];
+            for s in 0..16 {
+                let u = Sampler::new(seed, x, y, s).next_2d();
+                let (i, j) = ((u.x * 4.0) as usize, (u.y * 4.0) as usize);
+                cells[j.min(3) * 4 + i.min(3)] += 1;
+            }
+            assert_eq!(cells, [1; 16], "seed {seed}, pixel ({x}, {y})");
+        }
+    }
+}

@@ -2,7 +2,8 @@
 
 use super::SceneArgs;
 use crate::film::output::{self, Format};
-use crate::render::{render, RenderOptions};
+use crate::integrator::aov::Aov;
+use crate::render::{render, render_aovs, RenderOptions};
 use anyhow::{Context, Result};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -36,6 +37,10 @@ pub struct RenderArgs {
     /// No progress bar.
     #[arg(short, long)]
     quiet: bool,
+    /// Also write first-hit AOVs beside the image as OUT.NAME.exr (comma-separated:
+    /// tangent, binormal, normal, uv, albedo, depth, position).
+    #[arg(long, value_name = "LIST")]
+    aov: Option<String>,
 }
 
 /// Runs `lustre render`.
@@ -54,6 +59,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
     if let Some(out) = &a.output {
         Format::of(out)?;
     }
+    let aovs = a.aov.as_deref().map(Aov::parse_list).transpose()?;
     let loaded = crate::scene::load(&a.scene.scene, &a.scene.load_options(extra)?)?;
     let out = a
         .output
@@ -83,6 +89,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
         filter: loaded.film.filter,
         progress: !a.quiet,
     };
+    let exact_calls_before = crate::scene::exact::exact_calls();
     let t_render = Instant::now();
     let (image, stats) = pool.install(|| {
         render(
@@ -95,6 +102,27 @@ pub fn run(a: RenderArgs) -> Result<()> {
         )
     });
     let render_seconds = t_render.elapsed().as_secs_f64();
+    let exact_lua_calls = crate::scene::exact::exact_calls() - exact_calls_before;
+    let t_aov = Instant::now();
+    let mut aov_files = Vec::new();
+    if let Some(aovs) = &aovs {
+        let images = pool.install(|| {
+            render_aovs(
+                &loaded.scene,
+                &loaded.camera,
+                loaded.film.width,
+                loaded.film.height,
+                &opts,
+                aovs,
+            )
+        });
+        for (aov, img) in aovs.iter().zip(images) {
+            let path = aov_path(&out, aov.name());
+            output::write(&img, &path)?;
+            aov_files.push(path.display().to_string());
+        }
+    }
+    let aov_seconds = t_aov.elapsed().as_secs_f64();
     output::write(&image, &out)?;
     if stats.nan_samples > 0 {
         eprintln!(
@@ -109,6 +137,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
                 "build": loaded.build_seconds,
                 "bake": loaded.bake_seconds,
                 "render": render_seconds,
+                "aov": aov_seconds,
                 "total": t0.elapsed().as_secs_f64(),
             },
             "samples": stats.samples,
@@ -116,6 +145,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
             "nan_samples": stats.nan_samples,
             "frame_fallbacks": stats.frame_fallbacks,
             "bake_lua_calls": loaded.bake_lua_calls,
+            "exact_lua_calls": exact_lua_calls,
             "cache": { "hits": 0, "misses": 0 },
             "width": loaded.film.width,
             "height": loaded.film.height,
@@ -123,10 +153,20 @@ pub fn run(a: RenderArgs) -> Result<()> {
             "threads": pool.current_num_threads(),
             "primitives": loaded.scene.geometry.primitive_count(),
             "output": out.display().to_string(),
+            "aovs": aov_files,
         });
         write_atomic(path, &serde_json::to_string_pretty(&json)?)?;
     }
     Ok(())
+}
+
+/// Where AOV `name` of the image `out` goes: `dir/stem.name.exr`.
+pub fn aov_path(out: &std::path::Path, name: &str) -> PathBuf {
+    let stem = out
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "out".into());
+    out.with_file_name(format!("{stem}.{name}.exr"))
 }
 
 /// Writes a text file via a temporary sibling and a rename.

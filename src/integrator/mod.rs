@@ -1,6 +1,9 @@
 //! Integrators: `path` (unidirectional path tracing with next-event estimation and MIS) and
 //! `direct` (Whitted-style direct lighting, recursing only through delta BRDFs).
 
+pub mod aov;
+
+use crate::brdf::Brdf;
 use crate::framemap::perturb;
 use crate::geometry::{spawn_ray, Hit, Ray};
 use crate::math::sampler::Sampler;
@@ -58,6 +61,38 @@ fn shading_frame(shading: &ShapeShading, hit: &Hit, ns: Vec3, counters: &mut Cou
             })
         }
     }
+}
+
+/// The oriented geometric normal and the shading frame at `hit` seen from `wi_world` (two-sided
+/// shading: both normals face the viewer). The full frame (tangent, frame map) is built only when
+/// the material or the shape needs it, or when `full` asks for it (AOVs); uvs likewise.
+pub(crate) fn surface_frame(
+    scene: &Scene,
+    hit: &mut Hit,
+    brdf: &dyn Brdf,
+    wi_world: Vec3,
+    full: bool,
+    counters: &mut Counters,
+) -> (Vec3, Frame) {
+    let shading = &scene.shape_shading[hit.shape as usize];
+    let needs_frame = full || brdf.needs_frame() || shading.maps_frame();
+    if needs_frame || brdf.needs_uv() {
+        scene.geometry.fill_uv(hit);
+    }
+    let (mut ng, mut ns) = (hit.ng, hit.ns);
+    if wi_world.dot(ng) < 0.0 {
+        ng = -ng;
+        ns = -ns;
+    }
+    if wi_world.dot(ns) <= 0.0 {
+        ns = ng;
+    }
+    let frame = if needs_frame {
+        shading_frame(shading, hit, ns, counters)
+    } else {
+        Frame::from_normal(ns)
+    };
+    (ng, frame)
 }
 
 /// Which light transport to compute.
@@ -206,27 +241,8 @@ impl Integrator {
                 break; // a pure emitter: absorbs everything
             }
             let brdf = &*scene.materials[mat as usize];
-            let shading = &scene.shape_shading[hit.shape as usize];
-            let needs_frame = brdf.needs_frame() || shading.maps_frame();
-            if needs_frame || brdf.needs_uv() {
-                geo.fill_uv(&mut hit);
-            }
-
-            // Two-sided shading: orient the normals towards the arriving direction.
             let wi_world = -ray.d;
-            let (mut ng, mut ns) = (hit.ng, hit.ns);
-            if wi_world.dot(ng) < 0.0 {
-                ng = -ng;
-                ns = -ns;
-            }
-            if wi_world.dot(ns) <= 0.0 {
-                ns = ng;
-            }
-            let frame = if needs_frame {
-                shading_frame(shading, &hit, ns, counters)
-            } else {
-                Frame::from_normal(ns)
-            };
+            let (ng, frame) = surface_frame(scene, &mut hit, brdf, wi_world, false, counters);
             let wi = frame.to_local(wi_world);
             let is_delta = brdf.is_delta();
 

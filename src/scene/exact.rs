@@ -27,6 +27,14 @@ pub struct Origin {
 
 static NEXT_ID: AtomicU64 = AtomicU64::new(1);
 
+/// Calls made to exact-mode Lua functions since the process started.
+static CALLS: AtomicU64 = AtomicU64::new(0);
+
+/// How many exact-mode Lua calls have been made so far (for the render statistics).
+pub fn exact_calls() -> u64 {
+    CALLS.load(Ordering::Relaxed)
+}
+
 thread_local! {
     static VMS: RefCell<HashMap<u64, Option<(Sandbox, Function)>>> = RefCell::new(HashMap::new());
 }
@@ -54,6 +62,7 @@ impl ThreadFunction {
     /// Runs `f` with this thread's sandbox and function; `None` if the scene could not be re-run
     /// (it ran at load, so only a script that changed on disk since then fails here).
     pub fn with<R>(&self, f: impl FnOnce(&Sandbox, &Function) -> R) -> Option<R> {
+        CALLS.fetch_add(1, Ordering::Relaxed);
         VMS.with(|vms| {
             let mut vms = vms.borrow_mut();
             let entry = vms.entry(self.id).or_insert_with(|| self.instantiate());

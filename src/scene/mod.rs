@@ -316,8 +316,7 @@ fn build(
         ShapeDesc::Mesh(m) => geo.add_mesh(m),
     };
     for (i, v) in list_of(top, "shapes")?.into_iter().enumerate() {
-        let mut sp =
-            Params::from_value(&file, &format!("shapes[{}]", i + 1), v)?.with_dir(&scene_dir);
+        let mut sp = Params::from_value(&file, &format!("shapes[{}]", i + 1), v)?.inherit(top);
         let mat = mats.resolve(&sp.key_path("material"), sp.take("material"), true)?;
         if sp.has("file") {
             if let Some(Value::Str(f)) = sp.peek("file") {

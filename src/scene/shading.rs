@@ -123,7 +123,7 @@ impl ShadingContext<'_> {
                 path.clone(),
             ),
             v => {
-                let mut p = Params::from_value(parent.file(), &path, v)?.with_dir(parent.dir());
+                let mut p = Params::from_value(parent.file(), &path, v)?.inherit(parent);
                 let f = match p.take("fn") {
                     None => None,
                     Some(Value::Function(f)) => Some(f),

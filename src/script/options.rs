@@ -35,14 +35,28 @@ impl Default for SandboxOptions {
 
 impl SandboxOptions {
     /// Options for a scene file: root = the scene's folder; search path = that folder,
-    /// `./plugins` (from the current directory), then each entry of `$LUSTRE_PATH` (split by `:`).
+    /// `./plugins` (from the current directory), then each entry of `$LUSTRE_PATH` (split by `:`),
+    /// then the `plugins/` folder of the scene's project (the nearest folder above the scene's
+    /// that has one), so shipped scenes find the library from any working directory.
     pub fn for_scene(scene: &Path) -> Self {
         let root = match scene.parent() {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
         };
         let lustre_path = std::env::var_os("LUSTRE_PATH").unwrap_or_default();
-        Self::with_search_path(root, &lustre_path.to_string_lossy())
+        let mut opts = Self::with_search_path(root.clone(), &lustre_path.to_string_lossy());
+        let abs = std::path::absolute(&root).unwrap_or(root);
+        if let Some(project) = abs
+            .ancestors()
+            .skip(1)
+            .map(|d| d.join("plugins"))
+            .find(|d| d.is_dir())
+        {
+            if !opts.search_path.contains(&project) {
+                opts.search_path.push(project);
+            }
+        }
+        opts
     }
 
     /// Like [`for_scene`](Self::for_scene) with an explicit `$LUSTRE_PATH`-style list.
