@@ -3,7 +3,8 @@
 -- each highlight is a single smooth streak). The right pair is frame mapped: the tangent points in
 -- orthogonal directions on alternating stripes, so the highlight follows the stripes on one set
 -- and crosses them on the other. Only tangents are mapped; the normals stay unperturbed.
--- Both patterns come from plugins/stripes.lua (Lua, baked at load: no Lua runs while rendering).
+-- Both patterns come from plugins/stripes.lua (Lua, baked at load: no Lua runs while rendering;
+-- try --set 'shapes[4].frame_map.mode="exact"' or --set materials.red_stripes.rd.resolution=64).
 -- 512 × 512, 16 samples per pixel (a stratified 4 × 4 pattern per pixel), box filter, as the paper.
 local stripes = require("stripes")
 
@@ -34,8 +35,8 @@ return {
   materials = {
     floor = { type = "lambert", reflectance = { type = "checker", count = 40, a = {0.45, 0.45, 0.42}, b = {0.3, 0.3, 0.28} } },
     -- Left pair: color maps (meridian stripes, then latitude bands).
-    red_stripes  = phong(stripes.colors { count = 12, direction = "u", a = {0.6, 0.08, 0.05}, b = {0.85, 0.75, 0.5} }),
-    blue_bands   = phong(stripes.colors { count = 8, direction = "v", a = {0.08, 0.15, 0.55}, b = {0.7, 0.72, 0.75} }),
+    red_stripes  = phong({ fn = stripes.colors { count = 12, direction = "u", a = {0.6, 0.08, 0.05}, b = {0.85, 0.75, 0.5} } }),
+    blue_bands   = phong({ fn = stripes.colors { count = 8, direction = "v", a = {0.08, 0.15, 0.55}, b = {0.7, 0.72, 0.75} } }),
     -- Right pair: one color, the stripes live in the frame.
     gold = phong({0.45, 0.3, 0.08}),
     jade = phong({0.1, 0.4, 0.25}),

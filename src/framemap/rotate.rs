@@ -17,11 +17,11 @@ use crate::math::{Vec2, Vec3};
 use crate::scene::exact::ThreadFunction;
 use crate::scene::params::Params;
 use crate::scene::value::Value;
+use crate::script::Sandbox;
 use crate::texture::Texture;
 use anyhow::{anyhow, Result};
 use mlua::MultiValue;
 use std::sync::Arc;
-use std::time::Instant;
 
 /// A constant rotation of the tangent.
 pub struct Rotate {
@@ -92,8 +92,8 @@ fn lua_angle(p: &mut Params) -> Result<FrameMapRef> {
             p.file()
         )
     })?;
-    let degrees_at = |uv: Vec2| -> Result<f32> {
-        let r: MultiValue = ctx.sandbox.call(&f, (uv.x, uv.y))?;
+    let degrees_at = |sandbox: &Sandbox, f: &mlua::Function, uv: Vec2| -> Result<f32> {
+        let r: MultiValue = sandbox.call(f, (uv.x, uv.y))?;
         match r.iter().next() {
             Some(mlua::Value::Number(x)) if x.is_finite() => Ok(*x as f32),
             Some(mlua::Value::Integer(i)) => Ok(*i as f32),
@@ -107,21 +107,17 @@ fn lua_angle(p: &mut Params) -> Result<FrameMapRef> {
         }
     };
     if mode == "exact" {
-        degrees_at(Vec2::splat(0.5))?;
+        degrees_at(&ctx.sandbox, &f, Vec2::splat(0.5))?;
         return Ok(Arc::new(Exact {
             func: ThreadFunction::new(ctx.origin_of(&path)),
         }));
     }
-    let t0 = Instant::now();
-    let mut texels = Vec::with_capacity(res * res);
-    for i in 0..res * res {
-        let uv = Vec2::new(
-            ((i % res) as f32 + 0.5) / res as f32,
-            ((i / res) as f32 + 0.5) / res as f32,
-        );
-        texels.push((rotated_tangent(degrees_at(uv)?.to_radians()), Vec3::Z));
-    }
-    ctx.record(t0.elapsed().as_secs_f64(), (res * res) as u64);
+    let texels = ctx.bake(&f, &path, res, |sb, f, uv| {
+        Ok((
+            rotated_tangent(degrees_at(sb, f, uv)?.to_radians()),
+            Vec3::Z,
+        ))
+    })?;
     Ok(Baked::from_texels(res, res, texels).into_ref())
 }
 

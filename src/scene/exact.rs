@@ -3,6 +3,7 @@
 //! no Lua state is shared between threads.
 
 use super::value::Value;
+use crate::math::Vec2;
 use crate::script::{Sandbox, SandboxOptions};
 use mlua::Function;
 use std::cell::RefCell;
@@ -11,6 +12,7 @@ use std::path::PathBuf;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Mutex;
 use std::time::Duration;
+use std::time::Instant;
 
 /// Where to find a function again: the scene, the overrides, and the key path.
 #[derive(Clone, Debug)]
@@ -26,6 +28,9 @@ pub struct Origin {
 }
 
 static NEXT_ID: AtomicU64 = AtomicU64::new(1);
+
+/// Ids of dropped [`ThreadFunction`]s whose per-thread VMs can be freed.
+static DEAD: Mutex<Vec<u64>> = Mutex::new(Vec::new());
 
 /// Calls made to exact-mode Lua functions since the process started.
 static CALLS: AtomicU64 = AtomicU64::new(0);
@@ -63,8 +68,18 @@ impl ThreadFunction {
     /// (it ran at load, so only a script that changed on disk since then fails here).
     pub fn with<R>(&self, f: impl FnOnce(&Sandbox, &Function) -> R) -> Option<R> {
         CALLS.fetch_add(1, Ordering::Relaxed);
+        self.with_uncounted(f)
+    }
+
+    /// Like [`ThreadFunction::with`] without counting the call as an exact-mode call (bakes).
+    fn with_uncounted<R>(&self, f: impl FnOnce(&Sandbox, &Function) -> R) -> Option<R> {
         VMS.with(|vms| {
             let mut vms = vms.borrow_mut();
+            if !vms.contains_key(&self.id) {
+                // Free the VMs of maps that no longer exist (e.g. after a reload).
+                let dead = DEAD.lock().unwrap_or_else(|e| e.into_inner());
+                vms.retain(|id, _| !dead.contains(id));
+            }
             let entry = vms.entry(self.id).or_insert_with(|| self.instantiate());
             entry.as_ref().map(|(sb, func)| f(sb, func))
         })
@@ -85,6 +100,12 @@ impl ThreadFunction {
             Value::Function(f) => Some((sandbox, f.clone())),
             _ => None,
         }
+    }
+}
+
+impl Drop for ThreadFunction {
+    fn drop(&mut self) {
+        DEAD.lock().unwrap_or_else(|e| e.into_inner()).push(self.id);
     }
 }
 
@@ -130,6 +151,53 @@ impl LuaContext {
         let mut s = self.stats.lock().unwrap_or_else(|e| e.into_inner());
         s.seconds += seconds;
         s.lua_calls += lua_calls;
+    }
+
+    /// Evaluates the Lua function `f` (found at `key_path`) at the texel centres of a
+    /// `res` × `res` grid, row by row (row 0 at v = 0), in parallel with one VM per worker
+    /// thread. Rows a worker cannot compute (its VM failed, or `eval` returned an error) are
+    /// redone on the scene's own VM, so errors carry the scene's messages. Records the cost.
+    pub fn bake<T: Send>(
+        &self,
+        f: &Function,
+        key_path: &str,
+        res: usize,
+        eval: impl Fn(&Sandbox, &Function, Vec2) -> anyhow::Result<T> + Sync,
+    ) -> anyhow::Result<Vec<T>> {
+        use rayon::prelude::*;
+        let t0 = Instant::now();
+        let uv = |i: usize, y: usize| {
+            Vec2::new((i as f32 + 0.5) / res as f32, (y as f32 + 0.5) / res as f32)
+        };
+        // The first texel on the scene's VM: a broken map fails fast, with its message.
+        eval(&self.sandbox, f, uv(0, 0))?;
+        let workers = ThreadFunction::new(self.origin_of(key_path));
+        let rows: Vec<Option<Vec<T>>> = (0..res)
+            .into_par_iter()
+            .map(|y| {
+                workers
+                    .with_uncounted(|sb, wf| {
+                        (0..res)
+                            .map(|x| eval(sb, wf, uv(x, y)))
+                            .collect::<anyhow::Result<Vec<T>>>()
+                            .ok()
+                    })
+                    .flatten()
+            })
+            .collect();
+        let mut out = Vec::with_capacity(res * res);
+        for (y, row) in rows.into_iter().enumerate() {
+            match row {
+                Some(r) => out.extend(r),
+                None => {
+                    for x in 0..res {
+                        out.push(eval(&self.sandbox, f, uv(x, y))?);
+                    }
+                }
+            }
+        }
+        self.record(t0.elapsed().as_secs_f64(), (res * res) as u64);
+        Ok(out)
     }
 
     /// The bake cost so far.

@@ -152,16 +152,16 @@ pub fn load(path: &Path, opts: &LoadOptions) -> Result<Loaded> {
         .with_lua(Some(lua.clone()));
     let mut shading = shading::ShadingContext {
         sandbox: &sandbox,
+        lua: lua.clone(),
         origin,
         bake_seconds: 0.0,
-        lua_calls: 0,
     };
     let built = build(&mut top, &mut dependencies, &mut shading)?;
     top.finish()?;
-    let colors = lua.stats();
+    let lua_bakes = lua.stats();
     Ok(Loaded {
-        bake_seconds: shading.bake_seconds + colors.seconds,
-        bake_lua_calls: shading.lua_calls + colors.lua_calls,
+        bake_seconds: shading.bake_seconds + lua_bakes.seconds,
+        bake_lua_calls: lua_bakes.lua_calls,
         build_seconds: t1.elapsed().as_secs_f64(),
         load_seconds,
         dependencies,

@@ -8,6 +8,7 @@
 //!   default 512). Lua maps are baked by default (no Lua runs while rendering); built-in maps are
 //!   exact by default (they are cheap and baking only loses detail) unless `mode = "bake"`.
 
+use super::exact::LuaContext;
 use super::params::Params;
 use super::value::Value;
 use crate::framemap::baked::Baked;
@@ -16,6 +17,7 @@ use crate::framemap::{FrameMapRef, FRAME_MAPS};
 use crate::math::{Vec2, Vec3};
 use crate::script::Sandbox;
 use anyhow::{anyhow, Result};
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 /// How a hit's plain tangent is chosen before any frame map applies.
@@ -48,14 +50,14 @@ impl ShapeShading {
 
 /// What building shading settings needs: the scene's VM and where the scene came from.
 pub struct ShadingContext<'a> {
-    /// The VM that ran the scene (bakes and validation calls go through it).
+    /// The VM that ran the scene (validation calls go through it).
     pub sandbox: &'a Sandbox,
+    /// The scene's Lua context (bakes run through it, in parallel).
+    pub lua: Arc<LuaContext>,
     /// Scene file, overrides and time limit, for exact maps' per-thread VMs.
     pub origin: Origin,
     /// Seconds spent baking maps.
     pub bake_seconds: f64,
-    /// Lua calls made while baking.
-    pub lua_calls: u64,
 }
 
 impl ShadingContext<'_> {
@@ -189,21 +191,16 @@ impl ShadingContext<'_> {
         f: &mlua::Function,
         res: usize,
     ) -> Result<FrameMapRef> {
-        let t0 = Instant::now();
-        let mut texels = Vec::with_capacity(res * res);
-        for i in 0..res * res {
-            let uv = Vec2::new(
-                ((i % res) as f32 + 0.5) / res as f32,
-                ((i / res) as f32 + 0.5) / res as f32,
-            );
-            let r = lua::call(self.sandbox, f, uv, Vec3::ZERO, false)?;
-            let r = r.ok_or_else(|| {
-                anyhow!("{}: {path}: at (u, v) = ({}, {}): a frame map must return a tangent and a normal", p.file(), uv.x, uv.y)
-            })?;
-            texels.push(r);
-        }
-        self.lua_calls += (res * res) as u64;
-        self.bake_seconds += t0.elapsed().as_secs_f64();
+        let texels = self.lua.bake(f, path, res, |sb, f, uv| {
+            lua::call(sb, f, uv, Vec3::ZERO, false)?.ok_or_else(|| {
+                anyhow!(
+                    "{}: {path}: at (u, v) = ({}, {}): a frame map must return a tangent and a normal",
+                    p.file(),
+                    uv.x,
+                    uv.y
+                )
+            })
+        })?;
         Ok(Baked::from_texels(res, res, texels).into_ref())
     }
 }

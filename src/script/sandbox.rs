@@ -72,6 +72,10 @@ pub fn new_state() -> mlua::Result<Lua> {
     lua.load(PRELUDE)
         .set_name("=lustre sandbox")
         .call::<()>(blocked)?;
+    // Same scene, same numbers: every VM (also each worker's) starts math.random alike.
+    lua.load("math.randomseed(0)")
+        .set_name("=lustre sandbox")
+        .exec()?;
     Ok(lua)
 }
 

@@ -12,10 +12,10 @@ use crate::math::{Rgb, Vec2};
 use crate::scene::exact::ThreadFunction;
 use crate::scene::params::Params;
 use crate::scene::value::Value;
+use crate::script::Sandbox;
 use anyhow::{anyhow, Result};
 use mlua::{Function, MultiValue};
 use std::sync::Arc;
-use std::time::Instant;
 
 /// Reads a Lua color-map result; `None` if it is not one of the accepted shapes.
 pub fn parse_result(values: &MultiValue) -> Option<Rgb> {
@@ -84,13 +84,12 @@ pub fn build(
             p.file()
         )
     })?;
-    let sandbox = &ctx.sandbox;
     let defined = match f.info().line_defined {
         Some(n) => format!(" (the function at line {n})"),
         None => String::new(),
     };
-    let value_at = |uv: Vec2| -> Result<Rgb> {
-        let r: MultiValue = sandbox.call(&f, (uv.x, uv.y))?;
+    let value_at = |sandbox: &Sandbox, f: &Function, uv: Vec2| -> Result<Rgb> {
+        let r: MultiValue = sandbox.call(f, (uv.x, uv.y))?;
         match parse_result(&r) {
             Some(c) if c.is_finite() && c.min_element() >= 0.0 => Ok(c),
             Some(c) => Err(anyhow!(
@@ -110,23 +109,14 @@ pub fn build(
     match mode.unwrap_or(Mode::Bake(512)) {
         Mode::Exact => {
             // Validate once now, so a broken map fails at load with its line.
-            value_at(Vec2::splat(0.5))?;
+            value_at(&ctx.sandbox, &f, Vec2::splat(0.5))?;
             Ok(Arc::new(Exact {
                 func: ThreadFunction::new(ctx.origin_of(path)),
                 hi,
             }))
         }
         Mode::Bake(res) => {
-            let t0 = Instant::now();
-            let mut data = Vec::with_capacity(res * res);
-            for i in 0..res * res {
-                let uv = Vec2::new(
-                    ((i % res) as f32 + 0.5) / res as f32,
-                    ((i / res) as f32 + 0.5) / res as f32,
-                );
-                data.push(value_at(uv)?);
-            }
-            ctx.record(t0.elapsed().as_secs_f64(), (res * res) as u64);
+            let data = ctx.bake(&f, path, res, value_at)?;
             Ok(Arc::new(super::image::ImageTexture::new(
                 Texels::new(res, res, data),
                 Vec2::ONE,
