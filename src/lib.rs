@@ -16,6 +16,7 @@ pub mod geometry;
 pub mod integrator;
 pub mod light;
 pub mod math;
+pub mod microsurface;
 pub mod plugin;
 pub mod render;
 pub mod scene;

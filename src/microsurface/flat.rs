@@ -1,0 +1,22 @@
+//! `flat`: a perfectly flat patch (h = 0): the specular reflection of a smooth interface.
+//!
+//! Parameters: only the common `size` and `resolution` (see [`super`]).
+
+use super::{Grid, HeightField, Microsurface, MicrosurfaceRef};
+use crate::scene::params::Params;
+use anyhow::Result;
+use std::sync::Arc;
+
+/// The flat patch.
+pub struct Flat;
+
+/// Builds a [`Flat`] patch.
+pub fn build(_p: &mut Params) -> Result<MicrosurfaceRef> {
+    Ok(Arc::new(Flat))
+}
+
+impl Microsurface for Flat {
+    fn sample(&self, grid: Grid) -> Result<HeightField> {
+        Ok(HeightField::from_fn(grid.n, grid.size, |_, _| 0.0))
+    }
+}
