@@ -9,7 +9,6 @@
 pub mod flat;
 
 use crate::plugin::{Entry, Registry};
-use crate::scene::params::Params;
 use anyhow::Result;
 use std::sync::Arc;
 
