@@ -14,6 +14,7 @@ pub mod film;
 pub mod framemap;
 pub mod geometry;
 pub mod integrator;
+pub mod kirchhoff;
 pub mod light;
 pub mod math;
 pub mod microsurface;

@@ -3,6 +3,7 @@
 pub mod frame;
 pub mod sampler;
 pub mod sampling;
+pub mod spectrum;
 
 pub use frame::Frame;
 pub use glam::{Vec2, Vec3};

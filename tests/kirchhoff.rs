@@ -1,0 +1,135 @@
+//! Kirchhoff scattering against the analytic results of design §3: a flat patch reflects exactly
+//! the Fresnel reflectance into the specular order; a sinusoidal grating puts
+//! R² F3² J_n(v_z a)² cos θ1 / cos θ2 into the orders of the grating equation; the fast series
+//! agrees with the direct quadrature of eq. 5.
+
+use glam::DVec3;
+use lustre::kirchhoff::fresnel::Fresnel;
+use lustre::kirchhoff::lattice::Series;
+use lustre::kirchhoff::quadrature;
+use lustre::microsurface::HeightField;
+use num_complex::Complex64;
+use std::f64::consts::PI;
+
+/// J_n(x) by the trapezoid rule on its periodic integral (exact to rounding for |x| ≲ 100).
+fn bessel_j(n: i64, x: f64) -> f64 {
+    let m = 512;
+    (0..m)
+        .map(|k| {
+            let t = 2.0 * PI * k as f64 / m as f64;
+            (n as f64 * t - x * t.sin()).cos()
+        })
+        .sum::<f64>()
+        / m as f64
+}
+
+fn dir(theta_deg: f64, phi_deg: f64) -> DVec3 {
+    let (t, p) = (theta_deg.to_radians(), phi_deg.to_radians());
+    DVec3::new(t.sin() * p.cos(), t.sin() * p.sin(), t.cos())
+}
+
+fn all_orders(s: &Series, wi: DVec3, lambda: f64, f: &Fresnel) -> Vec<(DVec3, f64)> {
+    let mut v = Vec::new();
+    s.orders(wi, lambda, f, |wo, p| v.push((wo, p)));
+    v
+}
+
+#[test]
+fn flat_patch_reflects_the_fresnel_reflectance() {
+    let hf = HeightField::from_fn(64, 16.0, |_, _| 0.0);
+    let lambda = 0.55;
+    let k = 2.0 * PI / lambda;
+    let s = Series::new(&hf, 2.0 * k, 40).unwrap();
+    let glass = Fresnel::Complex(Complex64::new(1.5, 0.0));
+    for fresnel in [Fresnel::Conductor, glass, Fresnel::Kajiya(1.5)] {
+        for theta in [0.0, 20.0, 45.0, 70.0, 85.0] {
+            let wi = dir(theta, 30.0);
+            let orders = all_orders(&s, wi, lambda, &fresnel);
+            let total: f64 = orders.iter().map(|o| o.1).sum();
+            let want = fresnel.reflectance(wi.z);
+            assert!(
+                (total - want).abs() <= 5e-3 * want,
+                "{fresnel:?} θ {theta}: {total} vs {want}"
+            );
+            // All of it in the mirror direction.
+            let mirror = DVec3::new(-wi.x, -wi.y, wi.z);
+            let spec: f64 = orders
+                .iter()
+                .filter(|o| (o.0 - mirror).length() < 1e-9)
+                .map(|o| o.1)
+                .sum();
+            assert!((spec - total).abs() < 1e-12);
+            // The direct quadrature agrees.
+            let q = quadrature::power(&hf, lambda, &fresnel, wi, mirror);
+            assert!(
+                (q - want).abs() <= 5e-3 * want,
+                "quadrature {fresnel:?} θ {theta}: {q}"
+            );
+        }
+    }
+}
+
+#[test]
+fn sinusoidal_grating_orders_follow_the_grating_equation_and_bessel_powers() {
+    // h = a cos(2π x / Λ) on a tile of side L = 4Λ; grooves across the tangent, incidence in the
+    // xz plane, so orders leave at sin θ2 = sin θ1 + n λ / Λ (towards −x for ωo, as ωi is at +x).
+    let (period, amp, lambda) = (4.0, 0.08, 0.5);
+    let size = 4.0 * period;
+    let hf = HeightField::from_fn(256, size, |x, _| amp * (2.0 * PI * x / period).cos());
+    let k = 2.0 * PI / lambda;
+    let s = Series::new(&hf, 2.0 * k, 64).unwrap();
+    for theta in [0.0, 25.0, 50.0] {
+        let wi = dir(theta, 0.0);
+        let orders = all_orders(&s, wi, lambda, &Fresnel::Conductor);
+        let mut found = 0;
+        for n in -8i64..=8 {
+            let sin2 = wi.x + n as f64 * lambda / period;
+            if sin2.abs() >= 1.0 {
+                continue;
+            }
+            let wo = DVec3::new(-sin2, 0.0, (1.0 - sin2 * sin2).sqrt());
+            let (c1, c2) = (wi.z, wo.z);
+            let vz = -k * (c1 + c2);
+            let f3 = (1.0 + wi.dot(wo)) / (c1 * (c1 + c2));
+            let want = (f3 * bessel_j(n, vz * amp)).powi(2) * c1 / c2;
+            let got: f64 = orders
+                .iter()
+                .filter(|o| (o.0 - wo).length() < 1e-9)
+                .map(|o| o.1)
+                .sum();
+            if want > 1e-6 {
+                assert!(
+                    (got - want).abs() <= 5e-3 * want,
+                    "θ {theta}, order {n}: {got} vs {want}"
+                );
+                found += 1;
+                // The direct quadrature of eq. 5 (per-point R = 1) agrees within 1%.
+                let q = quadrature::power(&hf, lambda, &Fresnel::Conductor, wi, wo);
+                assert!(
+                    (q - want).abs() <= 1e-2 * want,
+                    "quadrature θ {theta}, order {n}: {q} vs {want}"
+                );
+            } else {
+                assert!(got < 1e-5, "θ {theta}, order {n}: {got}");
+            }
+        }
+        assert!(found >= 3, "θ {theta}: only {found} orders");
+        // Nothing leaves outside the grating orders.
+        for (wo, p) in &orders {
+            if wo.y.abs() > 1e-9 || p < &1e-9 {
+                continue;
+            }
+            let n = ((-wo.x - wi.x) * period / lambda).round();
+            assert!(
+                ((-wo.x - wi.x) * period / lambda - n).abs() < 1e-6,
+                "stray order at {wo}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_series_refuses_surfaces_too_high_for_it() {
+    let hf = HeightField::from_fn(64, 16.0, |x, _| 2.0 * (2.0 * PI * x / 4.0).cos());
+    assert!(Series::new(&hf, 2.0 * 2.0 * PI / 0.5, 20).is_none());
+}
