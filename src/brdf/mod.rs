@@ -10,6 +10,7 @@ pub mod lambert;
 pub mod microfacet;
 pub mod mirror;
 pub mod phong_aniso;
+pub mod tabulated;
 
 use crate::math::{Rgb, Vec2, Vec3};
 use crate::plugin::{Entry, Registry};
@@ -76,6 +77,11 @@ pub static BRDFS: Registry<BrdfRef> = Registry {
             name: "phong_aniso",
             doc: "Ashikhmin–Shirley anisotropic Phong: Schlick-Fresnel specular lobe over a diffuse base",
             build: phong_aniso::build,
+        },
+        Entry {
+            name: "tabulated",
+            doc: "a custom lighting model: a Lua f(wi, wo) tabulated over hemisphere cells",
+            build: tabulated::build,
         },
     ],
 };

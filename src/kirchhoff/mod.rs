@@ -6,7 +6,10 @@
 //! - [`lattice`]: the FFT + Taylor-series method over the diffraction orders of a periodic patch.
 //! - [`cells`]: the hemisphere cells of the tables.
 
+pub mod cache;
 pub mod cells;
 pub mod fresnel;
+pub mod geometric;
 pub mod lattice;
 pub mod quadrature;
+pub mod table;

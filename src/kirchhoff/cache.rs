@@ -1,0 +1,222 @@
+//! The on-disk table cache: tables are content-addressed by a SHA-256 of everything they depend
+//! on (sampled heights, wavelengths, Fresnel, method, cells, sampling, format version), so a second
+//! render of the same scene tabulates nothing. Entries are written atomically (temporary file +
+//! rename) and carry their key and a checksum of the payload; an entry that does not verify
+//! (corrupt, truncated, from another version) is reported, rebuilt and rewritten.
+//!
+//! Location: `$LUSTRE_CACHE`, else `$XDG_CACHE_HOME/lustre`, else `~/.cache/lustre`, else
+//! `.lustre-cache` in the current folder. `LUSTRE_CACHE=off` disables it.
+
+use super::cells::Cells;
+use super::table::Table;
+use sha2::{Digest, Sha256};
+use std::path::PathBuf;
+use std::sync::Mutex;
+
+/// Bumped whenever the table format or the tabulation changes meaning.
+pub const VERSION: u32 = 1;
+const MAGIC: &[u8; 8] = b"LUSTRETB";
+
+/// Cache and tabulation counters of this process.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Stats {
+    /// Tables found in the cache.
+    pub hits: u64,
+    /// Tables computed (not found, or invalid).
+    pub misses: u64,
+    /// Entries found but rejected (corrupt or stale) and rebuilt.
+    pub rejected: u64,
+    /// Seconds spent tabulating (misses only).
+    pub seconds: f64,
+}
+
+static STATS: Mutex<Stats> = Mutex::new(Stats {
+    hits: 0,
+    misses: 0,
+    rejected: 0,
+    seconds: 0.0,
+});
+
+/// The counters so far.
+pub fn stats() -> Stats {
+    *STATS.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+fn update(f: impl FnOnce(&mut Stats)) {
+    f(&mut STATS.lock().unwrap_or_else(|e| e.into_inner()));
+}
+
+/// A cache key under construction.
+pub struct Key(Sha256);
+
+impl Default for Key {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Key {
+    /// An empty key (already holding the format version).
+    pub fn new() -> Key {
+        let mut h = Sha256::new();
+        h.update(MAGIC);
+        h.update(VERSION.to_le_bytes());
+        Key(h)
+    }
+
+    /// Adds a labelled string.
+    pub fn text(mut self, label: &str, s: &str) -> Key {
+        self.0.update((label.len() as u64).to_le_bytes());
+        self.0.update(label.as_bytes());
+        self.0.update((s.len() as u64).to_le_bytes());
+        self.0.update(s.as_bytes());
+        self
+    }
+
+    /// Adds labelled numbers (exact bit patterns).
+    pub fn numbers(mut self, label: &str, xs: &[f64]) -> Key {
+        self = self.text(label, "");
+        self.0.update((xs.len() as u64).to_le_bytes());
+        for x in xs {
+            self.0.update(x.to_bits().to_le_bytes());
+        }
+        self
+    }
+
+    /// The hex digest.
+    pub fn finish(self) -> String {
+        self.0
+            .finalize()
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect()
+    }
+}
+
+/// The cache folder, or `None` when disabled.
+pub fn dir() -> Option<PathBuf> {
+    if let Some(d) = std::env::var_os("LUSTRE_CACHE") {
+        if d == "off" {
+            return None;
+        }
+        return Some(PathBuf::from(d));
+    }
+    if let Some(d) = std::env::var_os("XDG_CACHE_HOME") {
+        return Some(PathBuf::from(d).join("lustre"));
+    }
+    if let Some(h) = std::env::var_os("HOME") {
+        return Some(PathBuf::from(h).join(".cache").join("lustre"));
+    }
+    Some(PathBuf::from(".lustre-cache"))
+}
+
+fn encode(key: &str, t: &Table) -> Vec<u8> {
+    let mut payload = Vec::with_capacity(t.values().len() * 4 + 64);
+    payload.extend_from_slice(key.as_bytes());
+    payload.extend_from_slice(&(t.cells.n_theta as u32).to_le_bytes());
+    payload.extend_from_slice(&(t.cells.n_phi as u32).to_le_bytes());
+    for v in t.values() {
+        payload.extend_from_slice(&v.to_le_bytes());
+    }
+    let sum = Sha256::digest(&payload);
+    let mut out = Vec::with_capacity(payload.len() + 48);
+    out.extend_from_slice(MAGIC);
+    out.extend_from_slice(&VERSION.to_le_bytes());
+    out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+    out.extend_from_slice(&payload);
+    out.extend_from_slice(&sum);
+    out
+}
+
+/// Decodes an entry; `Err` names what is wrong with it.
+fn decode(key: &str, bytes: &[u8]) -> Result<Table, String> {
+    let head = 8 + 4 + 8;
+    if bytes.len() < head + 32 || &bytes[..8] != MAGIC {
+        return Err("not a Lustre table".into());
+    }
+    let version = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));
+    if version != VERSION {
+        return Err(format!("format version {version}, expected {VERSION}"));
+    }
+    let len = u64::from_le_bytes(bytes[12..20].try_into().expect("8 bytes")) as usize;
+    if bytes.len() != head + len + 32 {
+        return Err("truncated".into());
+    }
+    let payload = &bytes[head..head + len];
+    if Sha256::digest(payload).as_slice() != &bytes[head + len..] {
+        return Err("checksum mismatch".into());
+    }
+    if len < key.len() + 8 || &payload[..key.len()] != key.as_bytes() {
+        return Err("stale (different key)".into());
+    }
+    let rest = &payload[key.len()..];
+    let nt = u32::from_le_bytes(rest[0..4].try_into().expect("4 bytes")) as usize;
+    let np = u32::from_le_bytes(rest[4..8].try_into().expect("4 bytes")) as usize;
+    let cells = Cells {
+        n_theta: nt,
+        n_phi: np,
+    };
+    let n = cells.count();
+    let data = &rest[8..];
+    if nt == 0 || np == 0 || data.len() != n * n * 3 * 4 {
+        return Err("wrong table size".into());
+    }
+    let vals: Vec<[f64; 3]> = data
+        .chunks_exact(12)
+        .map(|c| {
+            let f =
+                |k: usize| f32::from_le_bytes(c[k * 4..k * 4 + 4].try_into().expect("4")) as f64;
+            [f(0), f(1), f(2)]
+        })
+        .collect();
+    Ok(Table::from_values(cells, vals))
+}
+
+/// The table for `key`, from the cache when a valid entry exists, else from `build` (timed and
+/// stored). Problems with the cache folder never fail a render; they are reported.
+pub fn get_or_build(key: &str, build: impl FnOnce() -> Table) -> Table {
+    get_or_build_in(dir(), key, build)
+}
+
+/// [`get_or_build`] with an explicit cache folder (`None`: no cache).
+pub fn get_or_build_in(dir: Option<PathBuf>, key: &str, build: impl FnOnce() -> Table) -> Table {
+    let path = dir.map(|d| d.join(format!("{key}.ltab")));
+    if let Some(p) = &path {
+        if let Ok(bytes) = std::fs::read(p) {
+            match decode(key, &bytes) {
+                Ok(t) => {
+                    update(|s| s.hits += 1);
+                    return t;
+                }
+                Err(why) => {
+                    eprintln!(
+                        "lustre: cache entry {} is invalid ({why}); tabulating again",
+                        p.display()
+                    );
+                    update(|s| s.rejected += 1);
+                }
+            }
+        }
+    }
+    let t0 = std::time::Instant::now();
+    let table = build();
+    let secs = t0.elapsed().as_secs_f64();
+    update(|s| {
+        s.misses += 1;
+        s.seconds += secs;
+    });
+    if let Some(p) = path {
+        let write = || -> std::io::Result<()> {
+            if let Some(d) = p.parent() {
+                std::fs::create_dir_all(d)?;
+            }
+            let tmp = p.with_extension(format!("tmp{}", std::process::id()));
+            std::fs::write(&tmp, encode(key, &table))?;
+            std::fs::rename(&tmp, &p)
+        };
+        if let Err(e) = write() {
+            eprintln!("lustre: cannot write the table cache {}: {e}", p.display());
+        }
+    }
+    table
+}
