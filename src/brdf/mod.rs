@@ -49,6 +49,10 @@ pub trait Brdf: Send + Sync {
     }
     /// The hemispherical reflectance at normal incidence, roughly (for AOVs and Russian roulette).
     fn albedo(&self, uv: Vec2) -> Rgb;
+    /// The lookup table behind a tabulated model (for `lustre tabulate`).
+    fn table(&self) -> Option<&crate::kirchhoff::table::Table> {
+        None
+    }
 }
 
 /// Shared handle to a BRDF.

@@ -84,6 +84,10 @@ impl Brdf for TableBrdf {
     fn albedo(&self, _uv: Vec2) -> Rgb {
         self.albedo
     }
+
+    fn table(&self) -> Option<&Table> {
+        Some(&self.table)
+    }
 }
 
 /// Reads `cells = {theta, phi}` with a default.

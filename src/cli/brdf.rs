@@ -76,20 +76,7 @@ fn finite(x: f32) -> f64 {
 pub fn run(a: BrdfArgs) -> Result<()> {
     let loaded = crate::scene::load(&a.scene.scene, &a.scene.load_options(vec![])?)?;
     let scene = &loaded.scene;
-    let idx = scene
-        .material_names
-        .iter()
-        .position(|n| *n == a.material)
-        .ok_or_else(|| {
-            let names: Vec<&str> = scene.material_names.iter().map(String::as_str).collect();
-            anyhow!(
-                "{}: no material {:?}{}",
-                a.scene.scene.display(),
-                a.material,
-                suggest(&a.material, &names)
-            )
-        })?;
-    let brdf = &*scene.materials[idx];
+    let brdf = &*find_material(scene, &a.scene.scene, &a.material)?;
     let uv = parse_floats(&a.uv, 2, "--uv")?;
     let uv = Vec2::new(uv[0], uv[1]);
     let stdout = std::io::stdout();
@@ -132,4 +119,26 @@ pub fn run(a: BrdfArgs) -> Result<()> {
         )?;
     }
     Ok(())
+}
+
+/// The material called `name` in `scene` (loaded from `file`), or an error suggesting names.
+pub fn find_material(
+    scene: &crate::scene::Scene,
+    file: &std::path::Path,
+    name: &str,
+) -> Result<crate::brdf::BrdfRef> {
+    let idx = scene
+        .material_names
+        .iter()
+        .position(|n| n == name)
+        .ok_or_else(|| {
+            let names: Vec<&str> = scene.material_names.iter().map(String::as_str).collect();
+            anyhow!(
+                "{}: no material {:?}{}",
+                file.display(),
+                name,
+                suggest(name, &names)
+            )
+        })?;
+    Ok(scene.materials[idx].clone())
 }

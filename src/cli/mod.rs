@@ -1,7 +1,9 @@
-//! The `lustre` command line: `render` and `brdf` (more subcommands arrive with their features).
+//! The `lustre` command line: `render`, `brdf` and `tabulate` (more subcommands arrive with their
+//! features).
 
 mod brdf;
 mod render;
+mod tabulate;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -20,6 +22,8 @@ enum Command {
     Render(render::RenderArgs),
     /// Evaluate or sample a material of a scene (JSON lines on stdin/stdout).
     Brdf(brdf::BrdfArgs),
+    /// Tabulate a material's lighting model: the table as EXR and a PNG plot of its lobes.
+    Tabulate(tabulate::TabulateArgs),
 }
 
 /// Options shared by every command that loads a scene.
@@ -88,6 +92,7 @@ pub fn main() -> i32 {
     let result = match cli.command {
         Command::Render(a) => render::run(a),
         Command::Brdf(a) => brdf::run(a),
+        Command::Tabulate(a) => tabulate::run(a),
     };
     match result {
         Ok(()) => 0,
