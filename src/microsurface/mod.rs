@@ -2,15 +2,41 @@
 //! lighting models are computed.
 //!
 //! Every microsurface is sampled on an `n` × `n` grid over a square periodic patch of side `size`
-//! µm. Common parameters (any type): `size` (µm, default [`DEFAULT_SIZE`]) and `resolution`
-//! (samples per side; default: the smallest multiple of 16 giving a spacing ≤ λ/4 for the
-//! shortest wavelength). A spacing coarser than λ/4 is an error unless `check_spacing = false`.
+//! µm; x runs along the surface tangent, y along the binormal, and every surface is exactly
+//! periodic on the patch (h(x + size, y) = h(x, y + size) = h(x, y)).
+//!
+//! A microsurface parameter (read by [`read`]) is one of:
+//! - a table `{ type = "flat" | "grating" | "gaussian" | "fractal" | "threads" | "image", … }`
+//!   (see each plugin's parameters);
+//! - a Lua function `function(x, y) return h end` (x, y and h in µm; see [`lua`]);
+//! - a table `{ fn = function(x, y) … end, size = …, resolution = … }` (optionally `type = "lua"`);
+//! - a plugin name alone (`"flat"`), for a plugin whose parameters all have defaults.
+//!
+//! Random surfaces (`gaussian`, `fractal`) report [`Microsurface::is_random`] and give further
+//! independent realizations through [`Microsurface::realization`], for lighting models that
+//! average over several.
+//!
+//! Common parameters (any type, including the `fn` table):
+//! - `size` (number > 0, µm, default [`DEFAULT_SIZE`]): the side of the periodic patch.
+//! - `resolution` (integer in [4, 16384], default: [`default_resolution`] for the shortest
+//!   wavelength): samples per side.
+//! - `check_spacing` (boolean, default `true`): a grid spacing `size / resolution` coarser than
+//!   λ/4 for the shortest wavelength is an error unless this is `false`.
 
 pub mod flat;
+pub mod fractal;
+pub mod gaussian;
+pub mod grating;
+pub mod image;
+pub mod lua;
+pub mod spectral;
+pub mod threads;
 
 use crate::plugin::{Entry, Registry};
 use crate::scene::params::Params;
-use anyhow::Result;
+use crate::scene::value::{show_number, Value};
+use anyhow::{anyhow, Result};
+use std::collections::BTreeMap;
 use std::sync::Arc;
 
 /// Default side of the periodic patch, in µm.
@@ -95,6 +121,19 @@ pub struct Grid {
 pub trait Microsurface: Send + Sync {
     /// Samples the surface on `grid` (periodic: h(x + size, y) = h(x, y)).
     fn sample(&self, grid: Grid) -> Result<HeightField>;
+
+    /// Whether the surface is one realization of a random process (then averaging the lighting
+    /// model over [`Microsurface::realization`]s is meaningful).
+    fn is_random(&self) -> bool {
+        false
+    }
+
+    /// Realization `index` of a random surface (index 0 is [`Microsurface::sample`]); other
+    /// surfaces return the same heights for every index.
+    fn realization(&self, grid: Grid, index: u64) -> Result<HeightField> {
+        let _ = index;
+        self.sample(grid)
+    }
 }
 
 /// Shared handle to a microsurface.
@@ -103,12 +142,199 @@ pub type MicrosurfaceRef = Arc<dyn Microsurface>;
 /// Every built-in microsurface, by scene name.
 pub static MICROSURFACES: Registry<MicrosurfaceRef> = Registry {
     kind: "microsurface",
-    entries: &[Entry {
-        name: "flat",
-        doc: "a perfectly flat patch",
-        build: flat::build,
-    }],
+    entries: &[
+        Entry {
+            name: "flat",
+            doc: "a perfectly flat patch",
+            build: flat::build,
+        },
+        Entry {
+            name: "grating",
+            doc: "a sinusoidal grating h = a·cos(2π x′/period), optionally crossed",
+            build: grating::build,
+        },
+        Entry {
+            name: "gaussian",
+            doc: "a Gaussian random surface with correlation σ² exp(−τ²/T²)",
+            build: gaussian::build,
+        },
+        Entry {
+            name: "fractal",
+            doc: "a random surface with a 1/f^α power spectrum",
+            build: fractal::build,
+        },
+        Entry {
+            name: "threads",
+            doc: "parallel cylindrical threads, or a plain weave of them (the paper's Fig. 6)",
+            build: threads::build,
+        },
+        Entry {
+            name: "image",
+            doc: "a PNG or EXR height map",
+            build: image::build,
+        },
+    ],
 };
+
+/// The largest `resolution` accepted.
+pub const MAX_RESOLUTION: usize = 16384;
+
+/// A microsurface read from a scene and sampled on its grid.
+#[derive(Clone)]
+pub struct Sampled {
+    /// The surface (for resampling or further realizations).
+    pub surface: MicrosurfaceRef,
+    /// The grid from `size` and `resolution`.
+    pub grid: Grid,
+    /// The heights on `grid` (realization 0).
+    pub heights: HeightField,
+    /// The plugin name (`"gaussian"`, `"lua"`, …).
+    pub kind: String,
+    /// The key path of the microsurface (`materials.thread.microsurface`).
+    pub key_path: String,
+}
+
+impl std::fmt::Debug for Sampled {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Sampled")
+            .field("kind", &self.kind)
+            .field("key_path", &self.key_path)
+            .field("grid", &self.grid)
+            .finish_non_exhaustive()
+    }
+}
+
+/// `"file: key.path"` for `key` in `p`: the prefix of an error raised later (at sampling time).
+pub(crate) fn location(p: &Params, key: &str) -> String {
+    format!("{}: {}", p.file(), p.key_path(key))
+}
+
+/// `x` with at most 4 significant digits, for messages.
+pub(crate) fn num(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return show_number(x);
+    }
+    let digits = 3 - x.abs().log10().floor() as i32;
+    let scale = 10f64.powi(digits.clamp(-300, 300));
+    show_number((x * scale).round() / scale)
+}
+
+/// Reads the microsurface at `key` of `p` (a table with `type`, a Lua function, or a
+/// `{ fn = …, … }` table), its common parameters `size`, `resolution` and `check_spacing`, and
+/// samples it; `lambda_min` (µm) is the shortest wavelength the surface will be lit with.
+/// Errors name the key path.
+pub fn read(p: &mut Params, key: &str, lambda_min: f64) -> Result<Sampled> {
+    let path = p.key_path(key);
+    if !(lambda_min > 0.0 && lambda_min.is_finite()) {
+        return Err(p.error_at(
+            key,
+            &format!(
+                "the shortest wavelength must be > 0 µm, got {}",
+                show_number(lambda_min)
+            ),
+        ));
+    }
+    let v = p
+        .take(key)
+        .ok_or_else(|| p.error_at(key, "missing (a microsurface is required)"))?;
+    let (mut bag, bare_fn) = match v {
+        Value::Function(f) => {
+            let mut m = BTreeMap::new();
+            m.insert("fn".to_string(), Value::Function(f));
+            (Params::new(p.file(), &path, m).inherit(p), true)
+        }
+        Value::Str(name) => {
+            let mut m = BTreeMap::new();
+            m.insert("type".to_string(), Value::Str(name));
+            (Params::new(p.file(), &path, m).inherit(p), false)
+        }
+        Value::Table(t) => (Params::new(p.file(), &path, t).inherit(p), false),
+        other => {
+            return Err(p.error_at(
+                key,
+                &format!(
+                    "expected a microsurface (a table with a type, or a Lua function), got {}",
+                    other.show()
+                ),
+            ))
+        }
+    };
+    let is_lua =
+        bag.peek("fn").is_some() || matches!(bag.peek("type"), Some(Value::Str(s)) if s == "lua");
+    let size = bag.positive_or("size", DEFAULT_SIZE)?;
+    let grid = read_grid(&mut bag, size, lambda_min)?;
+    let (surface, kind): (MicrosurfaceRef, String) = if is_lua {
+        let fn_path = if bare_fn {
+            path.clone()
+        } else {
+            bag.key_path("fn")
+        };
+        (lua::from_table(&mut bag, &fn_path)?, "lua".to_string())
+    } else {
+        let name = bag.string("type")?;
+        let entry = MICROSURFACES
+            .get(&name)
+            .map_err(|e| bag.error_at("type", &e.to_string()))?;
+        ((entry.build)(&mut bag)?, name)
+    };
+    bag.finish()?;
+    let heights = surface.sample(grid)?;
+    if let Some(k) = heights.h.iter().position(|h| !h.is_finite()) {
+        let (i, j) = (k % grid.n, k / grid.n);
+        return Err(anyhow!(
+            "{}: {path}: the height at (x, y) = ({}, {}) µm is {}",
+            p.file(),
+            show_number(i as f64 * heights.spacing()),
+            show_number(j as f64 * heights.spacing()),
+            show_number(heights.h[k])
+        ));
+    }
+    Ok(Sampled {
+        surface,
+        grid,
+        heights,
+        kind,
+        key_path: path,
+    })
+}
+
+/// Reads `resolution` and `check_spacing` for a patch of side `size` and checks the spacing
+/// against λ/4.
+fn read_grid(p: &mut Params, size: f64, lambda_min: f64) -> Result<Grid> {
+    let given = p.has("resolution");
+    let default = default_resolution(size, lambda_min);
+    if !given && default > MAX_RESOLUTION {
+        return Err(p.error_at(
+            "size",
+            &format!(
+                "a patch of {} µm needs {default} samples per side for a spacing of λ/4 = {} µm \
+                 (at most {MAX_RESOLUTION}); use a smaller size",
+                show_number(size),
+                num(lambda_min / 4.0)
+            ),
+        ));
+    }
+    let n = p.integer_or("resolution", default as i64, 4, MAX_RESOLUTION as i64)? as usize;
+    let check = p.bool_or("check_spacing", true)?;
+    let spacing = size / n as f64;
+    let limit = lambda_min / 4.0;
+    if check && spacing > limit * (1.0 + 1e-12) {
+        let need = (size / limit).ceil() as usize;
+        return Err(p.error_at(
+            "resolution",
+            &format!(
+                "a grid spacing of {} µm (size {} µm / resolution {n}) is coarser than λ/4 = {} µm \
+                 for the shortest wavelength {} µm; use resolution ≥ {need} (the default is {default}), \
+                 or set check_spacing = false",
+                num(spacing),
+                show_number(size),
+                num(limit),
+                num(lambda_min)
+            ),
+        ));
+    }
+    Ok(Grid { n, size })
+}
 
 /// The default resolution for a patch of side `size` µm and shortest wavelength `lambda` µm:
 /// the smallest multiple of 16 samples per side with a spacing of at most λ/4.
