@@ -45,6 +45,12 @@ fn a_flat_conductor_table_keeps_all_energy_in_the_mirror_cell() {
         assert!((a.x - 1.0).abs() < 1e-3, "cell {i}: albedo {a}");
     }
     assert_eq!(t.clamped_rows(), 0);
+    // The interpolated lobe carries the same energy (integrated by sampling).
+    let b = TableBrdf::new(Arc::new(t));
+    for theta in [0.0, 40.0, 80.0] {
+        let e = white_furnace(&b, direction(theta, 0.0), 400_000, 3);
+        assert!((e - 1.0).abs() < 0.02, "θ {theta}: {e}");
+    }
 }
 
 #[test]
@@ -72,7 +78,7 @@ fn tables_are_reciprocal_and_conserve_energy() {
     }
     for theta in [0.0, 30.0, 60.0, 85.0, 89.9] {
         let e = white_furnace(&b, direction(theta, 10.0), 200_000, 7);
-        assert!(e <= 1.02, "θ {theta}: E = {e}");
+        assert!(e <= 1.01, "θ {theta}: E = {e}");
     }
 }
 
@@ -102,11 +108,21 @@ fn table_chi2(b: &TableBrdf, wi: glam::Vec3, n: usize, seed: u64) -> (f64, usize
         }
     }
     let mut expected = vec![0.0f64; cells.count() * 4];
+    let eps = lustre::kirchhoff::table::DEFENSIVE;
     for j in 0..cells.count() {
-        // The pdf is constant on cell j: its mass is pdf · Ω_j, a quarter per sub-cell.
-        let mass = b.table.pdf(wi64, cells.center(j)) * cells.solid_angle(j);
+        // The table part of the pdf is constant on cell j: a quarter of its mass per sub-cell;
+        // the defensive cosine part integrates analytically over each sub-cell.
+        let mass = (1.0 - eps) * b.table.cell_pdf(wi64, j) * cells.solid_angle(j);
+        let (t, _) = cells.split(j);
+        let (ca, cb) = (
+            (t as f64 * cells.d_theta()).cos(),
+            ((t + 1) as f64 * cells.d_theta()).cos(),
+        );
+        let cm = 0.5 * (ca + cb);
         for q in 0..4 {
-            expected[j * 4 + q] = mass * n as f64 / 4.0;
+            let (c0, c1) = if q / 2 == 0 { (ca, cm) } else { (cm, cb) };
+            let cosine = eps * (c0 * c0 - c1 * c1) / 2.0 * (cells.d_phi() / 2.0) / PI;
+            expected[j * 4 + q] = (mass / 4.0 + cosine) * n as f64;
         }
     }
     // Pool bins with expected < 5 (in order), then χ².

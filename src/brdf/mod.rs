@@ -6,6 +6,7 @@
 //! from the surface. `uv` is the surface parameterization, for color maps.
 
 pub mod check;
+pub mod kirchhoff;
 pub mod lambert;
 pub mod microfacet;
 pub mod mirror;
@@ -81,6 +82,11 @@ pub static BRDFS: Registry<BrdfRef> = Registry {
             name: "phong_aniso",
             doc: "Ashikhmin–Shirley anisotropic Phong: Schlick-Fresnel specular lobe over a diffuse base",
             build: phong_aniso::build,
+        },
+        Entry {
+            name: "kirchhoff",
+            doc: "a lighting model computed from a microsurface (Kirchhoff integral), tabulated",
+            build: kirchhoff::build,
         },
         Entry {
             name: "tabulated",

@@ -131,11 +131,13 @@ pub fn run(a: RenderArgs) -> Result<()> {
         );
     }
     if let Some(path) = &a.stats {
+        let cache = crate::kirchhoff::cache::stats();
         let json = serde_json::json!({
             "seconds": {
                 "load": loaded.load_seconds,
                 "build": loaded.build_seconds,
                 "bake": loaded.bake_seconds,
+                "tabulate": cache.seconds,
                 "render": render_seconds,
                 "aov": aov_seconds,
                 "total": t0.elapsed().as_secs_f64(),
@@ -146,7 +148,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
             "frame_fallbacks": stats.frame_fallbacks,
             "bake_lua_calls": loaded.bake_lua_calls,
             "exact_lua_calls": exact_lua_calls,
-            "cache": { "hits": 0, "misses": 0 },
+            "cache": { "hits": cache.hits, "misses": cache.misses, "rejected": cache.rejected },
             "width": loaded.film.width,
             "height": loaded.film.height,
             "spp": loaded.film.spp,

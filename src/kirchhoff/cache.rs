@@ -14,7 +14,7 @@ use std::path::PathBuf;
 use std::sync::Mutex;
 
 /// Bumped whenever the table format or the tabulation changes meaning.
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 const MAGIC: &[u8; 8] = b"LUSTRETB";
 
 /// Cache and tabulation counters of this process.

@@ -67,6 +67,24 @@ impl Cells {
         0.5 * (b.sin().powi(2) - a.sin().powi(2)) * self.d_phi()
     }
 
+    /// ∫ B_c cos θ dω for the interpolation basis B_c of cell `c`'s centre (the tent of
+    /// [`Cells::neighbours`]: linear between centres, clamped beyond the first and last). The
+    /// interpolated function Σ f_c B_c has ∫ cos dω = Σ f_c · this, so tables store
+    /// f = power / this to keep the interpolant's energy exact.
+    pub fn basis_projected(&self, c: usize) -> f64 {
+        let t = self.split(c).0;
+        let steps = 4000;
+        let dt = self.d_theta();
+        let mut sum = 0.0;
+        for k in 0..steps {
+            let theta = (k as f64 + 0.5) / steps as f64 * std::f64::consts::FRAC_PI_2;
+            let ft = (theta / dt - 0.5).clamp(0.0, (self.n_theta - 1) as f64);
+            let w = (1.0 - (ft - t as f64).abs()).max(0.0);
+            sum += w * theta.sin() * theta.cos();
+        }
+        sum * std::f64::consts::FRAC_PI_2 / steps as f64 * self.d_phi()
+    }
+
     /// A direction in cell `c`, uniform in solid angle for uniform `(u0, u1)` ∈ [0, 1)².
     pub fn sample(&self, c: usize, u0: f64, u1: f64) -> DVec3 {
         let (t, p) = self.split(c);
@@ -124,6 +142,11 @@ mod tests {
         let omega: f64 = (0..c.count()).map(|i| c.solid_angle(i)).sum();
         let proj: f64 = (0..c.count()).map(|i| c.projected(i)).sum();
         assert!((omega - 2.0 * PI).abs() < 1e-12 && (proj - PI).abs() < 1e-12);
+        let basis: f64 = (0..c.count()).map(|i| c.basis_projected(i)).sum();
+        assert!(
+            (basis - PI).abs() < 1e-6,
+            "the tents are a partition of unity: {basis}"
+        );
         for i in 0..c.count() {
             for (u0, u1) in [(0.01, 0.02), (0.5, 0.5), (0.99, 0.98)] {
                 assert_eq!(c.index_of(c.sample(i, u0, u1)), i);

@@ -53,6 +53,66 @@ impl Fresnel {
     }
 }
 
+/// Anything that gives a Fresnel reflectance as a function of the incidence cosine.
+pub trait Reflectance: Sync {
+    /// Power reflectance in [0, 1] at `cos_i`.
+    fn reflectance(&self, cos_i: f64) -> f64;
+    /// The amplitude √reflectance.
+    fn amplitude(&self, cos_i: f64) -> f64 {
+        self.reflectance(cos_i).sqrt()
+    }
+}
+
+impl Reflectance for Fresnel {
+    fn reflectance(&self, cos_i: f64) -> f64 {
+        Fresnel::reflectance(self, cos_i)
+    }
+}
+
+/// A Fresnel model sampled on a fine grid of cos θ (linear interpolation; the curves are smooth,
+/// the error is below 1e-6): the tabulation loops call it hundreds of millions of times.
+pub struct Lut {
+    r: Vec<f64>,
+    amp: Vec<f64>,
+}
+
+const LUT_SIZE: usize = 4096;
+
+impl Lut {
+    /// Samples `f`.
+    pub fn new(f: &Fresnel) -> Lut {
+        let r: Vec<f64> = (0..=LUT_SIZE)
+            .map(|i| f.reflectance(i as f64 / LUT_SIZE as f64))
+            .collect();
+        let amp = r.iter().map(|x| x.sqrt()).collect();
+        Lut { r, amp }
+    }
+
+    #[inline]
+    fn lerp(table: &[f64], cos_i: f64) -> f64 {
+        let x = if cos_i.is_nan() {
+            0.0
+        } else {
+            cos_i.clamp(0.0, 1.0)
+        } * LUT_SIZE as f64;
+        let i = (x as usize).min(LUT_SIZE - 1);
+        let t = x - i as f64;
+        table[i] * (1.0 - t) + table[i + 1] * t
+    }
+}
+
+impl Reflectance for Lut {
+    #[inline]
+    fn reflectance(&self, cos_i: f64) -> f64 {
+        Lut::lerp(&self.r, cos_i)
+    }
+
+    #[inline]
+    fn amplitude(&self, cos_i: f64) -> f64 {
+        Lut::lerp(&self.amp, cos_i)
+    }
+}
+
 /// The two amplitude coefficients (r⊥, r∥) for relative complex index `eta` at `cos_i`.
 pub fn amplitudes(eta: Complex64, cos_i: f64) -> (Complex64, Complex64) {
     let ci = Complex64::new(cos_i, 0.0);
@@ -121,6 +181,24 @@ mod tests {
         let phys = Fresnel::Complex(Complex64::new(1.5, 0.0));
         let c60 = 0.5;
         assert!(glass.reflectance(c60) < phys.reflectance(c60));
+    }
+
+    #[test]
+    fn the_lut_matches_the_formulas() {
+        for f in [
+            Fresnel::Complex(Complex64::new(1.5, 0.0)),
+            Fresnel::Complex(Complex64::new(0.43, 2.45)),
+            Fresnel::Kajiya(1.33),
+        ] {
+            let lut = Lut::new(&f);
+            for k in 0..=1000 {
+                let c = k as f64 / 1000.0;
+                assert!(
+                    (Reflectance::reflectance(&lut, c) - f.reflectance(c)).abs() < 1e-6,
+                    "{f:?} at {c}"
+                );
+            }
+        }
     }
 
     #[test]

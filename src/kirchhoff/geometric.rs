@@ -11,7 +11,7 @@
 //! than it receives. Facet normals are binned (at most `MAX_BINS` bins in slope space) so the cost
 //! per incident direction does not grow with the height-field resolution.
 
-use super::fresnel::Fresnel;
+use super::fresnel::Reflectance;
 use crate::microsurface::HeightField;
 use glam::DVec3;
 use std::collections::HashMap;
@@ -128,7 +128,7 @@ impl Facets {
     }
 
     /// Calls `out(wo, power)` for the light each facet reflects from `wi` (unit, z > 0).
-    pub fn scatter(&self, wi: DVec3, fresnel: &Fresnel, mut out: impl FnMut(DVec3, f64)) {
+    pub fn scatter(&self, wi: DVec3, fresnel: &impl Reflectance, mut out: impl FnMut(DVec3, f64)) {
         let g_in = self.g1_exact(wi);
         let norm = g_in / wi.z;
         for f in &self.facets {

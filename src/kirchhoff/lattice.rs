@@ -5,7 +5,7 @@
 //! every incident direction and every v_z. Per order: Fresnel R at cos θd = |v| / 2k, power
 //! fraction P = |ρ|² cos θ1 / cos θ2.
 
-use super::fresnel::Fresnel;
+use super::fresnel::Reflectance;
 use crate::microsurface::HeightField;
 use glam::DVec3;
 use num_complex::Complex64;
@@ -25,7 +25,13 @@ pub struct Series {
     half: i64,
     /// terms[k][(n + half) * side + (m + half)] = H_k(m, n) / k!.
     terms: Vec<Vec<Complex64>>,
+    /// The orders that can carry power: (m, n, index) with Σ_k |v_z|^k |T_k| above a floor for
+    /// the largest |v_z| (most orders of smooth surfaces carry none: a grating has a handful).
+    active: Vec<(i64, i64, usize)>,
 }
+
+/// Orders whose amplitude bound is below this are skipped (their power is < 1e-14 · F3²).
+const ACTIVE_FLOOR: f64 = 1e-7;
 
 /// The 2D forward DFT of a real grid (rows then columns), divided by the sample count.
 fn dft2(n: usize, data: &[f64], planner: &mut FftPlanner<f64>) -> Vec<Complex64> {
@@ -84,11 +90,27 @@ impl Series {
             }
             terms.push(t);
         }
+        let mut active = Vec::new();
+        for nn in -half..=half {
+            for m in -half..=half {
+                let idx = ((nn + half) as usize) * side + (m + half) as usize;
+                let mut bound = 0.0;
+                let mut zk = 1.0;
+                for t in &terms {
+                    bound += zk * t[idx].norm();
+                    zk *= max_vz;
+                }
+                if bound >= ACTIVE_FLOOR {
+                    active.push((m, nn, idx));
+                }
+            }
+        }
         Some(Series {
             n,
             size: hf.size,
             half,
             terms,
+            active,
         })
     }
 
@@ -116,38 +138,41 @@ impl Series {
         &self,
         wi: DVec3,
         lambda: f64,
-        fresnel: &Fresnel,
+        fresnel: &impl Reflectance,
         mut out: impl FnMut(DVec3, f64),
     ) {
         let k = 2.0 * std::f64::consts::PI / lambda;
         let step = lambda / self.size;
         let c1 = wi.z;
-        let reach = (2.0 / step).ceil() as i64;
-        let half = self.half.min(reach);
-        for nn in -half..=half {
+        let z = |vz: f64| Complex64::new(0.0, vz);
+        for &(m, nn, idx) in &self.active {
+            let ox = -wi.x - step * m as f64;
             let oy = -wi.y - step * nn as f64;
-            if oy.abs() >= 1.0 {
+            let s2 = ox * ox + oy * oy;
+            if s2 >= 1.0 {
                 continue;
             }
-            for m in -half..=half {
-                let ox = -wi.x - step * m as f64;
-                let s2 = ox * ox + oy * oy;
-                if s2 >= 1.0 {
-                    continue;
-                }
-                let c2 = (1.0 - s2).sqrt();
-                let wo = DVec3::new(ox, oy, c2);
-                let vz = -k * (c1 + c2);
-                let f3 = (1.0 + wi.dot(wo)) / (c1 * (c1 + c2));
-                let cos_d = ((wi + wo).length() * 0.5).min(1.0);
-                let r = fresnel.amplitude(cos_d);
-                let rho2 = (r * f3).powi(2) * self.integral(m, nn, vz).norm_sqr();
-                let p = rho2 * c1 / c2;
-                if p > 0.0 && p.is_finite() {
-                    out(wo, p.min(1.0));
-                }
+            let c2 = (1.0 - s2).sqrt();
+            let wo = DVec3::new(ox, oy, c2);
+            let vz = -k * (c1 + c2);
+            let zv = z(vz);
+            let mut acc = Complex64::new(0.0, 0.0);
+            for t in self.terms.iter().rev() {
+                acc = acc * zv + t[idx];
+            }
+            let f3 = (1.0 + wi.dot(wo)) / (c1 * (c1 + c2));
+            let cos_d = ((wi + wo).length() * 0.5).min(1.0);
+            let r = fresnel.amplitude(cos_d);
+            let p = (r * f3).powi(2) * acc.norm_sqr() * c1 / c2;
+            if p > 0.0 && p.is_finite() {
+                out(wo, p.min(1.0));
             }
         }
+    }
+
+    /// How many orders can carry power (see [`Series::orders`]).
+    pub fn active_orders(&self) -> usize {
+        self.active.len()
     }
 
     /// Samples per side of the surface the terms came from.

@@ -4,8 +4,8 @@
 //! - **Build.** A scatterer (the lattice series, the geometric limit, the quadrature, or any
 //!   f(wi, wo)) gives the power each incident direction sends into each outgoing cell; averaged
 //!   over `samples`² stratified incident directions per cell it is the cell-to-cell transfer
-//!   E_ij. The BRDF value of the pair is f_ij = E_ij / ∫_j cos θ dω (so ∫ f cos dω over a cell is
-//!   exactly the power it receives). The table is then symmetrized, f_ij ← (f_ij + f_ji)/2 —
+//!   E_ij. The BRDF value of the pair is f_ij = E_ij / ∫ B_j cos θ dω, B_j the interpolation tent
+//!   of cell j's centre, so the *interpolated* lobe carries exactly the power the cells received. The table is then symmetrized, f_ij ← (f_ij + f_ji)/2 —
 //!   the true BRDF is reciprocal, so this only removes sampling noise and makes lookups exactly
 //!   reciprocal — and rows whose albedo exceeds 1 (the Kirchhoff approximation's lack of
 //!   shadowing at grazing angles) are scaled down symmetrically until none does.
@@ -13,12 +13,19 @@
 //!   bilinear in (θ, φ) of wo (16 taps), φ wrapping around, θ clamped at the pole and horizon.
 //! - **Sampling.** wi's four neighbouring incident cells are chosen with their bilinear weights;
 //!   each has a CDF over outgoing cells ∝ luminance(f_ij) · ∫_j cos dω; the direction is uniform
-//!   in solid angle within the chosen cell. The pdf is that mixture, evaluated exactly.
+//!   in solid angle within the chosen cell (cells are weighed by the larger of their value and a
+//!   3 × 3 blur, since the interpolant spreads into neighbours); 2% of the samples are
+//!   cosine-weighted instead (a defensive mixture). The pdf is that mixture, evaluated exactly.
 
 use super::cells::Cells;
 use crate::math::Rgb;
 use glam::DVec3;
 use rayon::prelude::*;
+use std::f64::consts::FRAC_1_PI;
+
+/// The share of cosine-weighted hemisphere sampling mixed into the table's sampling, so no
+/// direction where the interpolated f is positive has a tiny pdf.
+pub const DEFENSIVE: f64 = 0.02;
 
 /// A tabulated RGB BRDF over cell pairs.
 #[derive(Clone, Debug)]
@@ -67,11 +74,12 @@ impl Table {
     /// A table from per-channel transfer matrices (see [`transfer`]).
     pub fn from_transfer(cells: Cells, e: [&[f64]; 3]) -> Table {
         let n = cells.count();
+        let basis: Vec<f64> = (0..n).map(|j| cells.basis_projected(j)).collect();
         let mut f = vec![[0.0f64; 3]; n * n];
         for (c, ec) in e.iter().enumerate() {
             for i in 0..n {
                 for j in 0..n {
-                    f[i * n + j][c] = ec[i * n + j] / cells.projected(j);
+                    f[i * n + j][c] = ec[i * n + j] / basis[j];
                 }
             }
         }
@@ -98,7 +106,11 @@ impl Table {
                 f[j * n + i] = m;
             }
         }
-        let proj: Vec<f64> = (0..n).map(|j| cells.projected(j)).collect();
+        // Energies are those of the interpolant (see Cells::basis_projected).
+        let band: Vec<f64> = (0..cells.n_theta)
+            .map(|t| cells.basis_projected(t * cells.n_phi))
+            .collect();
+        let proj: Vec<f64> = (0..n).map(|j| band[j / cells.n_phi]).collect();
         let albedo = |f: &[[f64; 3]], i: usize| {
             let mut a = [0.0; 3];
             for j in 0..n {
@@ -135,10 +147,29 @@ impl Table {
         if worst > 1.0 {
             f.iter_mut().flatten().for_each(|x| *x /= worst);
         }
+        let (nt, np) = (cells.n_theta as i64, cells.n_phi as i64);
         let cdf = (0..n)
             .map(|i| {
+                let lum = |j: usize| f[i * n + j].iter().sum::<f64>() / 3.0;
+                // The interpolant spreads a cell's value into its 8 neighbours: weigh each cell
+                // by the larger of its own value and a [1 2 1] ⊗ [1 2 1] / 16 blur, so the pdf is
+                // positive wherever the interpolated f is.
                 let w: Vec<f64> = (0..n)
-                    .map(|j| (f[i * n + j].iter().sum::<f64>() / 3.0) * proj[j])
+                    .map(|j| {
+                        let (t, p) = ((j / np as usize) as i64, (j % np as usize) as i64);
+                        let mut blur = 0.0;
+                        for dt in -1i64..=1 {
+                            for dp in -1i64..=1 {
+                                let tt = (t + dt).clamp(0, nt - 1);
+                                let pp = (p + dp).rem_euclid(np);
+                                let wt = [1.0, 2.0, 1.0][(dt + 1) as usize]
+                                    * [1.0, 2.0, 1.0][(dp + 1) as usize]
+                                    / 16.0;
+                                blur += wt * lum((tt * np + pp) as usize);
+                            }
+                        }
+                        lum(j).max(blur) * proj[j]
+                    })
                     .collect();
                 let total: f64 = w.iter().sum();
                 if !(total > 0.0) {
@@ -179,11 +210,14 @@ impl Table {
         &self.f
     }
 
-    /// Directional albedo of incident cell `i` (per channel): Σ_j f_ij ∫_j cos dω.
+    /// Directional albedo of incident cell `i`'s centre (per channel): Σ_j f_ij ∫ B_j cos dω.
     pub fn albedo(&self, i: usize) -> Rgb {
         let mut a = Rgb::ZERO;
+        let band: Vec<f32> = (0..self.cells.n_theta)
+            .map(|t| self.cells.basis_projected(t * self.cells.n_phi) as f32)
+            .collect();
         for j in 0..self.cells.count() {
-            let p = self.cells.projected(j) as f32;
+            let p = band[j / self.cells.n_phi];
             a += Rgb::new(
                 self.value(i, j, 0),
                 self.value(i, j, 1),
@@ -243,6 +277,19 @@ impl Table {
         (nb, total)
     }
 
+    /// The table part of the density (without the defensive share), constant over cell `j`.
+    pub fn cell_pdf(&self, wi: DVec3, j: usize) -> f64 {
+        let (nb, total) = self.rows(wi);
+        if !(wi.z > 0.0 && total > 0.0) {
+            return 0.0;
+        }
+        let p: f64 = nb
+            .iter()
+            .map(|(i, w)| w / total * self.cell_prob(*i, j))
+            .sum();
+        p / self.cells.solid_angle(j)
+    }
+
     /// Density of [`Table::sample`] choosing `wo` given `wi`.
     pub fn pdf(&self, wi: DVec3, wo: DVec3) -> f64 {
         if !(wi.z > 0.0 && wo.z > 0.0) {
@@ -257,7 +304,7 @@ impl Table {
             .iter()
             .map(|(i, w)| w / total * self.cell_prob(*i, j))
             .sum();
-        p / self.cells.solid_angle(j)
+        (1.0 - DEFENSIVE) * p / self.cells.solid_angle(j) + DEFENSIVE * wo.z * FRAC_1_PI
     }
 
     /// Samples an outgoing direction for `wi` from a uniform point of [0, 1)²; `None` when no
@@ -270,6 +317,17 @@ impl Table {
         if !(total > 0.0) {
             return None;
         }
+        if u0 < DEFENSIVE {
+            // Cosine-weighted hemisphere (Malley), the defensive part of the mixture.
+            let a = u0 / DEFENSIVE;
+            let (r, phi) = (a.sqrt(), 2.0 * std::f64::consts::PI * u1);
+            return Some(DVec3::new(
+                r * phi.cos(),
+                r * phi.sin(),
+                (1.0 - a).max(0.0).sqrt(),
+            ));
+        }
+        let u0 = (u0 - DEFENSIVE) / (1.0 - DEFENSIVE);
         // Pick a neighbouring row by its weight, reusing the rest of u0.
         let mut x = u0 * total;
         let mut row = nb[0].0;

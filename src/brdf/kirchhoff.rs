@@ -1,0 +1,329 @@
+//! `kirchhoff`: a lighting model computed from a microsurface with the Kirchhoff integral (the
+//! paper's eq. 5), tabulated once over hemisphere cells of incident × outgoing directions (cached
+//! on disk) and interpolated in the surface frame at render time. See [`crate::kirchhoff`] for the
+//! methods and [`crate::kirchhoff::table`] for the table, its interpolation and its sampling.
+//!
+//! Parameters:
+//! - `microsurface` (table or Lua function `h(x, y)`, required): the height field, in µm — see
+//!   [`crate::microsurface`].
+//! - `conductor` (boolean, default `true` unless `ior` is given): the paper's perfect conductor
+//!   (η → ∞, |R| = 1).
+//! - `ior` (number > 0 or `{n, k}`): relative index of refraction; `{n, k}` is a complex index
+//!   (a metal).
+//! - `fresnel` (`"unpolarized"` | `"kajiya"`, default `"unpolarized"`): the physical unpolarized
+//!   reflectance or the paper's A1 (real `ior` only).
+//! - `wavelengths` (µm: a number or a list, default `{0.65, 0.55, 0.45}`): one value → grey;
+//!   three → the R, G, B channels; any other count → through the CIE 1931 functions to sRGB.
+//! - `spectral` (integer in [4, 64]): that many wavelengths over 0.38–0.78 µm through the CIE 1931
+//!   functions (smooth diffraction colours); overrides `wavelengths`.
+//! - `cells` ({theta, phi}, default {16, 64}): cells per hemisphere (the paper used 5 × 20).
+//! - `method` (`"auto"` | `"fft"` | `"geometric"` | `"quadrature"`, default `"auto"`): the FFT +
+//!   Taylor series over diffraction orders (wave optics; needs 2k·max|h − mean| ≤ 22), the
+//!   geometric-optics limit (rough surfaces), or the direct quadrature of eq. 5 with per-point
+//!   Fresnel (the slow reference). `auto` takes the series where it converges, else geometric.
+//! - `realizations` (integer in [1, 256], default 1, 4 for random surfaces): surface realizations
+//!   averaged (random surfaces only: removes speckle).
+//! - `samples` (integer in [1, 8], default 2): incident directions per cell side averaged.
+
+use super::tabulated::{read_cells, TableBrdf};
+use super::BrdfRef;
+use crate::kirchhoff::cache::{self, Key};
+use crate::kirchhoff::cells::Cells;
+use crate::kirchhoff::fresnel::{Fresnel, Lut};
+use crate::kirchhoff::geometric::Facets;
+use crate::kirchhoff::lattice::{Series, MAX_SERIES_X};
+use crate::kirchhoff::quadrature;
+use crate::kirchhoff::table::{transfer, Table};
+use crate::math::spectrum;
+use crate::microsurface::{self, HeightField};
+use crate::scene::params::Params;
+use crate::scene::value::Value;
+use anyhow::Result;
+use glam::DVec3;
+use num_complex::Complex64;
+use std::f64::consts::PI;
+use std::sync::Arc;
+
+/// Default cells per hemisphere.
+pub const DEFAULT_CELLS: Cells = Cells {
+    n_theta: 16,
+    n_phi: 64,
+};
+
+/// How the integral is computed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// Series where it converges, else geometric.
+    Auto,
+    /// FFT + Taylor series over the diffraction orders.
+    Fft,
+    /// Geometric optics (facets).
+    Geometric,
+    /// Direct quadrature of eq. 5 at every diffraction order (slow).
+    Quadrature,
+}
+
+/// Everything a table depends on besides the heights.
+#[derive(Clone, Debug)]
+pub struct Settings {
+    /// Fresnel model.
+    pub fresnel: Fresnel,
+    /// Wavelengths in µm.
+    pub wavelengths: Vec<f64>,
+    /// RGB weight of each wavelength.
+    pub weights: Vec<[f64; 3]>,
+    /// Cells per hemisphere.
+    pub cells: Cells,
+    /// Method.
+    pub method: Method,
+    /// Incident samples per cell side.
+    pub samples: usize,
+}
+
+impl Settings {
+    fn key(&self, surfaces: &[HeightField]) -> String {
+        let mut k = Key::new()
+            .text("fresnel", &format!("{:?}", self.fresnel))
+            .numbers("wavelengths", &self.wavelengths)
+            .numbers(
+                "weights",
+                &self.weights.iter().flatten().copied().collect::<Vec<_>>(),
+            )
+            .numbers(
+                "cells",
+                &[self.cells.n_theta as f64, self.cells.n_phi as f64],
+            )
+            .text("method", &format!("{:?}", self.method))
+            .numbers("samples", &[self.samples as f64]);
+        for hf in surfaces {
+            k = k
+                .numbers("size", &[hf.size, hf.n as f64])
+                .numbers("h", &hf.h);
+        }
+        k.finish()
+    }
+}
+
+/// The method `auto` picks for a surface at wavelength `lambda`.
+pub fn auto_method(hf: &HeightField, lambda: f64) -> Method {
+    let x = 2.0 * (2.0 * PI / lambda) * hf.max_deviation();
+    if x <= MAX_SERIES_X {
+        Method::Fft
+    } else {
+        Method::Geometric
+    }
+}
+
+/// The transfer matrix of one surface at one wavelength.
+fn surface_transfer(hf: &HeightField, lambda: f64, s: &Settings) -> Vec<f64> {
+    let method = match s.method {
+        Method::Auto => auto_method(hf, lambda),
+        m => m,
+    };
+    let k = 2.0 * PI / lambda;
+    let half = (2.0 * hf.size / lambda).ceil() as usize + 1;
+    let lut = Lut::new(&s.fresnel);
+    match method {
+        Method::Fft | Method::Auto => match Series::new(hf, 2.0 * k, half) {
+            Some(series) => transfer(s.cells, s.samples, |wi, out| {
+                series.orders(wi, lambda, &lut, &mut *out)
+            }),
+            None => geometric_transfer(hf, s),
+        },
+        Method::Geometric => geometric_transfer(hf, s),
+        Method::Quadrature => {
+            let step = lambda / hf.size;
+            transfer(s.cells, s.samples, |wi, out| {
+                let reach = (2.0 / step).ceil() as i64;
+                for n in -reach..=reach {
+                    for m in -reach..=reach {
+                        let ox = -wi.x - step * m as f64;
+                        let oy = -wi.y - step * n as f64;
+                        let s2 = ox * ox + oy * oy;
+                        if s2 >= 1.0 {
+                            continue;
+                        }
+                        let wo = DVec3::new(ox, oy, (1.0 - s2).sqrt());
+                        out(
+                            wo,
+                            quadrature::power(hf, lambda, &s.fresnel, wi, wo).min(1.0),
+                        );
+                    }
+                }
+            })
+        }
+    }
+}
+
+fn geometric_transfer(hf: &HeightField, s: &Settings) -> Vec<f64> {
+    let facets = Facets::new(hf);
+    let lut = Lut::new(&s.fresnel);
+    transfer(s.cells, s.samples, |wi, out| {
+        facets.scatter(wi, &lut, &mut *out)
+    })
+}
+
+/// Tabulates `surfaces` (realizations, averaged) with `s`.
+pub fn tabulate(surfaces: &[HeightField], s: &Settings) -> Table {
+    let n2 = s.cells.count() * s.cells.count();
+    let mut rgb = [vec![0.0; n2], vec![0.0; n2], vec![0.0; n2]];
+    for (li, &lambda) in s.wavelengths.iter().enumerate() {
+        let mut e = vec![0.0; n2];
+        for hf in surfaces {
+            let t = surface_transfer(hf, lambda, s);
+            e.iter_mut()
+                .zip(&t)
+                .for_each(|(a, b)| *a += b / surfaces.len() as f64);
+        }
+        for (c, channel) in rgb.iter_mut().enumerate() {
+            let w = s.weights[li][c];
+            channel.iter_mut().zip(&e).for_each(|(a, b)| *a += w * b);
+        }
+    }
+    Table::from_transfer(s.cells, [&rgb[0], &rgb[1], &rgb[2]])
+}
+
+/// Reads the Fresnel parameters.
+fn read_fresnel(p: &mut Params) -> Result<Fresnel> {
+    let has_ior = p.has("ior");
+    let conductor = p.bool_or("conductor", !has_ior)?;
+    let kajiya = p.choice("fresnel", &["unpolarized", "kajiya"])? == "kajiya";
+    if conductor {
+        if has_ior {
+            return Err(p.error_at(
+                "conductor",
+                "give either conductor = true or an ior, not both",
+            ));
+        }
+        return Ok(Fresnel::Conductor);
+    }
+    if !has_ior {
+        return Err(p.error_at("ior", "missing (conductor = false needs an ior)"));
+    }
+    let eta = match p.peek("ior") {
+        Some(Value::List(_)) => {
+            let v = p.numbers("ior", 2)?.expect("present");
+            Complex64::new(v[0], v[1])
+        }
+        _ => Complex64::new(p.number("ior")?, 0.0),
+    };
+    if !(eta.re > 0.0 && eta.im >= 0.0 && eta.re <= 1e4 && eta.im <= 1e4)
+        || eta.re == 1.0 && eta.im == 0.0
+    {
+        return Err(p.error_at(
+            "ior",
+            &format!(
+                "expected n in (0, 1e4], n ≠ 1, and k in [0, 1e4], got {} + {}i",
+                eta.re, eta.im
+            ),
+        ));
+    }
+    if kajiya {
+        if eta.im != 0.0 {
+            return Err(p.error_at(
+                "fresnel",
+                "the paper's A1 is for dielectrics: give a real ior",
+            ));
+        }
+        return Ok(Fresnel::Kajiya(eta.re));
+    }
+    Ok(Fresnel::Complex(eta))
+}
+
+/// Reads the wavelengths and their RGB weights.
+fn read_wavelengths(p: &mut Params) -> Result<(Vec<f64>, Vec<[f64; 3]>)> {
+    if p.has("spectral") {
+        let n = p.integer_or("spectral", 16, 4, 64)? as usize;
+        if p.has("wavelengths") && p.peek("wavelengths").is_some() {
+            return Err(p.error_at("spectral", "give either spectral or wavelengths, not both"));
+        }
+        let ls = spectrum::spectral_wavelengths(n);
+        let w = spectrum::rgb_weights(&ls);
+        return Ok((ls, w));
+    }
+    let ls = match p.take("wavelengths") {
+        None => vec![0.65, 0.55, 0.45],
+        Some(Value::Number(x)) => vec![x],
+        Some(Value::List(l)) => l
+            .iter()
+            .map(|v| match v {
+                Value::Number(x) => Ok(*x),
+                other => Err(p.error_at(
+                    "wavelengths",
+                    &format!("expected numbers (µm), got {}", other.show()),
+                )),
+            })
+            .collect::<Result<Vec<f64>>>()?,
+        Some(other) => {
+            return Err(p.error_at(
+                "wavelengths",
+                &format!(
+                    "expected a wavelength or a list of them (µm), got {}",
+                    other.show()
+                ),
+            ))
+        }
+    };
+    if ls.is_empty() || ls.len() > 64 || ls.iter().any(|l| !(0.1..=20.0).contains(l)) {
+        return Err(p.error_at(
+            "wavelengths",
+            &format!("expected 1 to 64 wavelengths in [0.1, 20] µm, got {ls:?}"),
+        ));
+    }
+    let w = match ls.len() {
+        1 => vec![[1.0; 3]],
+        3 => vec![[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        _ => spectrum::rgb_weights(&ls),
+    };
+    Ok((ls, w))
+}
+
+/// Builds a `kirchhoff` BRDF (tabulating, or reading the table from the cache).
+pub fn build(p: &mut Params) -> Result<BrdfRef> {
+    let fresnel = read_fresnel(p)?;
+    let (wavelengths, weights) = read_wavelengths(p)?;
+    let cells = read_cells(p, DEFAULT_CELLS)?;
+    let method = match p
+        .choice("method", &["auto", "fft", "geometric", "quadrature"])?
+        .as_str()
+    {
+        "fft" => Method::Fft,
+        "geometric" => Method::Geometric,
+        "quadrature" => Method::Quadrature,
+        _ => Method::Auto,
+    };
+    let samples = p.integer_or("samples", 2, 1, 8)? as usize;
+    let lambda_min = wavelengths.iter().copied().fold(f64::INFINITY, f64::min);
+    let ms = microsurface::read(p, "microsurface", lambda_min)?;
+    let default_real = if ms.surface.is_random() { 4 } else { 1 };
+    let realizations = p.integer_or("realizations", default_real, 1, 256)? as u64;
+    if method == Method::Fft {
+        let k = 2.0 * PI / lambda_min;
+        let x = 2.0 * k * ms.heights.max_deviation();
+        if x > MAX_SERIES_X {
+            return Err(p.error_at(
+                "method",
+                &format!(
+                    "the series needs 2k·max|h − mean| ≤ {MAX_SERIES_X}, this surface has {x:.1} at λ = {lambda_min} µm: use \"geometric\" or \"auto\""
+                ),
+            ));
+        }
+    }
+    let mut surfaces = vec![ms.heights.clone()];
+    if ms.surface.is_random() {
+        for r in 1..realizations {
+            surfaces.push(ms.surface.realization(ms.grid, r)?);
+        }
+    }
+    let settings = Settings {
+        fresnel,
+        wavelengths,
+        weights,
+        cells,
+        method,
+        samples,
+    };
+    let key = settings.key(&surfaces);
+    let table = cache::get_or_build(&key, || tabulate(&surfaces, &settings));
+    Ok(Arc::new(TableBrdf::new(Arc::new(table))))
+}
