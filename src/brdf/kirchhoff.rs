@@ -24,6 +24,8 @@
 //! - `realizations` (integer in [1, 256], default 1, 4 for random surfaces): surface realizations
 //!   averaged (random surfaces only: removes speckle).
 //! - `samples` (integer in [1, 8], default 2): incident directions per cell side averaged.
+//! - `diffuse` (color or color map, default 0): a Lambertian base (dyed fibres, paint) that
+//!   receives the light the microsurface does not reflect (see [`TableBrdf::with_diffuse`]).
 
 use super::tabulated::{read_cells, TableBrdf};
 use super::BrdfRef;
@@ -163,14 +165,26 @@ fn geometric_transfer(hf: &HeightField, s: &Settings) -> Vec<f64> {
     })
 }
 
-/// Tabulates `surfaces` (realizations, averaged) with `s`.
+/// Tabulates `surfaces` (realizations, averaged) with `s`. The geometric limit does not depend on
+/// the wavelength (the Fresnel index is the same for all), so it is computed once per surface.
 pub fn tabulate(surfaces: &[HeightField], s: &Settings) -> Table {
     let n2 = s.cells.count() * s.cells.count();
     let mut rgb = [vec![0.0; n2], vec![0.0; n2], vec![0.0; n2]];
+    let mut geometric: Vec<Option<Vec<f64>>> = vec![None; surfaces.len()];
     for (li, &lambda) in s.wavelengths.iter().enumerate() {
         let mut e = vec![0.0; n2];
-        for hf in surfaces {
-            let t = surface_transfer(hf, lambda, s);
+        for (si, hf) in surfaces.iter().enumerate() {
+            let method = match s.method {
+                Method::Auto => auto_method(hf, lambda),
+                m => m,
+            };
+            let t = if method == Method::Geometric {
+                geometric[si]
+                    .get_or_insert_with(|| geometric_transfer(hf, s))
+                    .clone()
+            } else {
+                surface_transfer(hf, lambda, s)
+            };
             e.iter_mut()
                 .zip(&t)
                 .for_each(|(a, b)| *a += b / surfaces.len() as f64);
@@ -293,6 +307,7 @@ pub fn build(p: &mut Params) -> Result<BrdfRef> {
         _ => Method::Auto,
     };
     let samples = p.integer_or("samples", 2, 1, 8)? as usize;
+    let diffuse = p.texture_or("diffuse", crate::math::Rgb::ZERO, 1.0)?;
     let lambda_min = wavelengths.iter().copied().fold(f64::INFINITY, f64::min);
     let ms = microsurface::read(p, "microsurface", lambda_min)?;
     let default_real = if ms.surface.is_random() { 4 } else { 1 };
@@ -325,5 +340,7 @@ pub fn build(p: &mut Params) -> Result<BrdfRef> {
     };
     let key = settings.key(&surfaces);
     let table = cache::get_or_build(&key, || tabulate(&surfaces, &settings));
-    Ok(Arc::new(TableBrdf::new(Arc::new(table))))
+    Ok(Arc::new(
+        TableBrdf::new(Arc::new(table)).with_diffuse(diffuse),
+    ))
 }

@@ -18,32 +18,106 @@ use crate::kirchhoff::table::Table;
 use crate::math::{Rgb, Vec2, Vec3};
 use crate::scene::params::Params;
 use crate::scene::value::Value;
+use crate::texture::Texture;
 use anyhow::{anyhow, Result};
 use glam::DVec3;
 use mlua::MultiValue;
 use std::sync::Arc;
 
-/// A BRDF that looks its values up in a [`Table`].
+/// A BRDF that looks its values up in a [`Table`], optionally over a diffuse base.
 pub struct TableBrdf {
     /// The table.
     pub table: Arc<Table>,
     albedo: Rgb,
+    diffuse: Option<Diffuse>,
+}
+
+/// A Lambertian base under a tabulated surface: it receives what the surface does not reflect,
+/// f_d = ρd (1 − a(wi)) (1 − a(wo)) / (π (1 − Ā)) with a the table's directional albedo and Ā its
+/// cosine-weighted mean — reciprocal, and the total never exceeds 1 when ρd ≤ 1.
+struct Diffuse {
+    color: Texture,
+    /// Directional albedo per incident cell.
+    cell_albedo: Vec<Rgb>,
+    /// 1 / (π (1 − Ā)) per channel.
+    norm: Rgb,
 }
 
 impl TableBrdf {
     /// Wraps `table`.
     pub fn new(table: Arc<Table>) -> TableBrdf {
         let albedo = table.albedo(table.cells.index_of(DVec3::Z));
-        TableBrdf { table, albedo }
+        TableBrdf {
+            table,
+            albedo,
+            diffuse: None,
+        }
+    }
+
+    /// Adds a diffuse base of reflectance `color` (components in [0, 1]).
+    pub fn with_diffuse(mut self, color: Texture) -> TableBrdf {
+        if color.constant() == Some(Rgb::ZERO) {
+            return self;
+        }
+        let cells = self.table.cells;
+        let cell_albedo: Vec<Rgb> = (0..cells.count())
+            .map(|i| self.table.albedo(i).clamp(Rgb::ZERO, Rgb::ONE))
+            .collect();
+        let mut mean = Rgb::ZERO;
+        for (i, a) in cell_albedo.iter().enumerate() {
+            mean += *a * (cells.projected(i) / std::f64::consts::PI) as f32;
+        }
+        let norm = (Rgb::ONE - mean).max(Rgb::splat(1e-4)).recip() * std::f32::consts::FRAC_1_PI;
+        self.diffuse = Some(Diffuse {
+            color,
+            cell_albedo,
+            norm,
+        });
+        self
+    }
+
+    /// The table's interpolated directional albedo at `w`.
+    fn dir_albedo(d: &Diffuse, cells: &crate::kirchhoff::cells::Cells, w: DVec3) -> Rgb {
+        cells
+            .neighbours(w)
+            .iter()
+            .map(|(i, wt)| d.cell_albedo[*i] * *wt as f32)
+            .sum()
+    }
+
+    /// The diffuse term (when `wo` is given) and the probability of sampling it, for unit wi.
+    fn diffuse_at(&self, wi: DVec3, wo: Option<DVec3>, uv: Vec2) -> (Rgb, f64) {
+        let Some(d) = &self.diffuse else {
+            return (Rgb::ZERO, 0.0);
+        };
+        let cells = &self.table.cells;
+        let rho = d.color.at(uv).clamp(Rgb::ZERO, Rgb::ONE);
+        let ai = Self::dir_albedo(d, cells, wi);
+        let kd = rho * (Rgb::ONE - ai);
+        let sd = kd.element_sum() as f64;
+        let ss = ai.element_sum() as f64;
+        let q = if sd <= 0.0 {
+            0.0
+        } else {
+            (sd / (sd + ss)).clamp(0.05, 0.95)
+        };
+        let f = match wo {
+            Some(wo) if wo.z > 0.0 && wi.z > 0.0 => {
+                kd * (Rgb::ONE - Self::dir_albedo(d, cells, wo)) * d.norm
+            }
+            _ => Rgb::ZERO,
+        };
+        (f, q)
     }
 }
 
 impl Brdf for TableBrdf {
-    fn eval(&self, wi: Vec3, wo: Vec3, _uv: Vec2) -> Rgb {
-        let f = self.table.eval(
+    fn eval(&self, wi: Vec3, wo: Vec3, uv: Vec2) -> Rgb {
+        let (wi, wo) = (
             wi.as_dvec3().normalize_or_zero(),
             wo.as_dvec3().normalize_or_zero(),
         );
+        let f = self.table.eval(wi, wo) + self.diffuse_at(wi, Some(wo), uv).0;
         if f.is_finite() {
             f.max(Rgb::ZERO)
         } else {
@@ -51,11 +125,16 @@ impl Brdf for TableBrdf {
         }
     }
 
-    fn pdf(&self, wi: Vec3, wo: Vec3, _uv: Vec2) -> f32 {
-        let p = self.table.pdf(
+    fn pdf(&self, wi: Vec3, wo: Vec3, uv: Vec2) -> f32 {
+        let (wi, wo) = (
             wi.as_dvec3().normalize_or_zero(),
             wo.as_dvec3().normalize_or_zero(),
         );
+        let mut p = self.table.pdf(wi, wo);
+        let q = self.diffuse_at(wi, None, uv).1;
+        if q > 0.0 && wo.z > 0.0 {
+            p = (1.0 - q) * p + q * wo.z * std::f64::consts::FRAC_1_PI;
+        }
         if p.is_finite() {
             p.min(f32::MAX as f64) as f32
         } else {
@@ -65,7 +144,17 @@ impl Brdf for TableBrdf {
 
     fn sample(&self, wi: Vec3, u: Vec2, uv: Vec2) -> Option<BrdfSample> {
         let wi64 = wi.as_dvec3().try_normalize()?;
-        let wo = self.table.sample(wi64, u.x as f64, u.y as f64)?.as_vec3();
+        if !(wi64.z > 0.0) {
+            return None;
+        }
+        let q = self.diffuse_at(wi64, None, uv).1;
+        let wo = if (u.x as f64) < q {
+            let ux = ((u.x as f64 / q) as f32).min(1.0 - f32::EPSILON);
+            crate::math::sampling::cosine_hemisphere(Vec2::new(ux, u.y))
+        } else {
+            let ux = (u.x as f64 - q) / (1.0 - q);
+            self.table.sample(wi64, ux, u.y as f64)?.as_vec3()
+        };
         if !(wo.z > 0.0) {
             return None;
         }
@@ -81,8 +170,20 @@ impl Brdf for TableBrdf {
         true
     }
 
-    fn albedo(&self, _uv: Vec2) -> Rgb {
-        self.albedo
+    fn needs_uv(&self) -> bool {
+        self.diffuse
+            .as_ref()
+            .is_some_and(|d| !d.color.is_constant())
+    }
+
+    fn albedo(&self, uv: Vec2) -> Rgb {
+        match &self.diffuse {
+            None => self.albedo,
+            Some(d) => {
+                let a = self.albedo.clamp(Rgb::ZERO, Rgb::ONE);
+                a + d.color.at(uv) * (Rgb::ONE - a)
+            }
+        }
     }
 
     fn table(&self) -> Option<&Table> {
