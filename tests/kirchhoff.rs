@@ -133,3 +133,42 @@ fn the_series_refuses_surfaces_too_high_for_it() {
     let hf = HeightField::from_fn(64, 16.0, |x, _| 2.0 * (2.0 * PI * x / 4.0).cos());
     assert!(Series::new(&hf, 2.0 * 2.0 * PI / 0.5, 20).is_none());
 }
+
+#[test]
+fn the_series_agrees_with_the_quadrature_on_a_rough_patch() {
+    // A smooth random-looking surface (a sum of lattice sinusoids), g ≈ 1: many orders carry
+    // power. For a conductor the integration by parts behind the series is exact, so the two
+    // agree to discretization error; for glass the series' R(θd) stands in for the per-point
+    // Fresnel of the quadrature (within 10% here, orders up to 50° from the mirror direction).
+    let size = 8.0;
+    let waves = [
+        (1, 0, 0.03, 0.3),
+        (0, 2, 0.025, 1.1),
+        (3, 1, 0.02, 2.0),
+        (-2, 3, 0.015, 0.7),
+    ];
+    let hf = HeightField::from_fn(128, size, |x, y| {
+        waves
+            .iter()
+            .map(|&(m, n, a, ph)| a * (2.0 * PI * (m as f64 * x + n as f64 * y) / size + ph).cos())
+            .sum()
+    });
+    let lambda = 0.5;
+    let k = 2.0 * PI / lambda;
+    let s = Series::new(&hf, 2.0 * k, 40).unwrap();
+    let glass = Fresnel::Complex(Complex64::new(1.5, 0.0));
+    for (fresnel, tol) in [(Fresnel::Conductor, 0.01), (glass, 0.1)] {
+        for theta in [10.0, 40.0] {
+            let wi = dir(theta, 15.0);
+            let mut orders = all_orders(&s, wi, lambda, &fresnel);
+            orders.sort_by(|a, b| b.1.total_cmp(&a.1));
+            for (wo, p) in orders.iter().take(12) {
+                let q = quadrature::power(&hf, lambda, &fresnel, wi, *wo);
+                assert!(
+                    (q - p).abs() <= tol * p,
+                    "{fresnel:?} θ {theta}, wo {wo}: series {p:.5e}, quadrature {q:.5e}"
+                );
+            }
+        }
+    }
+}
