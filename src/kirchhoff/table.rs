@@ -27,6 +27,10 @@ use std::f64::consts::FRAC_1_PI;
 /// direction where the interpolated f is positive has a tiny pdf.
 pub const DEFENSIVE: f64 = 0.02;
 
+/// Albedos up to 1 + this are left alone (f32 rounding of a clamped table must not re-trigger the
+/// clamp when the table is read back).
+const ALBEDO_SLACK: f64 = 1e-5;
+
 /// A tabulated RGB BRDF over cell pairs.
 #[derive(Clone, Debug)]
 pub struct Table {
@@ -125,7 +129,7 @@ impl Table {
             let s: Vec<f64> = (0..n)
                 .map(|i| {
                     let a = albedo(&f, i);
-                    if a > 1.0 {
+                    if a > 1.0 + ALBEDO_SLACK {
                         clamped[i] = true;
                         (1.0 / a).sqrt()
                     } else {
@@ -144,9 +148,12 @@ impl Table {
         }
         // Whatever the iteration left above 1 (it converges slowly) goes by one global factor.
         let worst = (0..n).map(|i| albedo(&f, i)).fold(0.0, f64::max);
-        if worst > 1.0 {
+        if worst > 1.0 + ALBEDO_SLACK {
             f.iter_mut().flatten().for_each(|x| *x /= worst);
         }
+        // Quantize to the stored precision first, so a table read back from the cache (f32)
+        // builds exactly the same sampling CDFs as the freshly tabulated one.
+        f.iter_mut().flatten().for_each(|x| *x = *x as f32 as f64);
         let (nt, np) = (cells.n_theta as i64, cells.n_phi as i64);
         let cdf = (0..n)
             .map(|i| {
