@@ -16,7 +16,7 @@
 //!   three → the R, G, B channels; any other count → through the CIE 1931 functions to sRGB.
 //! - `spectral` (integer in [4, 64]): that many wavelengths over 0.38–0.78 µm through the CIE 1931
 //!   functions (smooth diffraction colours); overrides `wavelengths`.
-//! - `cells` ({theta, phi}, default {16, 64}): cells per hemisphere (the paper used 5 × 20).
+//! - `cells` ({theta, phi}, default {24, 96}): cells per hemisphere (the paper used 5 × 20).
 //! - `method` (`"auto"` | `"fft"` | `"geometric"` | `"quadrature"`, default `"auto"`): the FFT +
 //!   Taylor series over diffraction orders (wave optics; needs 2k·max|h − mean| ≤ 22), the
 //!   geometric-optics limit (rough surfaces), or the direct quadrature of eq. 5 with per-point
@@ -46,10 +46,11 @@ use num_complex::Complex64;
 use std::f64::consts::PI;
 use std::sync::Arc;
 
-/// Default cells per hemisphere.
+/// Default cells per hemisphere, chosen by measurement on `fig6_weave.lua` (benches/fig6_tables):
+/// 24 × 96 lowers the image error by a third against 16 × 64 for 3× the (cached) tabulation time.
 pub const DEFAULT_CELLS: Cells = Cells {
-    n_theta: 16,
-    n_phi: 64,
+    n_theta: 24,
+    n_phi: 96,
 };
 
 /// How the integral is computed.

@@ -5,9 +5,10 @@
 //!   metal, or a dielectric with κ = 0), unpolarized: R = (|r⊥|² + |r∥|²) / 2 — the physical
 //!   default.
 //! - [`Fresnel::Kajiya`]: the paper's formula (A1) for a dielectric, which is the mean of the two
-//!   *amplitude* coefficients, (r⊥ + r∥)/2, squared for power. It is smaller than the physical
-//!   unpolarized reflectance away from normal incidence (e.g. glass at 60°: 0.0422 vs 0.0892)
-//!   and vanishes at Brewster's angle. (Its printed r∥ has a typo in the denominator; the
+//!   *amplitude* coefficients, (r⊥ + r∥)/2, squared for power. The two cancel at normal
+//!   incidence, so A1 gives no reflection there and stays below the physical unpolarized
+//!   reflectance at every angle, meeting it only at grazing (glass: 0 vs 0.040 at 0°, 0.054 vs
+//!   0.089 at 60°, 0.372 vs 0.388 at 80°). (Its printed r∥ has a typo in the denominator; the
 //!   standard one is η2 cos θi + η1 cos θt, which is what (A1) actually simplifies from.)
 
 use num_complex::Complex64;
@@ -176,11 +177,15 @@ mod tests {
                 );
             }
         }
-        // Brewster's angle: r∥ = 0, so A1 = r⊥/2 there, and A1 vanishes where r⊥ = −r∥.
+        // A1 vanishes at normal incidence and stays below the physical reflectance.
         let glass = Fresnel::Kajiya(1.5);
         let phys = Fresnel::Complex(Complex64::new(1.5, 0.0));
-        let c60 = 0.5;
-        assert!(glass.reflectance(c60) < phys.reflectance(c60));
+        assert!(glass.reflectance(1.0) < 1e-12);
+        assert!((glass.reflectance(0.5) - 0.0535).abs() < 1e-3);
+        for k in 0..100 {
+            let c = k as f64 / 100.0;
+            assert!(glass.reflectance(c) <= phys.reflectance(c) + 1e-12);
+        }
     }
 
     #[test]

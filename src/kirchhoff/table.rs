@@ -42,6 +42,8 @@ pub struct Table {
     cdf: Vec<Vec<f32>>,
     /// Rows scaled down by the energy clamp.
     clamped_rows: usize,
+    /// ∫ B_j cos dω per θ band (see [`Cells::basis_projected`]).
+    band_basis: Vec<f64>,
 }
 
 /// The transfer matrix E_ij (row-major, `count`²) of a scatterer: `scatter(wi, out)` calls
@@ -199,6 +201,7 @@ impl Table {
             f: f.iter().flat_map(|v| v.map(|x| x as f32)).collect(),
             cdf,
             clamped_rows: clamped.iter().filter(|&&c| c).count(),
+            band_basis: band,
         }
     }
 
@@ -220,11 +223,8 @@ impl Table {
     /// Directional albedo of incident cell `i`'s centre (per channel): Σ_j f_ij ∫ B_j cos dω.
     pub fn albedo(&self, i: usize) -> Rgb {
         let mut a = Rgb::ZERO;
-        let band: Vec<f32> = (0..self.cells.n_theta)
-            .map(|t| self.cells.basis_projected(t * self.cells.n_phi) as f32)
-            .collect();
         for j in 0..self.cells.count() {
-            let p = band[j / self.cells.n_phi];
+            let p = self.band_basis[j / self.cells.n_phi] as f32;
             a += Rgb::new(
                 self.value(i, j, 0),
                 self.value(i, j, 1),

@@ -1,0 +1,6 @@
+-- expect: kirchhoff_fft.lua: materials.m.method: the series needs 2k·max|h − mean| ≤ 22
+return {
+  materials = { m = { type = "kirchhoff", method = "fft",
+    microsurface = { type = "threads", radius = 5, spacing = 10, size = 40 } } },
+  shapes = { { type = "sphere", material = "m" } },
+}
