@@ -5,6 +5,9 @@
 //!     cargo bench --bench bake_vs_exact [-- --spp 16 --size 512]
 
 use lustre::film::Image;
+
+mod common;
+use common::{arg, rmse};
 use lustre::render::{render, RenderOptions};
 use lustre::scene::{exact, load, LoadOptions};
 use std::path::Path;
@@ -54,25 +57,6 @@ fn run(overrides: Vec<String>, spp: u32, size: u32) -> Run {
         render: t1.elapsed().as_secs_f64(),
         lua_calls: exact::exact_calls() - calls0,
     }
-}
-
-fn rmse(a: &Image, b: &Image) -> f64 {
-    let s: f64 = a
-        .pixels
-        .iter()
-        .zip(&b.pixels)
-        .map(|(p, q)| (*p - *q).length_squared() as f64)
-        .sum();
-    (s / (3 * a.pixels.len()) as f64).sqrt()
-}
-
-fn arg(name: &str, default: u32) -> u32 {
-    let args: Vec<String> = std::env::args().collect();
-    args.iter()
-        .position(|a| a == name)
-        .and_then(|i| args.get(i + 1))
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(default)
 }
 
 fn main() {

@@ -7,30 +7,14 @@
 //! Tables are tabulated fresh (the cache is turned off for this process).
 
 use lustre::film::Image;
+
+mod common;
+use common::{arg, rmse};
 use lustre::kirchhoff::cache;
 use lustre::render::{render, RenderOptions};
 use lustre::scene::{load, LoadOptions};
 use std::path::Path;
 use std::time::Instant;
-
-fn arg(name: &str, default: u32) -> u32 {
-    let args: Vec<String> = std::env::args().collect();
-    args.iter()
-        .position(|a| a == name)
-        .and_then(|i| args.get(i + 1))
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(default)
-}
-
-fn rmse(a: &Image, b: &Image) -> f64 {
-    let s: f64 = a
-        .pixels
-        .iter()
-        .zip(&b.pixels)
-        .map(|(p, q)| (*p - *q).length_squared() as f64)
-        .sum();
-    (s / (3 * a.pixels.len()) as f64).sqrt()
-}
 
 fn main() {
     std::env::set_var("LUSTRE_CACHE", "off");

@@ -114,7 +114,7 @@ fn main() {
     println!("| --- | --- | ---: | --- | ---: | ---: | ---: |");
     for (name, surf) in [
         ("smooth (g≈0.5)", &smooth as &dyn Fn(usize) -> HeightField),
-        ("rough (slopes≈0.5)", &rough),
+        ("rough (slopes≈0.2)", &rough),
     ] {
         for &cells in cell_sets {
             for &n in resolutions {

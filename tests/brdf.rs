@@ -4,10 +4,10 @@
 use glam::DVec3;
 use lustre::brdf::check::{
     chi2_test, direction, integrate_sphere, reciprocity_max_error, sanity_check,
-    weight_matches_eval, white_furnace, Domain,
+    weight_matches_eval, white_furnace, Domain, Mismatched,
 };
 use lustre::brdf::microfacet::{Distribution, Microfacet, Shadowing};
-use lustre::brdf::{Brdf, BrdfRef, BrdfSample, BRDFS};
+use lustre::brdf::{BrdfRef, BRDFS};
 use lustre::math::{Rgb, Vec2, Vec3};
 use lustre::scene::params::Params;
 use lustre::scene::value::Value;
@@ -121,29 +121,6 @@ fn microfacet_beckmann_isotropic_chi2() {
 #[test]
 fn microfacet_beckmann_anisotropic_chi2() {
     chi2_microfacets("beckmann", true);
-}
-
-/// Samples with one BRDF but reports the density of another: the χ² test must catch it.
-struct Mismatched {
-    sampler: BrdfRef,
-    density: BrdfRef,
-}
-
-impl Brdf for Mismatched {
-    fn eval(&self, wi: Vec3, wo: Vec3, uv: Vec2) -> Rgb {
-        self.density.eval(wi, wo, uv)
-    }
-    fn pdf(&self, wi: Vec3, wo: Vec3, uv: Vec2) -> f32 {
-        self.density.pdf(wi, wo, uv)
-    }
-    fn sample(&self, wi: Vec3, u: Vec2, uv: Vec2) -> Option<BrdfSample> {
-        let s = self.sampler.sample(wi, u, uv)?;
-        let pdf = self.density.pdf(wi, s.wo, uv);
-        (pdf > 0.0).then_some(BrdfSample { pdf, ..s })
-    }
-    fn albedo(&self, uv: Vec2) -> Rgb {
-        self.density.albedo(uv)
-    }
 }
 
 #[test]

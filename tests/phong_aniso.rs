@@ -4,10 +4,10 @@
 
 use lustre::brdf::check::{
     chi2_test_with, direction, integrate_sphere, reciprocity_max_error, sanity_check,
-    weight_matches_eval, white_furnace, Chi2Config, Domain, Pcg32,
+    weight_matches_eval, white_furnace, Chi2Config, Domain, Mismatched, Pcg32,
 };
 use lustre::brdf::phong_aniso::PhongAniso;
-use lustre::brdf::{Brdf, BrdfRef, BrdfSample, BRDFS};
+use lustre::brdf::{Brdf, BrdfRef, BRDFS};
 use lustre::math::{Rgb, Vec2, Vec3};
 use lustre::scene::params::Params;
 use lustre::scene::value::Value;
@@ -116,29 +116,6 @@ fn chi2_sharp() {
             direction(45.0, 30.0),
             &cfg,
         );
-    }
-}
-
-/// Samples with one BRDF but reports the density of another: the χ² test must catch it.
-struct Mismatched {
-    sampler: BrdfRef,
-    density: BrdfRef,
-}
-
-impl Brdf for Mismatched {
-    fn eval(&self, wi: Vec3, wo: Vec3, uv: Vec2) -> Rgb {
-        self.density.eval(wi, wo, uv)
-    }
-    fn pdf(&self, wi: Vec3, wo: Vec3, uv: Vec2) -> f32 {
-        self.density.pdf(wi, wo, uv)
-    }
-    fn sample(&self, wi: Vec3, u: Vec2, uv: Vec2) -> Option<BrdfSample> {
-        let s = self.sampler.sample(wi, u, uv)?;
-        let pdf = self.density.pdf(wi, s.wo, uv);
-        (pdf > 0.0).then_some(BrdfSample { pdf, ..s })
-    }
-    fn albedo(&self, uv: Vec2) -> Rgb {
-        self.density.albedo(uv)
     }
 }
 

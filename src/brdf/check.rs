@@ -26,7 +26,7 @@
 // `!(x > 0.0)` is deliberate throughout: NaN must take the rejecting branch.
 
 use super::Brdf;
-use crate::math::{Vec2, Vec3};
+use crate::math::{Rgb, Vec2, Vec3};
 use statrs::function::gamma::checked_gamma_ur;
 use std::f64::consts::PI;
 
@@ -628,4 +628,30 @@ pub fn sanity_check(brdf: &dyn Brdf, wi: Vec3, n: usize, seed: u64) -> Result<()
         }
     }
     Ok(())
+}
+
+/// Samples with one BRDF but reports the density of another: a χ² test must reject it (used to
+/// check that the tests have power).
+pub struct Mismatched {
+    /// The BRDF whose `sample` is used.
+    pub sampler: super::BrdfRef,
+    /// The BRDF whose `eval` and `pdf` are reported.
+    pub density: super::BrdfRef,
+}
+
+impl Brdf for Mismatched {
+    fn eval(&self, wi: Vec3, wo: Vec3, uv: Vec2) -> Rgb {
+        self.density.eval(wi, wo, uv)
+    }
+    fn pdf(&self, wi: Vec3, wo: Vec3, uv: Vec2) -> f32 {
+        self.density.pdf(wi, wo, uv)
+    }
+    fn sample(&self, wi: Vec3, u: Vec2, uv: Vec2) -> Option<super::BrdfSample> {
+        let s = self.sampler.sample(wi, u, uv)?;
+        let pdf = self.density.pdf(wi, s.wo, uv);
+        (pdf > 0.0).then_some(super::BrdfSample { pdf, ..s })
+    }
+    fn albedo(&self, uv: Vec2) -> Rgb {
+        self.density.albedo(uv)
+    }
 }

@@ -19,7 +19,7 @@ use super::{num, Grid, HeightField, Microsurface, MicrosurfaceRef};
 use crate::math::Vec2;
 use crate::scene::exact::LuaContext;
 use crate::scene::params::Params;
-use crate::scene::value::{show_number, Value};
+use crate::scene::value::show_number;
 use crate::script::Sandbox;
 use anyhow::{anyhow, Result};
 use mlua::Function;
@@ -40,13 +40,7 @@ pub struct LuaSurface {
 
 /// Builds a [`LuaSurface`] from a bag holding `fn` (at key path `fn_path`) and its options.
 pub fn from_table(p: &mut Params, fn_path: &str) -> Result<MicrosurfaceRef> {
-    let func = match p.take("fn") {
-        Some(Value::Function(f)) => f,
-        other => {
-            let got = other.map_or("nothing".to_string(), |v| v.show());
-            return Err(p.error_at("fn", &format!("expected a Lua function, got {got}")));
-        }
-    };
+    let func = p.function("fn")?;
     if p.has("type") {
         p.choice("type", &["lua"])?;
     }

@@ -68,6 +68,17 @@ impl Params {
         self.lua.as_ref()
     }
 
+    /// A required Lua function.
+    pub fn function(&mut self, key: &str) -> Result<mlua::Function> {
+        match self.take(key) {
+            Some(Value::Function(f)) => Ok(f),
+            other => {
+                let got = other.map_or("nothing".to_string(), |v| v.show());
+                Err(self.error_at(key, &format!("expected a Lua function, got {got}")))
+            }
+        }
+    }
+
     /// A color parameter that may also be a color map (see [`crate::texture`]); every value
     /// must lie in [0, `hi`].
     pub fn texture_or(&mut self, key: &str, default: Rgb, hi: f32) -> Result<Texture> {

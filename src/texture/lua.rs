@@ -11,7 +11,6 @@ use super::{ColorMap, ColorMapRef};
 use crate::math::{Rgb, Vec2};
 use crate::scene::exact::ThreadFunction;
 use crate::scene::params::Params;
-use crate::scene::value::Value;
 use crate::script::Sandbox;
 use anyhow::{anyhow, Result};
 use mlua::{Function, MultiValue};
@@ -49,13 +48,7 @@ pub enum Mode {
 
 /// Builds a Lua color map from a `{ fn = …, mode = …, resolution = … }` bag.
 pub fn from_table(p: &mut Params, hi: f32) -> Result<ColorMapRef> {
-    let f = match p.take("fn") {
-        Some(Value::Function(f)) => f,
-        other => {
-            let got = other.map_or("nothing".to_string(), |v| v.show());
-            return Err(p.error_at("fn", &format!("expected a Lua function, got {got}")));
-        }
-    };
+    let f = p.function("fn")?;
     if p.has("type") {
         p.choice("type", &["lua"])?;
     }
