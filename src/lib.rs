@@ -23,3 +23,4 @@ pub mod render;
 pub mod scene;
 pub mod script;
 pub mod texture;
+pub mod watch;

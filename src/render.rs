@@ -50,6 +50,34 @@ pub fn render(
     height: u32,
     opts: &RenderOptions,
 ) -> (Image, RenderStats) {
+    let never = std::sync::atomic::AtomicBool::new(false);
+    let (mut sum, stats) = render_samples(
+        scene,
+        camera,
+        integrator,
+        (width, height),
+        opts,
+        0..opts.spp,
+        &never,
+    )
+    .expect("not cancelled");
+    let inv = 1.0 / opts.spp.max(1) as f32;
+    sum.pixels.iter_mut().for_each(|p| *p *= inv);
+    (sum, stats)
+}
+
+/// The per-pixel *sums* of samples `samples` (a range of sample indices: the streams are the
+/// same as in a full render, so passes add up to it exactly), or `None` if `cancel` was set
+/// while rendering (checked per tile). `opts.spp` is ignored.
+pub fn render_samples(
+    scene: &Scene,
+    camera: &Camera,
+    integrator: &Integrator,
+    (width, height): (u32, u32),
+    opts: &RenderOptions,
+    samples: std::ops::Range<u32>,
+    cancel: &std::sync::atomic::AtomicBool,
+) -> Option<(Image, RenderStats)> {
     let tiles_x = width.div_ceil(TILE);
     let tiles_y = height.div_ceil(TILE);
     let n_tiles = (tiles_x * tiles_y) as u64;
@@ -67,9 +95,12 @@ pub fn render(
     };
     let counters = Mutex::new(Counters::default());
     let nans = AtomicU64::new(0);
-    let tiles: Vec<(u32, Vec<Rgb>)> = (0..tiles_x * tiles_y)
+    let tiles: Vec<Option<(u32, Vec<Rgb>)>> = (0..tiles_x * tiles_y)
         .into_par_iter()
         .map(|tile| {
+            if cancel.load(Ordering::Relaxed) {
+                return None;
+            }
             let (tx, ty) = (tile % tiles_x, tile / tiles_x);
             let (x0, y0) = (tx * TILE, ty * TILE);
             let (x1, y1) = ((x0 + TILE).min(width), (y0 + TILE).min(height));
@@ -78,7 +109,7 @@ pub fn render(
             for y in y0..y1 {
                 for x in x0..x1 {
                     let mut sum = Rgb::ZERO;
-                    for s in 0..opts.spp {
+                    for s in samples.clone() {
                         let mut sampler = Sampler::new(opts.seed, x, y, s);
                         let film =
                             Vec2::new(x as f32, y as f32) + opts.filter.offset(sampler.next_2d());
@@ -89,16 +120,17 @@ pub fn render(
                             tile_nans += 1;
                         }
                     }
-                    out.push(sum / opts.spp as f32);
+                    out.push(sum);
                 }
             }
             *counters.lock().unwrap_or_else(|e| e.into_inner()) += tc;
             nans.fetch_add(tile_nans, Ordering::Relaxed);
             bar.inc(1);
-            (tile, out)
+            Some((tile, out))
         })
         .collect();
     bar.finish_and_clear();
+    let tiles: Vec<(u32, Vec<Rgb>)> = tiles.into_iter().collect::<Option<_>>()?;
     let mut image = Image::new(width, height);
     for (tile, px) in tiles {
         let (x0, y0) = ((tile % tiles_x) * TILE, (tile / tiles_x) * TILE);
@@ -110,12 +142,12 @@ pub fn render(
     }
     let counters = counters.into_inner().unwrap_or_else(|e| e.into_inner());
     let stats = RenderStats {
-        samples: width as u64 * height as u64 * opts.spp as u64,
+        samples: width as u64 * height as u64 * samples.len() as u64,
         rays: counters.rays,
         frame_fallbacks: counters.frame_fallbacks,
         nan_samples: nans.into_inner(),
     };
-    (image, stats)
+    Some((image, stats))
 }
 
 /// Renders the first-hit AOVs `aovs` (one image each), averaging the same camera samples as

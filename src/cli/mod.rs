@@ -1,5 +1,5 @@
-//! The `lustre` command line: `render`, `brdf` and `tabulate` (more subcommands arrive with their
-//! features).
+//! The `lustre` command line: `render`, `brdf`, `tabulate` and `watch` (more subcommands arrive
+//! with their features).
 
 mod brdf;
 mod render;
@@ -24,6 +24,8 @@ enum Command {
     Brdf(brdf::BrdfArgs),
     /// Tabulate a material's lighting model: the table as EXR and a PNG plot of its lobes.
     Tabulate(tabulate::TabulateArgs),
+    /// Render progressively and re-render whenever a file the scene depends on changes.
+    Watch(crate::watch::WatchArgs),
 }
 
 /// Options shared by every command that loads a scene.
@@ -93,6 +95,7 @@ pub fn main() -> i32 {
         Command::Render(a) => render::run(a),
         Command::Brdf(a) => brdf::run(a),
         Command::Tabulate(a) => tabulate::run(a),
+        Command::Watch(a) => crate::watch::run(a),
     };
     match result {
         Ok(()) => 0,

@@ -117,6 +117,7 @@ pub struct LuaContext {
     /// Scene file, overrides and time limit; `key_path` is empty.
     pub origin: Origin,
     stats: Mutex<BakeStats>,
+    files: Mutex<Vec<PathBuf>>,
 }
 
 /// Time and Lua calls spent baking maps at load.
@@ -135,6 +136,7 @@ impl LuaContext {
             sandbox,
             origin,
             stats: Mutex::new(BakeStats::default()),
+            files: Mutex::new(Vec::new()),
         }
     }
 
@@ -144,6 +146,19 @@ impl LuaContext {
             key_path: key_path.to_string(),
             ..self.origin.clone()
         }
+    }
+
+    /// Records a file a plugin read (texture, height map), for the dependency set.
+    pub fn record_file(&self, path: &std::path::Path) {
+        let mut f = self.files.lock().unwrap_or_else(|e| e.into_inner());
+        if !f.iter().any(|p| p == path) {
+            f.push(path.to_path_buf());
+        }
+    }
+
+    /// Every file plugins read so far.
+    pub fn files(&self) -> Vec<PathBuf> {
+        self.files.lock().unwrap_or_else(|e| e.into_inner()).clone()
     }
 
     /// Adds one bake's cost.

@@ -159,6 +159,11 @@ pub fn load(path: &Path, opts: &LoadOptions) -> Result<Loaded> {
     let built = build(&mut top, &mut dependencies, &mut shading)?;
     top.finish()?;
     let lua_bakes = lua.stats();
+    for f in lua.files() {
+        if !dependencies.contains(&f) {
+            dependencies.push(f);
+        }
+    }
     Ok(Loaded {
         bake_seconds: shading.bake_seconds + lua_bakes.seconds,
         bake_lua_calls: lua_bakes.lua_calls,

@@ -95,6 +95,9 @@ impl Params {
                 &format!("file {name:?} not found (looked in {})", self.dir.display()),
             ));
         }
+        if let Some(lua) = &self.lua {
+            lua.record_file(&path);
+        }
         Ok(path)
     }
 

@@ -1,0 +1,257 @@
+//! `lustre watch`: renders a scene progressively and re-renders it whenever a file it depends on
+//! changes — the scene, every Lua module it requires (transitively), OBJ meshes, textures and
+//! height maps. A broken edit (syntax or runtime error, bad value, missing file, a script stuck
+//! in a loop) prints its error and keeps the last good image; the next good save recovers.
+//!
+//! Watching follows notify's advice: each dependency's *folder* is watched non-recursively and
+//! events are filtered by path, so saves by rename (vim, VS Code) are seen. Bursts of events are
+//! debounced. Every pass rewrites the output atomically, so image viewers that auto-reload
+//! follow along.
+//!
+//! Progress goes to stdout, one line per event, for people and for scripts:
+//! `loaded in 12 ms`, `pass 3: 4/16 spp in 0.21 s`, `done: 16 spp in 0.9 s`,
+//! `error: scene.lua:3: …`.
+
+use crate::cli::{describe, SceneArgs};
+use crate::film::output::{self, Format};
+use crate::render::{render_samples, RenderOptions};
+use crate::scene::{load, Loaded};
+use anyhow::{Context, Result};
+use notify::{RecursiveMode, Watcher};
+use std::collections::HashSet;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+/// Arguments of `lustre watch`.
+#[derive(clap::Args, Debug)]
+pub struct WatchArgs {
+    #[command(flatten)]
+    scene: SceneArgs,
+    /// Output image (.png or .exr), rewritten after every pass; default: film.output, else
+    /// SCENE.png.
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Samples per pixel to converge to (overrides film.spp).
+    #[arg(long)]
+    spp: Option<u32>,
+    /// Image width (overrides film.width).
+    #[arg(long)]
+    width: Option<u32>,
+    /// Image height (overrides film.height).
+    #[arg(long)]
+    height: Option<u32>,
+    /// Seed of the sample streams.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Quiet period after a change before reloading, in milliseconds (editors write in bursts).
+    #[arg(long, default_value_t = 40)]
+    debounce_ms: u64,
+}
+
+/// A render in progress on its own thread.
+struct Job {
+    cancel: Arc<AtomicBool>,
+    handle: std::thread::JoinHandle<()>,
+}
+
+impl Job {
+    fn stop(self) {
+        self.cancel.store(true, Ordering::Relaxed);
+        let _ = self.handle.join();
+    }
+}
+
+/// Prints one progress line and flushes (stdout may be a pipe).
+fn say(line: &str) {
+    let mut out = std::io::stdout().lock();
+    let _ = writeln!(out, "{line}");
+    let _ = out.flush();
+}
+
+/// Renders `loaded` in passes of 1, 1, 2, 4, … samples per pixel until `spp`, writing the running
+/// average to `out` after each pass.
+fn progressive(loaded: Arc<Loaded>, out: PathBuf, seed: u64, cancel: Arc<AtomicBool>) {
+    let t0 = Instant::now();
+    let (w, h) = (loaded.film.width, loaded.film.height);
+    let total = loaded.film.spp.max(1);
+    let opts = RenderOptions {
+        spp: total,
+        seed,
+        filter: loaded.film.filter,
+        progress: false,
+    };
+    let mut sum: Option<crate::film::Image> = None;
+    let (mut done, mut pass, mut nans) = (0u32, 0u32, 0u64);
+    while done < total {
+        let n = if done == 0 { 1 } else { done.min(total - done) };
+        let Some((part, stats)) = render_samples(
+            &loaded.scene,
+            &loaded.camera,
+            &loaded.integrator,
+            (w, h),
+            &opts,
+            done..done + n,
+            &cancel,
+        ) else {
+            return;
+        };
+        nans += stats.nan_samples;
+        done += n;
+        pass += 1;
+        let acc = match sum.take() {
+            None => part,
+            Some(mut s) => {
+                s.pixels
+                    .iter_mut()
+                    .zip(&part.pixels)
+                    .for_each(|(a, b)| *a += *b);
+                s
+            }
+        };
+        let mut avg = acc.clone();
+        let inv = 1.0 / done as f32;
+        avg.pixels.iter_mut().for_each(|p| *p *= inv);
+        sum = Some(acc);
+        if cancel.load(Ordering::Relaxed) {
+            return;
+        }
+        if let Err(e) = output::write(&avg, &out) {
+            say(&format!("error: {}", describe(&e)));
+            return;
+        }
+        say(&format!(
+            "pass {pass}: {done}/{total} spp in {:.3} s",
+            t0.elapsed().as_secs_f64()
+        ));
+    }
+    if nans > 0 {
+        say(&format!("warning: dropped {nans} NaN/Inf samples"));
+    }
+    say(&format!(
+        "done: {total} spp in {:.3} s",
+        t0.elapsed().as_secs_f64()
+    ));
+}
+
+/// The canonical form of a path (or the path itself if it does not exist).
+fn canonical(p: &Path) -> PathBuf {
+    std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf())
+}
+
+/// Runs `lustre watch` (until interrupted).
+pub fn run(a: WatchArgs) -> Result<()> {
+    let mut extra = Vec::new();
+    for (key, v) in [
+        ("film.spp", a.spp),
+        ("film.width", a.width),
+        ("film.height", a.height),
+    ] {
+        if let Some(v) = v {
+            extra.push(format!("{key}={v}"));
+        }
+    }
+    let opts = a.scene.load_options(extra)?;
+    if let Some(out) = &a.output {
+        Format::of(out)?;
+    }
+    let scene_path = a.scene.scene.clone();
+    if !scene_path.is_file() {
+        anyhow::bail!("{}: scene file not found", scene_path.display());
+    }
+    let (tx, rx) = mpsc::channel::<PathBuf>();
+    let mut watcher = notify::recommended_watcher(move |res: notify::Result<notify::Event>| {
+        if let Ok(ev) = res {
+            // Reading a file (as every reload does) is an access event: only changes count.
+            if matches!(
+                ev.kind,
+                notify::EventKind::Access(_) | notify::EventKind::Other
+            ) {
+                return;
+            }
+            for p in ev.paths {
+                let _ = tx.send(p);
+            }
+        }
+    })
+    .context("cannot start watching files")?;
+    let mut watched_dirs: HashSet<PathBuf> = HashSet::new();
+    let mut deps: HashSet<PathBuf> = HashSet::from([canonical(&scene_path)]);
+    let mut job: Option<Job> = None;
+    let mut last_good = false;
+    loop {
+        // (Re)load.
+        let t0 = Instant::now();
+        match load(&scene_path, &opts) {
+            Ok(loaded) => {
+                deps = loaded.dependencies.iter().map(|d| canonical(d)).collect();
+                deps.insert(canonical(&scene_path));
+                say(&format!(
+                    "loaded in {:.0} ms",
+                    t0.elapsed().as_secs_f64() * 1e3
+                ));
+                let out = a
+                    .output
+                    .clone()
+                    .or(loaded.film.output.clone())
+                    .unwrap_or_else(|| {
+                        let stem = scene_path
+                            .file_stem()
+                            .map(|s| s.to_string_lossy().into_owned())
+                            .unwrap_or("out".into());
+                        PathBuf::from(format!("{stem}.png"))
+                    });
+                if let Some(j) = job.take() {
+                    j.stop();
+                }
+                let cancel = Arc::new(AtomicBool::new(false));
+                let loaded = Arc::new(loaded);
+                let c = cancel.clone();
+                let seed = a.seed;
+                let handle = std::thread::spawn(move || progressive(loaded, out, seed, c));
+                job = Some(Job { cancel, handle });
+                last_good = true;
+            }
+            Err(e) => {
+                say(&format!("error: {}", describe(&e)));
+                if last_good {
+                    say("keeping the last good image; fix the scene and save again");
+                }
+            }
+        }
+        // Watch the folders of every dependency (files can be replaced by rename).
+        for d in &deps {
+            if let Some(dir) = d.parent() {
+                if watched_dirs.insert(dir.to_path_buf()) {
+                    if let Err(e) = watcher.watch(dir, RecursiveMode::NonRecursive) {
+                        say(&format!("warning: cannot watch {}: {e}", dir.display()));
+                    }
+                }
+            }
+        }
+        // Wait for a change to a dependency (or any Lua file next to one: a new module).
+        let relevant = |p: &Path| {
+            let c = canonical(p);
+            deps.contains(&c)
+                || (p.extension().is_some_and(|e| e == "lua")
+                    && c.parent().is_some_and(|d| watched_dirs.contains(d)))
+        };
+        loop {
+            let p = match rx.recv() {
+                Ok(p) => p,
+                Err(_) => return Ok(()),
+            };
+            if relevant(&p) {
+                break;
+            }
+        }
+        // Debounce: wait until the burst is over.
+        while rx
+            .recv_timeout(Duration::from_millis(a.debounce_ms))
+            .is_ok()
+        {}
+    }
+}
