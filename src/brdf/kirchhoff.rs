@@ -341,7 +341,5 @@ pub fn build(p: &mut Params) -> Result<BrdfRef> {
     };
     let key = settings.key(&surfaces);
     let table = cache::get_or_build(&key, || tabulate(&surfaces, &settings));
-    Ok(Arc::new(
-        TableBrdf::new(Arc::new(table)).with_diffuse(diffuse),
-    ))
+    Ok(Arc::new(TableBrdf::new(table).with_diffuse(diffuse)))
 }

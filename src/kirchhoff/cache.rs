@@ -11,7 +11,7 @@ use super::cells::Cells;
 use super::table::Table;
 use sha2::{Digest, Sha256};
 use std::path::PathBuf;
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
 /// Bumped whenever the table format or the tabulation changes meaning.
 pub const VERSION: u32 = 2;
@@ -26,6 +26,8 @@ pub struct Stats {
     pub misses: u64,
     /// Entries found but rejected (corrupt or stale) and rebuilt.
     pub rejected: u64,
+    /// Hits served from this process's memory (included in `hits`).
+    pub memory_hits: u64,
     /// Seconds spent tabulating (misses only).
     pub seconds: f64,
 }
@@ -34,6 +36,7 @@ static STATS: Mutex<Stats> = Mutex::new(Stats {
     hits: 0,
     misses: 0,
     rejected: 0,
+    memory_hits: 0,
     seconds: 0.0,
 });
 
@@ -172,10 +175,37 @@ fn decode(key: &str, bytes: &[u8]) -> Result<Table, String> {
     Ok(Table::from_values(cells, vals))
 }
 
-/// The table for `key`, from the cache when a valid entry exists, else from `build` (timed and
-/// stored). Problems with the cache folder never fail a render; they are reported.
-pub fn get_or_build(key: &str, build: impl FnOnce() -> Table) -> Table {
-    get_or_build_in(dir(), key, build)
+/// Tables kept in memory by this process (most recent last), so a reload in `lustre watch` or a
+/// second material with the same key costs nothing.
+static MEMORY: Mutex<Vec<(String, Arc<Table>)>> = Mutex::new(Vec::new());
+
+/// How many tables [`MEMORY`] keeps.
+const MEMORY_TABLES: usize = 8;
+
+/// The table for `key`: from this process's memory, else from the disk cache when a valid entry
+/// exists, else from `build` (timed and stored in both). Problems with the cache folder never
+/// fail a render; they are reported.
+pub fn get_or_build(key: &str, build: impl FnOnce() -> Table) -> Arc<Table> {
+    {
+        let mut m = MEMORY.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(i) = m.iter().position(|(k, _)| k == key) {
+            let entry = m.remove(i);
+            let t = entry.1.clone();
+            m.push(entry);
+            update(|s| {
+                s.hits += 1;
+                s.memory_hits += 1;
+            });
+            return t;
+        }
+    }
+    let t = Arc::new(get_or_build_in(dir(), key, build));
+    let mut m = MEMORY.lock().unwrap_or_else(|e| e.into_inner());
+    m.push((key.to_string(), t.clone()));
+    if m.len() > MEMORY_TABLES {
+        m.remove(0);
+    }
+    t
 }
 
 /// [`get_or_build`] with an explicit cache folder (`None`: no cache).

@@ -9,8 +9,13 @@
 //! follow along.
 //!
 //! Progress goes to stdout, one line per event, for people and for scripts:
-//! `loaded in 12 ms`, `pass 3: 4/16 spp in 0.21 s`, `done: 16 spp in 0.9 s`,
+//! `loaded in 12 ms (script …, build …; tables: …; maps: …)`, `preview in 40 ms` (one sample per
+//! 4 × 4 block: the fast first look), `pass 3: 4/16 spp in 0.21 s`, `done: 16 spp in 0.9 s`,
 //! `error: scene.lua:3: …`.
+//!
+//! Reloads are cheap where it matters: Kirchhoff tables are kept in memory by content hash (a
+//! camera or map edit reuses them, a reverted microsurface finds its old table), built-in maps
+//! need no bake. Baked Lua maps and the BVH are rebuilt on every reload for now.
 
 use crate::cli::{describe, SceneArgs};
 use crate::film::output::{self, Format};
@@ -48,7 +53,7 @@ pub struct WatchArgs {
     #[arg(long, default_value_t = 0)]
     seed: u64,
     /// Quiet period after a change before reloading, in milliseconds (editors write in bursts).
-    #[arg(long, default_value_t = 40)]
+    #[arg(long, default_value_t = 20)]
     debounce_ms: u64,
 }
 
@@ -84,6 +89,15 @@ fn progressive(loaded: Arc<Loaded>, out: PathBuf, seed: u64, cancel: Arc<AtomicB
         filter: loaded.film.filter,
         progress: false,
     };
+    // A fast first look: one sample per 4 × 4 block of pixels, shown blocky.
+    if let Some(img) = preview(&loaded, 4, seed, &cancel) {
+        if output::write(&img, &out).is_ok() {
+            say(&format!(
+                "preview in {:.0} ms",
+                t0.elapsed().as_secs_f64() * 1e3
+            ));
+        }
+    }
     let mut sum: Option<crate::film::Image> = None;
     let (mut done, mut pass, mut nans) = (0u32, 0u32, 0u64);
     while done < total {
@@ -137,6 +151,60 @@ fn progressive(loaded: Arc<Loaded>, out: PathBuf, seed: u64, cancel: Arc<AtomicB
     ));
 }
 
+/// One sample at the centre of every `block` × `block` block of pixels, replicated over the block;
+/// `None` if cancelled.
+fn preview(
+    loaded: &Loaded,
+    block: u32,
+    seed: u64,
+    cancel: &AtomicBool,
+) -> Option<crate::film::Image> {
+    use rayon::prelude::*;
+    let (w, h) = (loaded.film.width, loaded.film.height);
+    let (bw, bh) = (w.div_ceil(block), h.div_ceil(block));
+    let rows: Vec<Option<Vec<crate::math::Rgb>>> = (0..bh)
+        .into_par_iter()
+        .map(|by| {
+            if cancel.load(Ordering::Relaxed) {
+                return None;
+            }
+            let mut c = crate::integrator::Counters::default();
+            Some(
+                (0..bw)
+                    .map(|bx| {
+                        let (x, y) = ((bx * block).min(w - 1), (by * block).min(h - 1));
+                        let mut sampler = crate::math::sampler::Sampler::new(seed, x, y, 0);
+                        let _ = sampler.next_2d();
+                        let film = crate::math::Vec2::new(
+                            (bx * block) as f32 + block as f32 * 0.5,
+                            (by * block) as f32 + block as f32 * 0.5,
+                        );
+                        let l = loaded.integrator.li(
+                            &loaded.scene,
+                            loaded.camera.ray(film),
+                            &mut sampler,
+                            &mut c,
+                        );
+                        if l.is_finite() {
+                            l.max(crate::math::Rgb::ZERO)
+                        } else {
+                            crate::math::Rgb::ZERO
+                        }
+                    })
+                    .collect(),
+            )
+        })
+        .collect();
+    let rows: Vec<Vec<crate::math::Rgb>> = rows.into_iter().collect::<Option<_>>()?;
+    let mut img = crate::film::Image::new(w, h);
+    for y in 0..h {
+        for x in 0..w {
+            img.pixels[(y * w + x) as usize] = rows[(y / block) as usize][(x / block) as usize];
+        }
+    }
+    Some(img)
+}
+
 /// The canonical form of a path (or the path itself if it does not exist).
 fn canonical(p: &Path) -> PathBuf {
     std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf())
@@ -185,13 +253,22 @@ pub fn run(a: WatchArgs) -> Result<()> {
     loop {
         // (Re)load.
         let t0 = Instant::now();
+        let before = crate::kirchhoff::cache::stats();
         match load(&scene_path, &opts) {
             Ok(loaded) => {
                 deps = loaded.dependencies.iter().map(|d| canonical(d)).collect();
                 deps.insert(canonical(&scene_path));
+                let after = crate::kirchhoff::cache::stats();
                 say(&format!(
-                    "loaded in {:.0} ms",
-                    t0.elapsed().as_secs_f64() * 1e3
+                    "loaded in {:.0} ms (script {:.0} ms, build {:.0} ms; tables: {} computed in {:.2} s, {} reused; maps: {} Lua calls baked in {:.0} ms)",
+                    t0.elapsed().as_secs_f64() * 1e3,
+                    loaded.load_seconds * 1e3,
+                    loaded.build_seconds * 1e3,
+                    after.misses - before.misses,
+                    after.seconds - before.seconds,
+                    after.hits - before.hits,
+                    loaded.bake_lua_calls,
+                    loaded.bake_seconds * 1e3,
                 ));
                 let out = a
                     .output

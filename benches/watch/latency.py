@@ -1,0 +1,78 @@
+#!/usr/bin/env python3
+"""Edit-to-first-pass latency of `lustre watch` on scenes/fig6_weave.lua (512², as shipped).
+
+    python3 benches/watch/latency.py [--lustre target/release/lustre] [--repeats 5]
+
+Copies the scene to a temporary folder, starts `lustre watch` on it, and for each kind of edit
+(camera, frame map, microsurface changed to one already tabulated in this session) writes the
+file and measures the wall time from the write to the `preview` line (the first pass) and to
+`pass 1` (the first full-resolution pass). Prints the median of --repeats.
+"""
+import argparse, os, re, shutil, statistics, subprocess, sys, tempfile, threading, time, queue
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--lustre", default=os.path.join(ROOT, "target", "release", "lustre"))
+    ap.add_argument("--repeats", type=int, default=5)
+    a = ap.parse_args()
+    tmp = tempfile.mkdtemp()
+    scene = os.path.join(tmp, "fig6.lua")
+    src = open(os.path.join(ROOT, "scenes", "fig6_weave.lua")).read()
+    open(scene, "w").write(src)
+    env = dict(os.environ, LUSTRE_CACHE=os.path.join(tmp, "cache"))
+    p = subprocess.Popen([a.lustre, "watch", scene, "-o", os.path.join(tmp, "out.png")],
+                         stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, env=env, cwd=ROOT)
+    q = queue.Queue()
+    threading.Thread(target=lambda: [q.put((time.perf_counter(), l.rstrip())) for l in p.stdout], daemon=True).start()
+
+    def wait(pattern, timeout=60):
+        end = time.perf_counter() + timeout
+        while True:
+            t, l = q.get(timeout=max(0.01, end - time.perf_counter()))
+            if pattern in l:
+                return t, l
+
+    wait("done:", 120)
+    edits = {
+        "camera": ("origin = {0, 2.2, 5.2}", ["origin = {0, 2.3, 5.2}", "origin = {0, 2.2, 5.2}"]),
+        "frame map": ('tiles = 40 }', ['tiles = 41 }', 'tiles = 40 }']),
+        "microsurface (cached)": ("radius = 8, spacing = 8", ["radius = 8, spacing = 10", "radius = 8, spacing = 8"]),
+    }
+    # Warm the microsurface variants once so both are tabulated (then edits hit the cache).
+    for alt in edits["microsurface (cached)"][1]:
+        text = open(scene).read().replace(edits["microsurface (cached)"][0], alt)
+        open(scene, "w").write(text)
+        wait("done:", 120)
+    cur = open(scene).read()
+    print(f"fig6_weave.lua at 512², lustre watch, median of {a.repeats}")
+    print("| edit | to preview (ms) | to first full pass (ms) | reload line |")
+    print("| --- | ---: | ---: | --- |")
+    for name, (orig, alts) in edits.items():
+        pre, full, line = [], [], ""
+        for r in range(a.repeats):
+            alt = alts[r % 2]
+            base = cur
+            for o in [orig] + alts:
+                if o in base:
+                    new = base.replace(o, alt)
+                    break
+            wait_clear = time.perf_counter()
+            while not q.empty():
+                q.get()
+            t0 = time.perf_counter()
+            open(scene, "w").write(new)
+            cur = new
+            _, line = wait("loaded")
+            t1, _ = wait("preview")
+            t2, _ = wait("pass 1:")
+            wait("done:", 120)
+            pre.append((t1 - t0) * 1e3)
+            full.append((t2 - t0) * 1e3)
+        print(f"| {name} | {statistics.median(pre):.0f} | {statistics.median(full):.0f} | `{line[:120]}` |")
+    p.kill()
+    shutil.rmtree(tmp, ignore_errors=True)
+
+if __name__ == "__main__":
+    main()
