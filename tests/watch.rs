@@ -55,13 +55,8 @@ impl Drop for Watch {
     }
 }
 
-#[test]
-fn watch_follows_edits_and_survives_broken_ones() {
-    let dir = tempfile::tempdir().unwrap();
-    let d = dir.path();
-    write(d, "look.lua", "return { color = {0.8, 0.2, 0.2} }");
-    let scene = write(d, "scene.lua", &SCENE.replace("FOV", "40"));
-    let out = d.join("out.exr");
+/// Starts `lustre watch scene -o out`.
+fn start(scene: &std::path::Path, out: &std::path::Path) -> Watch {
     let mut child = Command::new(env!("CARGO_BIN_EXE_lustre"))
         .args([
             "watch",
@@ -80,11 +75,47 @@ fn watch_follows_edits_and_survives_broken_ones() {
             let _ = tx.send(l);
         }
     });
-    let mut w = Watch {
+    Watch {
         child,
         lines: rx,
         seen: vec![],
-    };
+    }
+}
+
+/// Asserts that `out` equals a fresh `lustre render` of `scene` (up to float summation order).
+fn assert_fresh(scene: &std::path::Path, out: &std::path::Path) {
+    let fresh = out.with_file_name("fresh.exr");
+    let r = Command::new(env!("CARGO_BIN_EXE_lustre"))
+        .args([
+            "render",
+            scene.to_str().unwrap(),
+            "-o",
+            fresh.to_str().unwrap(),
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    assert!(r.status.success());
+    let (a, b) = (
+        lustre::film::output::read(out).unwrap(),
+        lustre::film::output::read(&fresh).unwrap(),
+    );
+    for (p, q) in a.pixels.iter().zip(&b.pixels) {
+        assert!(
+            (*p - *q).abs().max_element() <= 1e-5 * q.max_element().max(1.0),
+            "{p} vs {q}"
+        );
+    }
+}
+
+#[test]
+fn watch_follows_edits_and_survives_broken_ones() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    write(d, "look.lua", "return { color = {0.8, 0.2, 0.2} }");
+    let scene = write(d, "scene.lua", &SCENE.replace("FOV", "40"));
+    let out = d.join("out.exr");
+    let mut w = start(&scene, &out);
     w.wait_for("done: 8 spp", 20);
     assert!(out.is_file());
     // Give the watcher a moment to arm on the folder, then edit in place: the camera.
@@ -112,26 +143,52 @@ fn watch_follows_edits_and_survives_broken_ones() {
     w.wait_for("done: 8 spp", 10);
     drop(w);
     // The final image is the fresh render of the final files.
-    let fresh = d.join("fresh.exr");
-    let r = Command::new(env!("CARGO_BIN_EXE_lustre"))
-        .args([
-            "render",
-            scene.to_str().unwrap(),
-            "-o",
-            fresh.to_str().unwrap(),
-            "--quiet",
-        ])
-        .output()
-        .unwrap();
-    assert!(r.status.success());
-    let (a, b) = (
-        lustre::film::output::read(&out).unwrap(),
-        lustre::film::output::read(&fresh).unwrap(),
-    );
-    for (p, q) in a.pixels.iter().zip(&b.pixels) {
-        assert!(
-            (*p - *q).abs().max_element() <= 1e-5 * q.max_element().max(1.0),
-            "{p} vs {q}"
-        );
+    assert_fresh(&scene, &out);
+}
+
+#[test]
+fn a_soak_of_rapid_edits_ends_with_the_right_image() {
+    // 300 saves a few milliseconds apart, every fifth one broken (syntax, runtime, bad value),
+    // some by rename: the watcher must neither crash nor stall, and settle on the last save.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    write(d, "look.lua", "return { color = {0.5, 0.5, 0.5} }");
+    let scene = write(d, "scene.lua", &SCENE.replace("FOV", "40"));
+    let out = d.join("out.exr");
+    let mut w = start(&scene, &out);
+    w.wait_for("done: 8 spp", 20);
+    std::thread::sleep(Duration::from_millis(300));
+    let broken = [
+        "return {",
+        "error('boom')",
+        "return { film = { width = -1 } }",
+    ];
+    for i in 0..300 {
+        let text = if i % 5 == 4 {
+            broken[i % 3].to_string()
+        } else {
+            SCENE.replace("FOV", &(30 + i % 20).to_string())
+        };
+        if i % 7 == 0 {
+            let tmp = write(d, "scene.lua.swp", &text);
+            std::fs::rename(&tmp, &scene).unwrap();
+        } else {
+            std::fs::write(&scene, text).unwrap();
+        }
+        std::thread::sleep(Duration::from_millis(3));
     }
+    std::fs::write(&scene, SCENE.replace("FOV", "49")).unwrap();
+    // Wait for the render that follows the last write: a "done" with silence after it.
+    let end = Instant::now() + Duration::from_secs(60);
+    loop {
+        w.wait_for("done: 8 spp", 30);
+        match w.lines.recv_timeout(Duration::from_millis(1500)) {
+            Err(_) => break,
+            Ok(l) => w.seen.push(l),
+        }
+        assert!(Instant::now() < end, "never settled");
+    }
+    assert!(w.child.try_wait().unwrap().is_none(), "the watcher exited");
+    drop(w);
+    assert_fresh(&scene, &out);
 }
