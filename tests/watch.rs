@@ -192,3 +192,98 @@ fn a_soak_of_rapid_edits_ends_with_the_right_image() {
     drop(w);
     assert_fresh(&scene, &out);
 }
+
+/// A blocking HTTP GET on loopback; returns (status line, body).
+fn get(addr: &str, path: &str) -> (String, Vec<u8>) {
+    use std::io::{Read, Write};
+    let mut s = std::net::TcpStream::connect(addr).unwrap();
+    write!(
+        s,
+        "GET {path} HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n\r\n"
+    )
+    .unwrap();
+    let mut buf = Vec::new();
+    s.read_to_end(&mut buf).unwrap();
+    let split = buf.windows(4).position(|w| w == b"\r\n\r\n").unwrap();
+    let head = String::from_utf8_lossy(&buf[..split]).to_string();
+    (
+        head.lines().next().unwrap().to_string(),
+        buf[split + 4..].to_vec(),
+    )
+}
+
+fn status(addr: &str) -> serde_json::Value {
+    serde_json::from_slice(&get(addr, "/status").1).unwrap()
+}
+
+#[test]
+fn the_preview_server_shows_passes_and_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    write(d, "look.lua", "return { color = {0.8, 0.2, 0.2} }");
+    let scene = write(d, "scene.lua", &SCENE.replace("FOV", "40"));
+    let out = d.join("out.png");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_lustre"))
+        .args([
+            "watch",
+            scene.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--serve",
+            "0",
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let stdout = child.stdout.take().unwrap();
+    let (tx, rx) = mpsc::channel();
+    std::thread::spawn(move || {
+        for l in BufReader::new(stdout).lines().map_while(Result::ok) {
+            let _ = tx.send(l);
+        }
+    });
+    let mut w = Watch {
+        child,
+        lines: rx,
+        seen: vec![],
+    };
+    w.wait_for("serving the preview at http://", 10);
+    let line = w.seen.last().unwrap().clone();
+    let addr = line
+        .split("http://")
+        .nth(1)
+        .unwrap()
+        .trim_end_matches('/')
+        .to_string();
+    assert!(
+        addr.starts_with("127.0.0.1:"),
+        "a bare port binds loopback: {addr}"
+    );
+    w.wait_for("done: 8 spp", 20);
+    let (head, page) = get(&addr, "/");
+    assert!(head.contains("200"), "{head}");
+    let page = String::from_utf8(page).unwrap();
+    assert!(page.contains("/status") && page.contains("/image.png"));
+    let s = status(&addr);
+    assert_eq!(s["spp"], 8);
+    assert_eq!(s["total_spp"], 8);
+    assert!(s["error"].is_null());
+    let (head, png) = get(&addr, "/image.png");
+    assert!(head.contains("200"));
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "a PNG");
+    // A broken edit shows in place; the image stays.
+    std::thread::sleep(Duration::from_millis(300));
+    let v0 = s["version"].as_u64().unwrap();
+    std::fs::write(&scene, "return {\n  film = ").unwrap();
+    w.wait_for("error: ", 10);
+    let s = status(&addr);
+    assert!(s["error"].as_str().unwrap().contains("scene.lua:"), "{s}");
+    assert!(s["version"].as_u64().unwrap() > v0);
+    assert_eq!(&get(&addr, "/image.png").1[..8], b"\x89PNG\r\n\x1a\n");
+    // The fix clears it.
+    std::fs::write(&scene, SCENE.replace("FOV", "35")).unwrap();
+    w.wait_for("done: 8 spp", 10);
+    assert!(status(&addr)["error"].is_null());
+    assert!(get(&addr, "/nope").0.contains("404"));
+}

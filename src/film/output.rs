@@ -88,6 +88,25 @@ pub fn write(image: &Image, path: &Path) -> Result<()> {
     })
 }
 
+/// The image as PNG bytes (8-bit sRGB), e.g. for a preview server.
+pub fn png_bytes(image: &Image) -> Result<Vec<u8>> {
+    use image::ImageEncoder;
+    let mut buf = Vec::with_capacity(image.pixels.len() * 3);
+    for p in &image.pixels {
+        for c in [p.x, p.y, p.z] {
+            buf.push((srgb_encode(c) * 255.0 + 0.5) as u8);
+        }
+    }
+    let mut out = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut out).write_image(
+        &buf,
+        image.width,
+        image.height,
+        image::ExtendedColorType::Rgb8,
+    )?;
+    Ok(out)
+}
+
 fn write_png(image: &Image, path: &Path) -> Result<()> {
     let mut buf = Vec::with_capacity(image.pixels.len() * 3);
     for p in &image.pixels {

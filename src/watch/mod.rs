@@ -17,6 +17,8 @@
 //! camera or map edit reuses them, a reverted microsurface finds its old table), built-in maps
 //! need no bake. Baked Lua maps and the BVH are rebuilt on every reload for now.
 
+pub mod serve;
+
 use crate::cli::{describe, SceneArgs};
 use crate::film::output::{self, Format};
 use crate::render::{render_samples, RenderOptions};
@@ -52,6 +54,9 @@ pub struct WatchArgs {
     /// Seed of the sample streams.
     #[arg(long, default_value_t = 0)]
     seed: u64,
+    /// Serve a live preview page at this address (a bare port binds 127.0.0.1).
+    #[arg(long, value_name = "ADDR")]
+    serve: Option<String>,
     /// Quiet period after a change before reloading, in milliseconds (editors write in bursts).
     #[arg(long, default_value_t = 20)]
     debounce_ms: u64,
@@ -79,7 +84,27 @@ fn say(line: &str) {
 
 /// Renders `loaded` in passes of 1, 1, 2, 4, … samples per pixel until `spp`, writing the running
 /// average to `out` after each pass.
-fn progressive(loaded: Arc<Loaded>, out: PathBuf, seed: u64, cancel: Arc<AtomicBool>) {
+fn progressive(
+    loaded: Arc<Loaded>,
+    out: PathBuf,
+    seed: u64,
+    cancel: Arc<AtomicBool>,
+    live: Option<serve::Shared>,
+) {
+    let publish = |img: &crate::film::Image, pass: u32, spp: u32, secs: f64| {
+        if let Some(live) = &live {
+            if let Ok(png) = output::png_bytes(img) {
+                serve::update(live, |p| {
+                    p.png = png;
+                    p.pass = pass;
+                    p.spp = spp;
+                    p.total_spp = loaded.film.spp.max(1);
+                    p.seconds = secs;
+                    p.error = None;
+                });
+            }
+        }
+    };
     let t0 = Instant::now();
     let (w, h) = (loaded.film.width, loaded.film.height);
     let total = loaded.film.spp.max(1);
@@ -91,6 +116,7 @@ fn progressive(loaded: Arc<Loaded>, out: PathBuf, seed: u64, cancel: Arc<AtomicB
     };
     // A fast first look: one sample per 4 × 4 block of pixels, shown blocky.
     if let Some(img) = preview(&loaded, 4, seed, &cancel) {
+        publish(&img, 0, 0, t0.elapsed().as_secs_f64());
         if output::write(&img, &out).is_ok() {
             say(&format!(
                 "preview in {:.0} ms",
@@ -133,6 +159,7 @@ fn progressive(loaded: Arc<Loaded>, out: PathBuf, seed: u64, cancel: Arc<AtomicB
         if cancel.load(Ordering::Relaxed) {
             return;
         }
+        publish(&avg, pass, done, t0.elapsed().as_secs_f64());
         if let Err(e) = output::write(&avg, &out) {
             say(&format!("error: {}", describe(&e)));
             return;
@@ -250,6 +277,16 @@ pub fn run(a: WatchArgs) -> Result<()> {
     let mut deps: HashSet<PathBuf> = HashSet::from([canonical(&scene_path)]);
     let mut job: Option<Job> = None;
     let mut last_good = false;
+    let live: Option<serve::Shared> = match &a.serve {
+        None => None,
+        Some(spec) => {
+            let shared: serve::Shared = Default::default();
+            serve::update(&shared, |p| p.scene = scene_path.display().to_string());
+            let bound = serve::start(&serve::address(spec), shared.clone())?;
+            say(&format!("serving the preview at http://{bound}/"));
+            Some(shared)
+        }
+    };
     loop {
         // (Re)load.
         let t0 = Instant::now();
@@ -288,12 +325,17 @@ pub fn run(a: WatchArgs) -> Result<()> {
                 let loaded = Arc::new(loaded);
                 let c = cancel.clone();
                 let seed = a.seed;
-                let handle = std::thread::spawn(move || progressive(loaded, out, seed, c));
+                let l2 = live.clone();
+                let handle = std::thread::spawn(move || progressive(loaded, out, seed, c, l2));
                 job = Some(Job { cancel, handle });
                 last_good = true;
             }
             Err(e) => {
-                say(&format!("error: {}", describe(&e)));
+                let msg = describe(&e);
+                say(&format!("error: {msg}"));
+                if let Some(live) = &live {
+                    serve::update(live, |p| p.error = Some(msg.clone()));
+                }
                 if last_good {
                     say("keeping the last good image; fix the scene and save again");
                 }
