@@ -287,3 +287,130 @@ fn the_preview_server_shows_passes_and_errors() {
     assert!(status(&addr)["error"].is_null());
     assert!(get(&addr, "/nope").0.contains("404"));
 }
+
+/// The page as headless Chromium sees it after its scripts ran (`None` without Chromium).
+fn browser_dom(url: &str, profile: &std::path::Path) -> Option<String> {
+    let chromium = ["/usr/bin/chromium", "/usr/bin/chromium-browser"]
+        .into_iter()
+        .find(|p| std::path::Path::new(p).exists())?;
+    let out = Command::new(chromium)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--virtual-time-budget=3000",
+            "--dump-dom",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .arg(url)
+        .stderr(Stdio::null())
+        .output()
+        .ok()?;
+    Some(String::from_utf8_lossy(&out.stdout).to_string())
+}
+
+/// The value of `attr="…"` on the element with `id="id"` in a DOM dump.
+fn attr(dom: &str, id: &str, attr: &str) -> Option<String> {
+    let start = dom.find(&format!("id=\"{id}\""))?;
+    let tag_start = dom[..start].rfind('<')?;
+    let tag_end = start + dom[start..].find('>')?;
+    let tag = &dom[tag_start..tag_end];
+    let key = format!("{attr}=\"");
+    let i = tag.find(&key)? + key.len();
+    Some(tag[i..i + tag[i..].find('"')?].to_string())
+}
+
+/// The text inside the element with `id="id"`.
+fn text(dom: &str, id: &str) -> String {
+    let start = dom.find(&format!("id=\"{id}\"")).unwrap();
+    let open = start + dom[start..].find('>').unwrap() + 1;
+    dom[open..open + dom[open..].find('<').unwrap()].to_string()
+}
+
+#[test]
+fn the_preview_page_updates_in_a_real_browser() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    if browser_dom("about:blank", &d.join("probe")).is_none() {
+        assert!(
+            std::env::var("LUSTRE_BROWSER_TESTS").as_deref() != Ok("required"),
+            "Chromium is required (LUSTRE_BROWSER_TESTS=required) but not installed"
+        );
+        eprintln!("skipped: no Chromium (apt-get install chromium; .ci/run installs it)");
+        return;
+    }
+    write(d, "look.lua", "return { color = {0.8, 0.2, 0.2} }");
+    let scene = write(d, "scene.lua", &SCENE.replace("FOV", "40"));
+    let out = d.join("out.png");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_lustre"))
+        .args([
+            "watch",
+            scene.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--serve",
+            "0",
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let stdout = child.stdout.take().unwrap();
+    let (tx, rx) = mpsc::channel();
+    std::thread::spawn(move || {
+        for l in BufReader::new(stdout).lines().map_while(Result::ok) {
+            let _ = tx.send(l);
+        }
+    });
+    let mut w = Watch {
+        child,
+        lines: rx,
+        seen: vec![],
+    };
+    w.wait_for("serving the preview at http://", 10);
+    let url = w
+        .seen
+        .last()
+        .unwrap()
+        .split("at ")
+        .nth(1)
+        .unwrap()
+        .to_string();
+    w.wait_for("done: 8 spp", 20);
+    let dom = browser_dom(&url, &d.join("p1")).unwrap();
+    assert!(
+        text(&dom, "status").contains("8/8 spp"),
+        "{}",
+        text(&dom, "status")
+    );
+    assert_eq!(
+        attr(&dom, "image", "data-width").as_deref(),
+        Some("40"),
+        "the image loaded"
+    );
+    let shown1: u64 = attr(&dom, "image", "data-shown").unwrap().parse().unwrap();
+    // An edit: the page shows a newer image.
+    std::thread::sleep(Duration::from_millis(300));
+    std::fs::write(&scene, SCENE.replace("FOV", "30")).unwrap();
+    w.wait_for("loaded", 10);
+    w.wait_for("done: 8 spp", 10);
+    let dom = browser_dom(&url, &d.join("p2")).unwrap();
+    let shown2: u64 = attr(&dom, "image", "data-shown").unwrap().parse().unwrap();
+    assert!(shown2 > shown1, "image version {shown1} → {shown2}");
+    assert!(text(&dom, "error").is_empty());
+    // A broken edit: the error appears in place, the last image stays.
+    std::fs::write(&scene, "return {\n  film = ").unwrap();
+    w.wait_for("error: ", 10);
+    let dom = browser_dom(&url, &d.join("p3")).unwrap();
+    assert!(
+        text(&dom, "error").contains("scene.lua:"),
+        "{}",
+        text(&dom, "error")
+    );
+    assert_eq!(attr(&dom, "image", "data-width").as_deref(), Some("40"));
+}

@@ -58,7 +58,7 @@ const PAGE: &str = r#"<!doctype html>
 <body>
 <div id="status">connecting…</div>
 <div id="error"></div>
-<img id="image" alt="latest pass">
+<img id="image" alt="latest pass" onload="this.dataset.width = this.naturalWidth; this.dataset.shown = version">
 <script>
 let version = -1;
 async function poll() {
