@@ -414,3 +414,74 @@ fn the_preview_page_updates_in_a_real_browser() {
     );
     assert_eq!(attr(&dom, "image", "data-width").as_deref(), Some("40"));
 }
+
+const KSCENE: &str = r#"
+return {
+  film = { width = 24, height = 16, spp = 2 },
+  camera = { origin = {0, 0, 4}, target = {0, 0, 0}, fov = FOV },
+  lights = { { type = "constant", radiance = 1 } },
+  materials = { m = { type = "kirchhoff", cells = {6, 16},
+    microsurface = { type = "grating", amplitude = AMP, period = 2, size = 8 } } },
+  shapes = { { type = "sphere", material = "m" } },
+}"#;
+
+#[test]
+fn reloads_reuse_tables_that_did_not_change() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let scene = write(
+        d,
+        "k.lua",
+        &KSCENE.replace("FOV", "40").replace("AMP", "0.05"),
+    );
+    let out = d.join("out.exr");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_lustre"))
+        .args([
+            "watch",
+            scene.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ])
+        .env("LUSTRE_CACHE", d.join("cache"))
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let stdout = child.stdout.take().unwrap();
+    let (tx, rx) = mpsc::channel();
+    std::thread::spawn(move || {
+        for l in BufReader::new(stdout).lines().map_while(Result::ok) {
+            let _ = tx.send(l);
+        }
+    });
+    let mut w = Watch {
+        child,
+        lines: rx,
+        seen: vec![],
+    };
+    let reload = |w: &mut Watch| -> String {
+        w.wait_for("loaded in", 20);
+        let line = w.seen.last().unwrap().clone();
+        w.wait_for("done: 2 spp", 20);
+        line
+    };
+    assert!(reload(&mut w).contains("tables: 1 computed"));
+    std::thread::sleep(Duration::from_millis(300));
+    // A camera edit tabulates nothing.
+    std::fs::write(&scene, KSCENE.replace("FOV", "30").replace("AMP", "0.05")).unwrap();
+    let l = reload(&mut w);
+    assert!(
+        l.contains("tables: 0 computed") && l.contains("1 reused"),
+        "{l}"
+    );
+    // A microsurface edit tabulates that table; reverting it finds the old one.
+    std::fs::write(&scene, KSCENE.replace("FOV", "30").replace("AMP", "0.06")).unwrap();
+    let l = reload(&mut w);
+    assert!(l.contains("tables: 1 computed"), "{l}");
+    std::fs::write(&scene, KSCENE.replace("FOV", "30").replace("AMP", "0.05")).unwrap();
+    let l = reload(&mut w);
+    assert!(
+        l.contains("tables: 0 computed") && l.contains("1 reused"),
+        "{l}"
+    );
+}
