@@ -247,10 +247,16 @@ impl Integrator {
             let is_delta = brdf.is_delta();
 
             // Next-event estimation.
-            let u_light = sampler.next_2d();
-            let u_pos = sampler.next_2d();
+            // One 2D sample picks the light (from x, rescaled) and the point on it, so the
+            // stratification of the pair carries over to every light.
+            let u_nee = sampler.next_2d();
             if !is_delta && n_lights > 0 && use_nee {
-                let idx = ((u_light.x * n_lights as f32) as usize).min(n_lights - 1);
+                let scaled = u_nee.x * n_lights as f32;
+                let idx = (scaled as usize).min(n_lights - 1);
+                let u_pos = crate::math::Vec2::new(
+                    (scaled - idx as f32).clamp(0.0, 1.0 - f32::EPSILON / 2.0),
+                    u_nee.y,
+                );
                 let light = &scene.lights[idx];
                 if let Some(ls) = light.sample(geo, hit.p, ng, u_pos) {
                     let wo = frame.to_local(ls.wi);
