@@ -57,17 +57,30 @@ impl Drop for Watch {
 
 /// Starts `lustre watch scene -o out`.
 fn start(scene: &std::path::Path, out: &std::path::Path) -> Watch {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_lustre"))
-        .args([
-            "watch",
-            scene.to_str().unwrap(),
-            "-o",
-            out.to_str().unwrap(),
-        ])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
+    start_with(scene, out, &[], None)
+}
+
+/// Starts `lustre watch scene -o out EXTRA…`, with `LUSTRE_CACHE` set when given.
+fn start_with(
+    scene: &std::path::Path,
+    out: &std::path::Path,
+    extra: &[&str],
+    cache: Option<&std::path::Path>,
+) -> Watch {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_lustre"));
+    cmd.args([
+        "watch",
+        scene.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ])
+    .args(extra)
+    .stdout(Stdio::piped())
+    .stderr(Stdio::null());
+    if let Some(c) = cache {
+        cmd.env("LUSTRE_CACHE", c);
+    }
+    let mut child = cmd.spawn().unwrap();
     let stdout = child.stdout.take().unwrap();
     let (tx, rx) = mpsc::channel();
     std::thread::spawn(move || {
@@ -223,31 +236,7 @@ fn the_preview_server_shows_passes_and_errors() {
     write(d, "look.lua", "return { color = {0.8, 0.2, 0.2} }");
     let scene = write(d, "scene.lua", &SCENE.replace("FOV", "40"));
     let out = d.join("out.png");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_lustre"))
-        .args([
-            "watch",
-            scene.to_str().unwrap(),
-            "-o",
-            out.to_str().unwrap(),
-            "--serve",
-            "0",
-        ])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    let stdout = child.stdout.take().unwrap();
-    let (tx, rx) = mpsc::channel();
-    std::thread::spawn(move || {
-        for l in BufReader::new(stdout).lines().map_while(Result::ok) {
-            let _ = tx.send(l);
-        }
-    });
-    let mut w = Watch {
-        child,
-        lines: rx,
-        seen: vec![],
-    };
+    let mut w = start_with(&scene, &out, &["--serve", "0"], None);
     w.wait_for("serving the preview at http://", 10);
     let line = w.seen.last().unwrap().clone();
     let addr = line
@@ -347,31 +336,7 @@ fn the_preview_page_updates_in_a_real_browser() {
     write(d, "look.lua", "return { color = {0.8, 0.2, 0.2} }");
     let scene = write(d, "scene.lua", &SCENE.replace("FOV", "40"));
     let out = d.join("out.png");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_lustre"))
-        .args([
-            "watch",
-            scene.to_str().unwrap(),
-            "-o",
-            out.to_str().unwrap(),
-            "--serve",
-            "0",
-        ])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    let stdout = child.stdout.take().unwrap();
-    let (tx, rx) = mpsc::channel();
-    std::thread::spawn(move || {
-        for l in BufReader::new(stdout).lines().map_while(Result::ok) {
-            let _ = tx.send(l);
-        }
-    });
-    let mut w = Watch {
-        child,
-        lines: rx,
-        seen: vec![],
-    };
+    let mut w = start_with(&scene, &out, &["--serve", "0"], None);
     w.wait_for("serving the preview at http://", 10);
     let url = w
         .seen
@@ -435,30 +400,7 @@ fn reloads_reuse_tables_that_did_not_change() {
         &KSCENE.replace("FOV", "40").replace("AMP", "0.05"),
     );
     let out = d.join("out.exr");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_lustre"))
-        .args([
-            "watch",
-            scene.to_str().unwrap(),
-            "-o",
-            out.to_str().unwrap(),
-        ])
-        .env("LUSTRE_CACHE", d.join("cache"))
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    let stdout = child.stdout.take().unwrap();
-    let (tx, rx) = mpsc::channel();
-    std::thread::spawn(move || {
-        for l in BufReader::new(stdout).lines().map_while(Result::ok) {
-            let _ = tx.send(l);
-        }
-    });
-    let mut w = Watch {
-        child,
-        lines: rx,
-        seen: vec![],
-    };
+    let mut w = start_with(&scene, &out, &[], Some(&d.join("cache")));
     let reload = |w: &mut Watch| -> String {
         w.wait_for("loaded in", 20);
         let line = w.seen.last().unwrap().clone();

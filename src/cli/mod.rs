@@ -60,6 +60,33 @@ impl SceneArgs {
     }
 }
 
+/// `--spp/--width/--height` as `film.*` overrides.
+pub fn film_overrides(spp: Option<u32>, width: Option<u32>, height: Option<u32>) -> Vec<String> {
+    [
+        ("film.spp", spp),
+        ("film.width", width),
+        ("film.height", height),
+    ]
+    .into_iter()
+    .filter_map(|(k, v)| v.map(|v| format!("{k}={v}")))
+    .collect()
+}
+
+/// The output image: `-o`, else the scene's `film.output`, else `SCENE.png` in the current folder.
+pub fn output_path(
+    given: Option<&std::path::Path>,
+    film: Option<&std::path::Path>,
+    scene: &std::path::Path,
+) -> PathBuf {
+    given.or(film).map(PathBuf::from).unwrap_or_else(|| {
+        let stem = scene
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or("out".into());
+        PathBuf::from(format!("{stem}.png"))
+    })
+}
+
 /// An error and its causes, each shown once. A script error's message is complete (file, line,
 /// reason), so the raw Lua error and traceback beneath it are not shown.
 pub fn describe(e: &anyhow::Error) -> String {

@@ -46,34 +46,17 @@ pub struct RenderArgs {
 /// Runs `lustre render`.
 pub fn run(a: RenderArgs) -> Result<()> {
     let t0 = Instant::now();
-    let mut extra = Vec::new();
-    for (key, v) in [
-        ("film.spp", a.spp),
-        ("film.width", a.width),
-        ("film.height", a.height),
-    ] {
-        if let Some(v) = v {
-            extra.push(format!("{key}={v}"));
-        }
-    }
+    let extra = super::film_overrides(a.spp, a.width, a.height);
     if let Some(out) = &a.output {
         Format::of(out)?;
     }
     let aovs = a.aov.as_deref().map(Aov::parse_list).transpose()?;
     let loaded = crate::scene::load(&a.scene.scene, &a.scene.load_options(extra)?)?;
-    let out = a
-        .output
-        .clone()
-        .or(loaded.film.output.clone())
-        .unwrap_or_else(|| {
-            let stem = a
-                .scene
-                .scene
-                .file_stem()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or("out".into());
-            PathBuf::from(format!("{stem}.png"))
-        });
+    let out = super::output_path(
+        a.output.as_deref(),
+        loaded.film.output.as_deref(),
+        &a.scene.scene,
+    );
     Format::of(&out)?;
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(n) = a.threads {

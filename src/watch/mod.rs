@@ -239,16 +239,7 @@ fn canonical(p: &Path) -> PathBuf {
 
 /// Runs `lustre watch` (until interrupted).
 pub fn run(a: WatchArgs) -> Result<()> {
-    let mut extra = Vec::new();
-    for (key, v) in [
-        ("film.spp", a.spp),
-        ("film.width", a.width),
-        ("film.height", a.height),
-    ] {
-        if let Some(v) = v {
-            extra.push(format!("{key}={v}"));
-        }
-    }
+    let extra = crate::cli::film_overrides(a.spp, a.width, a.height);
     let opts = a.scene.load_options(extra)?;
     if let Some(out) = &a.output {
         Format::of(out)?;
@@ -307,17 +298,11 @@ pub fn run(a: WatchArgs) -> Result<()> {
                     loaded.bake_lua_calls,
                     loaded.bake_seconds * 1e3,
                 ));
-                let out = a
-                    .output
-                    .clone()
-                    .or(loaded.film.output.clone())
-                    .unwrap_or_else(|| {
-                        let stem = scene_path
-                            .file_stem()
-                            .map(|s| s.to_string_lossy().into_owned())
-                            .unwrap_or("out".into());
-                        PathBuf::from(format!("{stem}.png"))
-                    });
+                let out = crate::cli::output_path(
+                    a.output.as_deref(),
+                    loaded.film.output.as_deref(),
+                    &scene_path,
+                );
                 if let Some(j) = job.take() {
                     j.stop();
                 }
