@@ -60,16 +60,32 @@ impl SceneArgs {
     }
 }
 
-/// `--spp/--width/--height` as `film.*` overrides.
-pub fn film_overrides(spp: Option<u32>, width: Option<u32>, height: Option<u32>) -> Vec<String> {
-    [
-        ("film.spp", spp),
-        ("film.width", width),
-        ("film.height", height),
-    ]
-    .into_iter()
-    .filter_map(|(k, v)| v.map(|v| format!("{k}={v}")))
-    .collect()
+/// `--spp`, `--width`, `--height`: film overrides shared by the commands that render.
+#[derive(clap::Args, Debug, Clone)]
+pub struct FilmArgs {
+    /// Samples per pixel (overrides film.spp).
+    #[arg(long)]
+    pub spp: Option<u32>,
+    /// Image width (overrides film.width).
+    #[arg(long)]
+    pub width: Option<u32>,
+    /// Image height (overrides film.height).
+    #[arg(long)]
+    pub height: Option<u32>,
+}
+
+impl FilmArgs {
+    /// The given values as `film.*` overrides.
+    pub fn overrides(&self) -> Vec<String> {
+        [
+            ("film.spp", self.spp),
+            ("film.width", self.width),
+            ("film.height", self.height),
+        ]
+        .into_iter()
+        .filter_map(|(k, v)| v.map(|v| format!("{k}={v}")))
+        .collect()
+    }
 }
 
 /// The output image: `-o`, else the scene's `film.output`, else `SCENE.png` in the current folder.

@@ -1,6 +1,6 @@
 //! `lustre render`.
 
-use super::SceneArgs;
+use super::{FilmArgs, SceneArgs};
 use crate::film::output::{self, Format};
 use crate::integrator::aov::Aov;
 use crate::render::{render, render_aovs, RenderOptions};
@@ -16,15 +16,8 @@ pub struct RenderArgs {
     /// Output image (.png or .exr); default: the scene's film.output, else SCENE.png.
     #[arg(short, long)]
     output: Option<PathBuf>,
-    /// Samples per pixel (overrides film.spp).
-    #[arg(long)]
-    spp: Option<u32>,
-    /// Image width (overrides film.width).
-    #[arg(long)]
-    width: Option<u32>,
-    /// Image height (overrides film.height).
-    #[arg(long)]
-    height: Option<u32>,
+    #[command(flatten)]
+    film: FilmArgs,
     /// Worker threads (default: all cores).
     #[arg(long)]
     threads: Option<usize>,
@@ -46,7 +39,7 @@ pub struct RenderArgs {
 /// Runs `lustre render`.
 pub fn run(a: RenderArgs) -> Result<()> {
     let t0 = Instant::now();
-    let extra = super::film_overrides(a.spp, a.width, a.height);
+    let extra = a.film.overrides();
     if let Some(out) = &a.output {
         Format::of(out)?;
     }

@@ -19,7 +19,7 @@
 
 pub mod serve;
 
-use crate::cli::{describe, SceneArgs};
+use crate::cli::{describe, FilmArgs, SceneArgs};
 use crate::film::output::{self, Format};
 use crate::render::{render_samples, RenderOptions};
 use crate::scene::{load, Loaded};
@@ -42,15 +42,8 @@ pub struct WatchArgs {
     /// SCENE.png.
     #[arg(short, long)]
     output: Option<PathBuf>,
-    /// Samples per pixel to converge to (overrides film.spp).
-    #[arg(long)]
-    spp: Option<u32>,
-    /// Image width (overrides film.width).
-    #[arg(long)]
-    width: Option<u32>,
-    /// Image height (overrides film.height).
-    #[arg(long)]
-    height: Option<u32>,
+    #[command(flatten)]
+    film: FilmArgs,
     /// Seed of the sample streams.
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -239,7 +232,7 @@ fn canonical(p: &Path) -> PathBuf {
 
 /// Runs `lustre watch` (until interrupted).
 pub fn run(a: WatchArgs) -> Result<()> {
-    let extra = crate::cli::film_overrides(a.spp, a.width, a.height);
+    let extra = a.film.overrides();
     let opts = a.scene.load_options(extra)?;
     if let Some(out) = &a.output {
         Format::of(out)?;
