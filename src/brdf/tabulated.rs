@@ -132,7 +132,7 @@ impl Brdf for TableBrdf {
         );
         let mut p = self.table.pdf(wi, wo);
         let q = self.diffuse_at(wi, None, uv).1;
-        if q > 0.0 && wo.z > 0.0 {
+        if q > 0.0 && wo.z > 0.0 && wi.z > 0.0 {
             p = (1.0 - q) * p + q * wo.z * std::f64::consts::FRAC_1_PI;
         }
         if p.is_finite() {
