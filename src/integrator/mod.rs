@@ -33,7 +33,12 @@ impl std::ops::AddAssign for Counters {
 /// The shading frame at a hit: the plain frame (tangent from ∂p/∂u or the shape's override,
 /// Gram–Schmidt against the shading normal), then the shape's frame map. Degenerate inputs fall
 /// back to a valid frame and are counted.
-fn shading_frame(shading: &ShapeShading, hit: &Hit, ns: Vec3, counters: &mut Counters) -> Frame {
+pub fn shading_frame(
+    shading: &ShapeShading,
+    hit: &Hit,
+    ns: Vec3,
+    counters: &mut Counters,
+) -> Frame {
     let tangent = match shading.tangent {
         Tangent::Fixed(t) => t,
         _ => hit.dpdu,
@@ -45,11 +50,16 @@ fn shading_frame(shading: &ShapeShading, hit: &Hit, ns: Vec3, counters: &mut Cou
     if let Tangent::Angle(a) = shading.tangent {
         let (s, c) = a.sin_cos();
         let t = plain.t * c + plain.b * s;
-        plain = Frame {
-            t,
-            b: plain.n.cross(t),
-            n: plain.n,
-        };
+        if t.is_finite() {
+            plain = Frame {
+                t,
+                b: plain.n.cross(t),
+                n: plain.n,
+            };
+        } else {
+            // An angle beyond f32 (`tangent = 1e39` degrees) has no sine: keep the plain frame.
+            counters.frame_fallbacks += 1;
+        }
     }
     match &shading.frame_map {
         None => plain,

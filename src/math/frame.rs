@@ -37,6 +37,9 @@ impl Frame {
             return None;
         }
         let t = t / len2.sqrt();
+        // A second pass: when the tangent was nearly parallel to the normal, the first leaves
+        // an error of about ε·|tangent|/|t| along n (0.06 at the threshold) in f32.
+        let t = (t - n * n.dot(t)).normalize();
         Some(Frame {
             t,
             b: n.cross(t),
