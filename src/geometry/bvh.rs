@@ -20,8 +20,8 @@ enum Prim {
     Rect(u32),
     Tri {
         p0: Vec3,
-        e1: Vec3,
-        e2: Vec3,
+        p1: Vec3,
+        p2: Vec3,
         mesh: u32,
         tri: u32,
     },
@@ -104,9 +104,15 @@ impl GeometryBuilder {
         let mut prims = Vec::new();
         let mut prim_shape = Vec::new();
         let mut aabbs = Vec::new();
-        let aabb = |(lo, hi): (Vec3, Vec3)| Aabb {
-            min: lo.into(),
-            max: hi.into(),
+        // Boxes padded by a few ulps of their coordinates: the compressed BVH's ray–box test
+        // misses rays that touch a box exactly on its boundary (through a mesh's extreme vertex
+        // or along its outermost edge), which would leak light through closed meshes.
+        let aabb = |(lo, hi): (Vec3, Vec3)| {
+            let pad = lo.abs().max(hi.abs()) * (8.0 * f32::EPSILON) + f32::MIN_POSITIVE;
+            Aabb {
+                min: (lo - pad).into(),
+                max: (hi + pad).into(),
+            }
         };
         for (shape, s) in self.shapes.iter().enumerate() {
             match *s {
@@ -124,10 +130,13 @@ impl GeometryBuilder {
                     let mesh = &self.meshes[m as usize];
                     for tri in 0..mesh.triangles.len() as u32 {
                         let [a, b, c] = mesh.corners(tri);
+                        if is_sliver(a, b, c) {
+                            continue;
+                        }
                         prims.push(Prim::Tri {
                             p0: a,
-                            e1: b - a,
-                            e2: c - a,
+                            p1: b,
+                            p2: c,
                             mesh: m,
                             tri,
                         });
@@ -184,15 +193,53 @@ pub struct Geometry {
 /// analytic shapes is faster than traversal (measured on `spheres.lua`: see docs/benchmarks.md).
 const FLAT_MAX: usize = 8;
 
+/// Height over longest edge below which a triangle counts as a sliver.
+const SLIVER: f64 = 1e-5;
+
+/// Whether a triangle is (numerically) a segment or a point: zero-area triangles, duplicate
+/// vertices, and collinear corners that f32 rounding made a hair apart. Such a triangle has no
+/// well-defined plane, and Möller–Trumbore returns wrong distances for rays near it (false
+/// occluders, light leaks), so it is left out of the BVH; it covers no area.
+fn is_sliver(a: Vec3, b: Vec3, c: Vec3) -> bool {
+    let (a, b, c) = (a.as_dvec3(), b.as_dvec3(), c.as_dvec3());
+    let twice_area = (b - a).cross(c - a).length();
+    let longest = (b - a)
+        .length_squared()
+        .max((c - a).length_squared())
+        .max((c - b).length_squared());
+    !(twice_area > SLIVER * longest)
+}
+
+/// The traversal parameter is the world distance divided by this (a power of two, so exact).
+///
+/// obvhs's compressed BVH culls every box that the ray leaves before t = 1e-4 (a fixed
+/// `EPSILON` in its box test), so geometry closer than that to a ray origin was invisible: at
+/// small scene scales bounce and shadow rays went through nearby surfaces (contact shadows,
+/// corners, closed meshes). Traversing with the direction scaled by this factor moves the cull
+/// down to world distances of 1e-4 · 2⁻²⁴ ≈ 6e-12.
+const T_SCALE: f32 = 1.0 / (1u32 << 24) as f32;
+
+/// The obvhs ray for `ray`: direction scaled by [`T_SCALE`] (so the traversal's t is the world
+/// distance / `T_SCALE`), with exact reciprocals (obvhs's own clamp components below 1.2e-7,
+/// which bends nearly axis-aligned rays in its box test).
 #[inline]
 fn to_bvh_ray(ray: &Ray) -> obvhs::ray::Ray {
     // `+ 0.0` turns −0.0 into +0.0: CwBvh traversal misses hits for −0.0 direction components.
-    obvhs::ray::Ray::new(
-        Vec3A::from(ray.o),
-        Vec3A::from(ray.d) + Vec3A::ZERO,
-        0.0,
-        ray.tmax,
-    )
+    let d = Vec3A::from(ray.d) * T_SCALE + Vec3A::ZERO;
+    let inv = |x: f32| {
+        if x.abs() < 1e-30 {
+            1e30f32.copysign(x)
+        } else {
+            1.0 / x
+        }
+    };
+    obvhs::ray::Ray {
+        origin: Vec3A::from(ray.o),
+        direction: d,
+        inv_direction: Vec3A::new(inv(d.x), inv(d.y), inv(d.z)),
+        tmin: 0.0,
+        tmax: ray.tmax / T_SCALE,
+    }
 }
 
 impl Geometry {
@@ -206,8 +253,8 @@ impl Geometry {
         match *prim {
             Prim::Sphere(i) => (self.spheres[i as usize].intersect_t(ray), 0.0, 0.0),
             Prim::Rect(i) => (self.rects[i as usize].intersect_t(ray), 0.0, 0.0),
-            Prim::Tri { p0, e1, e2, .. } => {
-                intersect_triangle(ray, p0, e1, e2).unwrap_or((f32::INFINITY, 0.0, 0.0))
+            Prim::Tri { p0, p1, p2, .. } => {
+                intersect_triangle(ray, p0, p1, p2).unwrap_or((f32::INFINITY, 0.0, 0.0))
             }
         }
     }
@@ -222,12 +269,12 @@ impl Geometry {
             let bvh = self.bvh.as_ref()?;
             let mut hit = obvhs::ray::RayHit::none();
             let callback = |bray: &obvhs::ray::Ray, id: usize| {
-                r.tmax = bray.tmax;
+                r.tmax = bray.tmax * T_SCALE;
                 let (t, b1, b2) = self.prim_t(&self.prims[id], &r);
                 if t < best.1 {
                     best = (id as u32, t, b1, b2);
                 }
-                t
+                t / T_SCALE
             };
             match bvh {
                 Accel::Cw(b) => b.ray_traverse(to_bvh_ray(ray), &mut hit, callback),
@@ -283,7 +330,8 @@ impl Geometry {
         let Some(bvh) = self.bvh.as_ref() else {
             return false;
         };
-        let callback = |_: &obvhs::ray::Ray, id: usize| self.prim_t(&self.prims[id], ray).0;
+        let callback =
+            |_: &obvhs::ray::Ray, id: usize| self.prim_t(&self.prims[id], ray).0 / T_SCALE;
         !match bvh {
             Accel::Cw(b) => b.ray_traverse_miss(to_bvh_ray(ray), callback),
             Accel::Two(b) => b.ray_traverse_miss(to_bvh_ray(ray), callback),

@@ -301,25 +301,63 @@ impl Mesh {
     }
 }
 
-/// Möller–Trumbore ray–triangle intersection: (t, b1, b2) for a hit in (0, tmax).
+/// Watertight ray–triangle intersection (Woop, Benthin & Wald 2013): (t, b1, b2) for a hit in
+/// (0, tmax), with b1, b2 the barycentric weights of `p1` and `p2`.
+///
+/// The triangle is moved into a frame where the ray runs along +z from the origin and the edge
+/// functions are evaluated in 2D; an edge shared by two triangles gives exactly opposite values in
+/// both (the same vertices, the same arithmetic), so a ray through an edge or a vertex hits at
+/// least one of them: no cracks between triangles at any scale (Möller–Trumbore leaks there).
+/// Edge values that round to zero are recomputed in f64.
 #[inline]
-pub fn intersect_triangle(ray: &Ray, p0: Vec3, e1: Vec3, e2: Vec3) -> Option<(f32, f32, f32)> {
-    let pv = ray.d.cross(e2);
-    let det = e1.dot(pv);
+pub fn intersect_triangle(ray: &Ray, p0: Vec3, p1: Vec3, p2: Vec3) -> Option<(f32, f32, f32)> {
+    let d = ray.d;
+    let ad = d.abs();
+    // The dominant axis becomes z; x and y are swapped when it points down (keeps the winding).
+    let kz = if ad.x > ad.y {
+        if ad.x > ad.z {
+            0
+        } else {
+            2
+        }
+    } else if ad.y > ad.z {
+        1
+    } else {
+        2
+    };
+    let (mut kx, mut ky) = ((kz + 1) % 3, (kz + 2) % 3);
+    if d[kz] < 0.0 {
+        std::mem::swap(&mut kx, &mut ky);
+    }
+    let sz = 1.0 / d[kz];
+    let (sx, sy) = (d[kx] * sz, d[ky] * sz);
+    let (a, b, c) = (p0 - ray.o, p1 - ray.o, p2 - ray.o);
+    let (ax, ay) = (a[kx] - sx * a[kz], a[ky] - sy * a[kz]);
+    let (bx, by) = (b[kx] - sx * b[kz], b[ky] - sy * b[kz]);
+    let (cx, cy) = (c[kx] - sx * c[kz], c[ky] - sy * c[kz]);
+    let mut u = cx * by - cy * bx;
+    let mut v = ax * cy - ay * cx;
+    let mut w = bx * ay - by * ax;
+    if u == 0.0 || v == 0.0 || w == 0.0 {
+        let e = |px: f32, py: f32, qx: f32, qy: f32| {
+            (px as f64 * qy as f64 - py as f64 * qx as f64) as f32
+        };
+        u = e(cx, cy, bx, by);
+        v = e(ax, ay, cx, cy);
+        w = e(bx, by, ax, ay);
+    }
+    if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
+        return None;
+    }
+    let det = u + v + w;
     if det == 0.0 || !det.is_finite() {
         return None;
     }
+    let t_scaled = (u * a[kz] + v * b[kz] + w * c[kz]) * sz;
+    let t = t_scaled / det;
+    if !(t > 0.0 && t < ray.tmax) {
+        return None;
+    }
     let inv = 1.0 / det;
-    let tv = ray.o - p0;
-    let b1 = tv.dot(pv) * inv;
-    if !(0.0..=1.0).contains(&b1) {
-        return None;
-    }
-    let qv = tv.cross(e1);
-    let b2 = ray.d.dot(qv) * inv;
-    if b2 < 0.0 || b1 + b2 > 1.0 {
-        return None;
-    }
-    let t = e2.dot(qv) * inv;
-    (t > 0.0 && t < ray.tmax).then_some((t, b1, b2))
+    Some((t, v * inv, w * inv))
 }
