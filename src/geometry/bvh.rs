@@ -1,31 +1,16 @@
-//! All primitives of a scene (sphere, rectangle and triangle) in one obvhs BVH: the compressed
-//! wide CwBvh by default (faster to trace than Bvh2 here: see docs/benchmarks.md), Bvh2 on request.
+//! All shapes of a scene in a two-level structure: spheres and rectangles are top-level
+//! primitives; each mesh is one top-level primitive with its own triangle BVH
+//! ([`MeshBvh`]), shared by `Arc`, so an edit to one mesh rebuilds that mesh alone.
+//! Both levels use obvhs ([`AccelKind`]); scenes with a handful of shapes skip the top BVH.
 
-use super::mesh::{intersect_triangle, Mesh};
+pub use super::accel::AccelKind;
+use super::accel::{aabb, Accel, FLAT_MAX};
+use super::mesh::Mesh;
+use super::mesh_bvh::MeshBvh;
 use super::rectangle::Rectangle;
 use super::sphere::Sphere;
 use super::{Hit, Ray};
-use crate::math::Vec3;
-use glam::Vec3A;
-use obvhs::aabb::Aabb;
-use obvhs::bvh2::{builder::build_bvh2, Bvh2};
-use obvhs::cwbvh::{builder::build_cwbvh, CwBvh};
-use obvhs::BvhBuildParams;
-use std::time::Duration;
-
-/// One primitive, in BVH order. Triangles carry their vertex data inline for fast intersection.
-#[derive(Clone, Copy, Debug)]
-enum Prim {
-    Sphere(u32),
-    Rect(u32),
-    Tri {
-        p0: Vec3,
-        e1: Vec3,
-        e2: Vec3,
-        mesh: u32,
-        tri: u32,
-    },
-}
+use std::sync::Arc;
 
 /// A shape as the scene sees it: one sphere, rectangle or mesh.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -38,36 +23,18 @@ pub enum ShapeRef {
     Mesh(u32),
 }
 
-/// Which obvhs BVH to build.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum AccelKind {
-    /// Compressed 8-wide BVH (the default).
-    CwBvh,
-    /// Binary BVH.
-    Bvh2,
-}
-
-enum Accel {
-    Cw(CwBvh),
-    Two(Bvh2),
-}
-
-impl Accel {
-    fn primitive_indices(&self) -> &[u32] {
-        match self {
-            Accel::Cw(b) => &b.primitive_indices,
-            Accel::Two(b) => &b.primitive_indices,
-        }
-    }
-}
-
 /// Collects shapes, then builds the BVH.
 #[derive(Default)]
 pub struct GeometryBuilder {
     spheres: Vec<Sphere>,
     rects: Vec<Rectangle>,
-    meshes: Vec<Mesh>,
+    meshes: Vec<MeshSlot>,
     shapes: Vec<ShapeRef>,
+}
+
+enum MeshSlot {
+    Raw(Mesh),
+    Built(Arc<MeshBvh>),
 }
 
 impl GeometryBuilder {
@@ -83,9 +50,15 @@ impl GeometryBuilder {
         self.push(ShapeRef::Rect(self.rects.len() as u32 - 1))
     }
 
-    /// Adds a mesh; returns its shape index.
+    /// Adds a mesh (its BVH is built by [`GeometryBuilder::build`]); returns its shape index.
     pub fn add_mesh(&mut self, m: Mesh) -> u32 {
-        self.meshes.push(m);
+        self.meshes.push(MeshSlot::Raw(m));
+        self.push(ShapeRef::Mesh(self.meshes.len() as u32 - 1))
+    }
+
+    /// Adds a mesh whose BVH is already built (and may be shared); returns its shape index.
+    pub fn add_mesh_bvh(&mut self, m: Arc<MeshBvh>) -> u32 {
+        self.meshes.push(MeshSlot::Built(m));
         self.push(ShapeRef::Mesh(self.meshes.len() as u32 - 1))
     }
 
@@ -94,72 +67,40 @@ impl GeometryBuilder {
         self.shapes.len() as u32 - 1
     }
 
-    /// Builds the default BVH (CwBvh) over every primitive.
+    /// Builds the default BVH (CwBvh) at both levels.
     pub fn build(self) -> Geometry {
         self.build_with(AccelKind::CwBvh)
     }
 
-    /// Builds the chosen kind of BVH over every primitive.
+    /// Builds the chosen kind of BVH at both levels (prebuilt meshes keep theirs).
     pub fn build_with(self, kind: AccelKind) -> Geometry {
-        let mut prims = Vec::new();
-        let mut prim_shape = Vec::new();
-        let mut aabbs = Vec::new();
-        let aabb = |(lo, hi): (Vec3, Vec3)| Aabb {
-            min: lo.into(),
-            max: hi.into(),
-        };
+        let meshes: Vec<Arc<MeshBvh>> = self
+            .meshes
+            .into_iter()
+            .map(|m| match m {
+                MeshSlot::Raw(m) => Arc::new(MeshBvh::build(m, kind)),
+                MeshSlot::Built(b) => b,
+            })
+            .collect();
+        let mut top: Vec<u32> = Vec::new();
+        let mut boxes = Vec::new();
         for (shape, s) in self.shapes.iter().enumerate() {
-            match *s {
-                ShapeRef::Sphere(i) => {
-                    prims.push(Prim::Sphere(i));
-                    prim_shape.push(shape as u32);
-                    aabbs.push(aabb(self.spheres[i as usize].bounds()));
-                }
-                ShapeRef::Rect(i) => {
-                    prims.push(Prim::Rect(i));
-                    prim_shape.push(shape as u32);
-                    aabbs.push(aabb(self.rects[i as usize].bounds()));
-                }
-                ShapeRef::Mesh(m) => {
-                    let mesh = &self.meshes[m as usize];
-                    for tri in 0..mesh.triangles.len() as u32 {
-                        let [a, b, c] = mesh.corners(tri);
-                        prims.push(Prim::Tri {
-                            p0: a,
-                            e1: b - a,
-                            e2: c - a,
-                            mesh: m,
-                            tri,
-                        });
-                        prim_shape.push(shape as u32);
-                        aabbs.push(aabb((a.min(b).min(c), a.max(b).max(c))));
-                    }
-                }
-            }
+            let b = match *s {
+                ShapeRef::Sphere(i) => self.spheres[i as usize].bounds(),
+                ShapeRef::Rect(i) => self.rects[i as usize].bounds(),
+                ShapeRef::Mesh(m) if meshes[m as usize].is_empty() => continue,
+                ShapeRef::Mesh(m) => meshes[m as usize].bounds(),
+            };
+            top.push(shape as u32);
+            boxes.push(aabb(b));
         }
-        let params = BvhBuildParams::medium_build();
-        let bvh = (!prims.is_empty()).then(|| match kind {
-            AccelKind::CwBvh => Accel::Cw(build_cwbvh(&aabbs, params, &mut Duration::default())),
-            AccelKind::Bvh2 => Accel::Two(build_bvh2(&aabbs, params, &mut Duration::default())),
-        });
-        // Reorder primitives once so traversal callback ids index them directly.
-        let (prims, prim_shape) = match &bvh {
-            Some(b) => {
-                let order = b.primitive_indices();
-                (
-                    order.iter().map(|&i| prims[i as usize]).collect(),
-                    order.iter().map(|&i| prim_shape[i as usize]).collect(),
-                )
-            }
-            None => (prims, prim_shape),
-        };
+        let bvh = Accel::build(kind, &boxes, &mut top, FLAT_MAX);
         Geometry {
             spheres: self.spheres,
             rects: self.rects,
-            meshes: self.meshes,
+            meshes,
             shapes: self.shapes,
-            prims,
-            prim_shape,
+            top,
             bvh,
         }
     }
@@ -171,97 +112,104 @@ pub struct Geometry {
     pub spheres: Vec<Sphere>,
     /// Rectangles.
     pub rects: Vec<Rectangle>,
-    /// Meshes.
-    pub meshes: Vec<Mesh>,
+    /// Meshes with their triangle BVHs.
+    pub meshes: Vec<Arc<MeshBvh>>,
     /// Scene shapes, by shape index.
     pub shapes: Vec<ShapeRef>,
-    prims: Vec<Prim>,
-    prim_shape: Vec<u32>,
+    /// Shape indices of the top level, in BVH order.
+    top: Vec<u32>,
     bvh: Option<Accel>,
 }
 
-/// Scenes with at most this many primitives skip the BVH: a flat loop over a handful of
-/// analytic shapes is faster than traversal (measured on `spheres.lua`: see docs/benchmarks.md).
-const FLAT_MAX: usize = 8;
-
-#[inline]
-fn to_bvh_ray(ray: &Ray) -> obvhs::ray::Ray {
-    // `+ 0.0` turns −0.0 into +0.0: CwBvh traversal misses hits for −0.0 direction components.
-    obvhs::ray::Ray::new(
-        Vec3A::from(ray.o),
-        Vec3A::from(ray.d) + Vec3A::ZERO,
-        0.0,
-        ray.tmax,
-    )
-}
+/// A top-level hit: distance, shape, and (for meshes) triangle and barycentrics.
+type ShapeHit = (f32, u32, u32, f32, f32);
 
 impl Geometry {
     /// Number of primitives (triangles count one each).
     pub fn primitive_count(&self) -> usize {
-        self.prims.len()
+        self.shapes
+            .iter()
+            .map(|s| match *s {
+                ShapeRef::Mesh(m) => self.meshes[m as usize].len(),
+                _ => 1,
+            })
+            .sum()
+    }
+
+    /// The closest hit on one shape before `ray.tmax`.
+    #[inline]
+    fn shape_hit(&self, shape: u32, ray: &Ray, flat: bool) -> Option<ShapeHit> {
+        let miss = |t: f32| (t < ray.tmax).then_some((t, shape, 0, 0.0, 0.0));
+        match self.shapes[shape as usize] {
+            ShapeRef::Sphere(i) => miss(self.spheres[i as usize].intersect_t(ray)),
+            ShapeRef::Rect(i) => miss(self.rects[i as usize].intersect_t(ray)),
+            ShapeRef::Mesh(m) => {
+                let mesh = &self.meshes[m as usize];
+                let h = if flat {
+                    mesh.intersect_flat(ray)
+                } else {
+                    mesh.intersect(ray)
+                };
+                h.map(|(t, tri, b1, b2)| (t, shape, tri, b1, b2))
+            }
+        }
     }
 
     #[inline]
-    fn prim_t(&self, prim: &Prim, ray: &Ray) -> (f32, f32, f32) {
-        match *prim {
-            Prim::Sphere(i) => (self.spheres[i as usize].intersect_t(ray), 0.0, 0.0),
-            Prim::Rect(i) => (self.rects[i as usize].intersect_t(ray), 0.0, 0.0),
-            Prim::Tri { p0, e1, e2, .. } => {
-                intersect_triangle(ray, p0, e1, e2).unwrap_or((f32::INFINITY, 0.0, 0.0))
-            }
+    fn shape_blocks(&self, shape: u32, ray: &Ray) -> bool {
+        match self.shapes[shape as usize] {
+            ShapeRef::Sphere(i) => self.spheres[i as usize].intersect_t(ray) < ray.tmax,
+            ShapeRef::Rect(i) => self.rects[i as usize].intersect_t(ray) < ray.tmax,
+            ShapeRef::Mesh(m) => self.meshes[m as usize].occluded(ray),
         }
     }
 
     /// The closest hit along `ray`, if any.
     pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
-        let mut best = (u32::MAX, f32::INFINITY, 0.0f32, 0.0f32);
+        let mut best: Option<ShapeHit> = None;
         let mut r = *ray;
-        if self.prims.len() <= FLAT_MAX {
-            return self.intersect_flat(ray);
-        } else {
-            let bvh = self.bvh.as_ref()?;
-            let mut hit = obvhs::ray::RayHit::none();
-            let callback = |bray: &obvhs::ray::Ray, id: usize| {
-                r.tmax = bray.tmax;
-                let (t, b1, b2) = self.prim_t(&self.prims[id], &r);
-                if t < best.1 {
-                    best = (id as u32, t, b1, b2);
+        match &self.bvh {
+            None => {
+                for &shape in &self.top {
+                    if let Some(h) = self.shape_hit(shape, &r, false) {
+                        r.tmax = h.0;
+                        best = Some(h);
+                    }
                 }
-                t
-            };
-            match bvh {
-                Accel::Cw(b) => b.ray_traverse(to_bvh_ray(ray), &mut hit, callback),
-                Accel::Two(b) => b.ray_traverse(to_bvh_ray(ray), &mut hit, callback),
-            };
+            }
+            Some(bvh) => bvh.traverse(ray, |id, tmax| {
+                r.tmax = tmax;
+                match self.shape_hit(self.top[id], &r, false) {
+                    Some(h) => {
+                        best = Some(h);
+                        h.0
+                    }
+                    None => f32::INFINITY,
+                }
+            }),
         }
-        if best.0 == u32::MAX {
-            return None;
-        }
-        let (id, t, b1, b2) = best;
-        Some(self.hit_record(ray, id, t, b1, b2))
+        best.map(|h| self.hit_record(ray, h))
     }
 
-    /// The closest hit by testing every primitive (used for tiny scenes, and as the reference
-    /// the BVH is tested against).
+    /// The closest hit by testing every shape and every triangle (used as the reference the
+    /// BVHs are tested against).
     pub fn intersect_flat(&self, ray: &Ray) -> Option<Hit> {
-        let mut best = (u32::MAX, 0.0f32, 0.0f32);
+        let mut best = None;
         let mut r = *ray;
-        for (id, prim) in self.prims.iter().enumerate() {
-            let (t, b1, b2) = self.prim_t(prim, &r);
-            if t < r.tmax {
-                r.tmax = t;
-                best = (id as u32, b1, b2);
+        for shape in 0..self.shapes.len() as u32 {
+            if let Some(h) = self.shape_hit(shape, &r, true) {
+                r.tmax = h.0;
+                best = Some(h);
             }
         }
-        (best.0 != u32::MAX).then(|| self.hit_record(ray, best.0, r.tmax, best.1, best.2))
+        best.map(|h| self.hit_record(ray, h))
     }
 
-    fn hit_record(&self, ray: &Ray, id: u32, t: f32, b1: f32, b2: f32) -> Hit {
-        let shape = self.prim_shape[id as usize];
-        match self.prims[id as usize] {
-            Prim::Sphere(i) => self.spheres[i as usize].hit(ray, t, shape),
-            Prim::Rect(i) => self.rects[i as usize].hit(ray, t, shape),
-            Prim::Tri { mesh, tri, .. } => self.meshes[mesh as usize].hit(tri, t, b1, b2, shape),
+    fn hit_record(&self, ray: &Ray, (t, shape, tri, b1, b2): ShapeHit) -> Hit {
+        match self.shapes[shape as usize] {
+            ShapeRef::Sphere(i) => self.spheres[i as usize].hit(ray, t, shape),
+            ShapeRef::Rect(i) => self.rects[i as usize].hit(ray, t, shape),
+            ShapeRef::Mesh(m) => self.meshes[m as usize].mesh.hit(tri, t, b1, b2, shape),
         }
     }
 
@@ -277,16 +225,15 @@ impl Geometry {
 
     /// Whether anything blocks `ray` before `ray.tmax`.
     pub fn occluded(&self, ray: &Ray) -> bool {
-        if self.prims.len() <= FLAT_MAX {
-            return self.prims.iter().any(|p| self.prim_t(p, ray).0 < ray.tmax);
-        }
-        let Some(bvh) = self.bvh.as_ref() else {
-            return false;
-        };
-        let callback = |_: &obvhs::ray::Ray, id: usize| self.prim_t(&self.prims[id], ray).0;
-        !match bvh {
-            Accel::Cw(b) => b.ray_traverse_miss(to_bvh_ray(ray), callback),
-            Accel::Two(b) => b.ray_traverse_miss(to_bvh_ray(ray), callback),
+        match &self.bvh {
+            None => self.top.iter().any(|&s| self.shape_blocks(s, ray)),
+            Some(bvh) => bvh.any(ray, |_, id| {
+                if self.shape_blocks(self.top[id], ray) {
+                    0.0
+                } else {
+                    f32::INFINITY
+                }
+            }),
         }
     }
 }

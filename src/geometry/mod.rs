@@ -1,7 +1,9 @@
 //! Geometry: analytic spheres and rectangles, triangle meshes, transforms, and the BVH over them.
 
+pub mod accel;
 pub mod bvh;
 pub mod mesh;
+pub mod mesh_bvh;
 pub mod rectangle;
 pub mod sphere;
 pub mod transform;
