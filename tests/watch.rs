@@ -401,29 +401,153 @@ fn reloads_reuse_tables_that_did_not_change() {
     );
     let out = d.join("out.exr");
     let mut w = start_with(&scene, &out, &[], Some(&d.join("cache")));
+    // The "loaded in" line and the "rebuilt:" line after it.
     let reload = |w: &mut Watch| -> String {
         w.wait_for("loaded in", 20);
+        let loaded = w.seen.last().unwrap().clone();
+        w.wait_for("rebuilt:", 20);
+        let rebuilt = w.seen.last().unwrap().clone();
+        w.wait_for("done: 2 spp", 20);
+        format!("{loaded}\n{rebuilt}")
+    };
+    let l = reload(&mut w);
+    assert!(
+        l.contains("tables: 1 computed") && l.contains("material materials.m"),
+        "{l}"
+    );
+    std::thread::sleep(Duration::from_millis(300));
+    // A camera edit rebuilds nothing: the material (and its table) is reused whole.
+    std::fs::write(&scene, KSCENE.replace("FOV", "30").replace("AMP", "0.05")).unwrap();
+    let l = reload(&mut w);
+    assert!(
+        l.contains("tables: 0 computed")
+            && l.contains("rebuilt: nothing;")
+            && l.contains("1 material"),
+        "{l}"
+    );
+    // A microsurface edit rebuilds that material and tabulates its table; reverting it finds
+    // the old material.
+    std::fs::write(&scene, KSCENE.replace("FOV", "30").replace("AMP", "0.06")).unwrap();
+    let l = reload(&mut w);
+    assert!(
+        l.contains("tables: 1 computed") && l.contains("rebuilt: material materials.m"),
+        "{l}"
+    );
+    std::fs::write(&scene, KSCENE.replace("FOV", "30").replace("AMP", "0.05")).unwrap();
+    let l = reload(&mut w);
+    assert!(
+        l.contains("tables: 0 computed")
+            && l.contains("rebuilt: nothing;")
+            && l.contains("1 material"),
+        "{l}"
+    );
+    drop(w);
+    // A new session (memory empty) finds the reverted table in the disk cache.
+    let mut w = start_with(&scene, &out, &[], Some(&d.join("cache")));
+    let l = reload(&mut w);
+    assert!(
+        l.contains("tables: 0 computed") && l.contains("1 reused"),
+        "{l}"
+    );
+}
+
+const ISCENE: &str = r#"
+local look = require("look")
+local k = COUNT
+return {
+  film = { width = 32, height = 24, spp = 2 },
+  camera = { origin = {0, 1, 5}, target = {0, 0, 0}, fov = FOV },
+  lights = { { type = "constant", radiance = 1 },
+             { type = "point", position = {2, 4, 3}, intensity = 20 } },
+  materials = {
+    brushed = { type = "microfacet", alpha_u = ALPHA, alpha_v = 0.3 },
+    matte = { type = "lambert", reflectance = look.color },
+  },
+  shapes = {
+    { type = "sphere", center = {-1, 0, 0}, radius = 0.8, material = "brushed",
+      frame_map = { fn = function(u, v)
+        local a = math.sin(k * 6.2832 * u)
+        return {a, 1 - math.abs(a), 0}, {0, 0, 1}
+      end, resolution = 32 } },
+    { type = "mesh", file = "tri.obj", material = "matte" },
+    { type = "rectangle", material = "matte",
+      to_world = { { scale = {4, 4, 1} }, { rotate = {1, 0, 0, -90} }, { translate = {0, -1, 0} } } },
+  },
+}"#;
+
+const OBJ: &str = "v 0 -1 0\nv 1.5 -1 0\nv 0.7 Y 0\nf 1 2 3\n";
+
+#[test]
+fn reloads_rebuild_only_the_parts_that_changed() {
+    // Camera, frame map, material, required module and mesh edits (one by rename, with a
+    // broken save between): each re-renders, the `rebuilt:` line names exactly the parts the
+    // edit touched, and the final image equals a fresh render of the final files.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let scene_text = |fov: &str, count: &str, alpha: &str| {
+        ISCENE
+            .replace("FOV", fov)
+            .replace("COUNT", count)
+            .replace("ALPHA", alpha)
+    };
+    write(d, "look.lua", "return { color = {0.6, 0.6, 0.6} }");
+    write(d, "tri.obj", &OBJ.replace('Y', "0.6"));
+    let scene = write(d, "scene.lua", &scene_text("40", "4", "0.05"));
+    let out = d.join("out.exr");
+    let mut w = start(&scene, &out);
+    let rebuilt = |w: &mut Watch| -> String {
+        w.wait_for("rebuilt:", 20);
         let line = w.seen.last().unwrap().clone();
         w.wait_for("done: 2 spp", 20);
         line
     };
-    assert!(reload(&mut w).contains("tables: 1 computed"));
+    let first = rebuilt(&mut w);
+    for part in [
+        "material materials.brushed",
+        "material materials.matte",
+        "map shapes[1].frame_map",
+        "mesh shapes[2]",
+        "bvh shapes",
+    ] {
+        assert!(first.contains(part), "{part} not in {first}");
+    }
     std::thread::sleep(Duration::from_millis(300));
-    // A camera edit tabulates nothing.
-    std::fs::write(&scene, KSCENE.replace("FOV", "30").replace("AMP", "0.05")).unwrap();
-    let l = reload(&mut w);
-    assert!(
-        l.contains("tables: 0 computed") && l.contains("1 reused"),
-        "{l}"
-    );
-    // A microsurface edit tabulates that table; reverting it finds the old one.
-    std::fs::write(&scene, KSCENE.replace("FOV", "30").replace("AMP", "0.06")).unwrap();
-    let l = reload(&mut w);
-    assert!(l.contains("tables: 1 computed"), "{l}");
-    std::fs::write(&scene, KSCENE.replace("FOV", "30").replace("AMP", "0.05")).unwrap();
-    let l = reload(&mut w);
-    assert!(
-        l.contains("tables: 0 computed") && l.contains("1 reused"),
-        "{l}"
-    );
+    let only = |line: &str, parts: &[&str]| {
+        let built = line
+            .strip_prefix("rebuilt: ")
+            .and_then(|l| l.split("; reused").next())
+            .unwrap_or_else(|| panic!("{line}"));
+        let names: Vec<String> = if built == "nothing" {
+            vec![]
+        } else {
+            built
+                .split(", ")
+                .map(|p| p.rsplitn(3, ' ').nth(2).unwrap().to_string())
+                .collect()
+        };
+        assert_eq!(names, parts, "{line}");
+    };
+    // The camera: nothing is rebuilt.
+    std::fs::write(&scene, scene_text("30", "4", "0.05")).unwrap();
+    only(&rebuilt(&mut w), &[]);
+    // The frame map (a local it captures): that map alone.
+    std::fs::write(&scene, scene_text("30", "7", "0.05")).unwrap();
+    only(&rebuilt(&mut w), &["map shapes[1].frame_map"]);
+    // A material: that material alone.
+    std::fs::write(&scene, scene_text("30", "7", "0.2")).unwrap();
+    only(&rebuilt(&mut w), &["material materials.brushed"]);
+    // A required module read by the other material: that material alone.
+    std::fs::write(d.join("look.lua"), "return { color = {0.2, 0.5, 0.7} }").unwrap();
+    only(&rebuilt(&mut w), &["material materials.matte"]);
+    // A broken save keeps the session; a save by rename of the mesh rebuilds that mesh (and the
+    // top-level BVH over the shapes).
+    std::fs::write(&scene, "return { film = ").unwrap();
+    w.wait_for("error: ", 10);
+    std::fs::write(&scene, scene_text("30", "7", "0.2")).unwrap();
+    only(&rebuilt(&mut w), &[]);
+    let tmp = write(d, "tri.obj.tmp~", &OBJ.replace('Y', "0.9"));
+    std::fs::rename(&tmp, d.join("tri.obj")).unwrap();
+    only(&rebuilt(&mut w), &["mesh shapes[2]", "bvh shapes"]);
+    drop(w);
+    assert_fresh(&scene, &out);
 }

@@ -47,10 +47,10 @@ def main():
         wait("done:", 120)
     cur = open(scene).read()
     print(f"fig6_weave.lua at 512², lustre watch, median of {a.repeats}")
-    print("| edit | to preview (ms) | to first full pass (ms) | reload line |")
-    print("| --- | ---: | ---: | --- |")
+    print("| edit | to preview (ms) | to first full pass (ms) | reload line | rebuilt |")
+    print("| --- | ---: | ---: | --- | --- |")
     for name, (orig, alts) in edits.items():
-        pre, full, line = [], [], ""
+        pre, full, line, rebuilt = [], [], "", ""
         for r in range(a.repeats):
             alt = alts[r % 2]
             base = cur
@@ -65,12 +65,13 @@ def main():
             open(scene, "w").write(new)
             cur = new
             _, line = wait("loaded")
+            _, rebuilt = wait("rebuilt:")
             t1, _ = wait("preview")
             t2, _ = wait("pass 1:")
             wait("done:", 120)
             pre.append((t1 - t0) * 1e3)
             full.append((t2 - t0) * 1e3)
-        print(f"| {name} | {statistics.median(pre):.0f} | {statistics.median(full):.0f} | `{line[:120]}` |")
+        print(f"| {name} | {statistics.median(pre):.0f} | {statistics.median(full):.0f} | `{line[:120]}` | `{rebuilt[:100]}` |")
     p.kill()
     shutil.rmtree(tmp, ignore_errors=True)
 

@@ -150,15 +150,32 @@ impl LuaContext {
 
     /// Records a file a plugin read (texture, height map), for the dependency set.
     pub fn record_file(&self, path: &std::path::Path) {
-        let mut f = self.files.lock().unwrap_or_else(|e| e.into_inner());
-        if !f.iter().any(|p| p == path) {
-            f.push(path.to_path_buf());
-        }
+        self.files
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .push(path.to_path_buf());
     }
 
-    /// Every file plugins read so far.
+    /// Every file plugins read so far, once each, in first-read order.
     pub fn files(&self) -> Vec<PathBuf> {
-        self.files.lock().unwrap_or_else(|e| e.into_inner()).clone()
+        let mut out: Vec<PathBuf> = Vec::new();
+        for f in self.reads_since(0) {
+            if !out.contains(&f) {
+                out.push(f);
+            }
+        }
+        out
+    }
+
+    /// Number of file reads recorded so far (a mark for [`LuaContext::reads_since`]).
+    pub fn reads(&self) -> usize {
+        self.files.lock().unwrap_or_else(|e| e.into_inner()).len()
+    }
+
+    /// The files read since the mark `n` (repeats included).
+    pub fn reads_since(&self, n: usize) -> Vec<PathBuf> {
+        let f = self.files.lock().unwrap_or_else(|e| e.into_inner());
+        f.get(n..).map(<[PathBuf]>::to_vec).unwrap_or_default()
     }
 
     /// Adds one bake's cost.

@@ -1,10 +1,12 @@
 //! Scenes: Lua scene files are run in the sandbox, converted to plain [`value::Value`]s,
 //! overridden from the command line, validated through params bags, and built into a [`Scene`].
 
+pub mod digest;
 pub mod exact;
 pub mod lights;
 pub mod overrides;
 pub mod params;
+pub mod reuse;
 pub mod shading;
 pub mod shapes;
 pub mod value;
@@ -12,7 +14,8 @@ pub mod value;
 use crate::brdf::{BrdfRef, BRDFS};
 use crate::camera::Camera;
 use crate::film::Filter;
-use crate::geometry::bvh::{Geometry, GeometryBuilder};
+use crate::geometry::bvh::{AccelKind, Geometry, GeometryBuilder};
+use crate::geometry::mesh_bvh::MeshBvh;
 use crate::integrator::Integrator;
 use crate::light::Light;
 use crate::plugin::suggest;
@@ -20,6 +23,7 @@ use crate::script::{Sandbox, SandboxOptions};
 use anyhow::{anyhow, Result};
 use lights::{LightDesc, LIGHTS};
 use params::Params;
+use reuse::{RebuildReport, Reuse};
 use shapes::{ShapeDesc, SHAPES};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -32,8 +36,8 @@ pub const NONE: u32 = u32::MAX;
 
 /// A render-ready scene: geometry in a BVH, materials and lights resolved to indices.
 pub struct Scene {
-    /// All shapes.
-    pub geometry: Geometry,
+    /// All shapes (shared with later loads when they did not change).
+    pub geometry: Arc<Geometry>,
     /// Material index per shape ([`NONE`] = black, for emitters).
     pub shape_material: Vec<u32>,
     /// Light index per shape ([`NONE`] = not an emitter).
@@ -85,6 +89,8 @@ pub struct Loaded {
     pub bake_seconds: f64,
     /// Lua calls made while baking maps.
     pub bake_lua_calls: u64,
+    /// What this load built and what it reused from earlier loads ([`load_with`]).
+    pub rebuild: RebuildReport,
 }
 
 /// How to load a scene.
@@ -107,6 +113,13 @@ impl Default for LoadOptions {
 
 /// Runs, validates and builds the scene at `path`.
 pub fn load(path: &Path, opts: &LoadOptions) -> Result<Loaded> {
+    load_with(path, opts, &Reuse::new())
+}
+
+/// Runs, validates and builds the scene at `path`, reusing the parts that an earlier load with
+/// the same `reuse` built and that did not change (see [`reuse`]).
+pub fn load_with(path: &Path, opts: &LoadOptions, reuse: &Reuse) -> Result<Loaded> {
+    reuse.begin();
     let t0 = Instant::now();
     let file = path.display().to_string();
     if !path.is_file() {
@@ -155,6 +168,8 @@ pub fn load(path: &Path, opts: &LoadOptions) -> Result<Loaded> {
         lua: lua.clone(),
         origin,
         bake_seconds: 0.0,
+        reuse,
+        report: RebuildReport::default(),
     };
     let built = build(&mut top, &mut dependencies, &mut shading)?;
     top.finish()?;
@@ -195,7 +210,7 @@ fn film_settings(p: &mut Params) -> Result<FilmSettings> {
 }
 
 /// Materials by name, built lazily from the scene's `materials` table.
-struct Materials {
+struct Materials<'a> {
     file: String,
     dir: PathBuf,
     table: BTreeMap<String, Value>,
@@ -203,16 +218,41 @@ struct Materials {
     list: Vec<BrdfRef>,
     names: Vec<String>,
     lua: Option<Arc<exact::LuaContext>>,
+    sandbox: &'a Sandbox,
+    reuse: &'a Reuse,
+    report: RebuildReport,
 }
 
-impl Materials {
+impl Materials<'_> {
+    /// Builds the material at `path` from its table, or reuses it when it did not change.
+    fn build(&mut self, path: &str, v: Value) -> Result<BrdfRef> {
+        let key = (!digest::needs_live_lua(&v))
+            .then(|| digest::Digester::new(self.sandbox.lua()).value(&v))
+            .flatten()
+            .map(|d| {
+                let dir = digest::of_bytes("dir", self.dir.to_string_lossy().as_bytes());
+                digest::combine("material", &[d, dir])
+            });
+        let (file, dir, lua) = (&self.file, &self.dir, self.lua.clone());
+        self.reuse.part(
+            "material",
+            key,
+            path,
+            self.lua.as_deref(),
+            &mut self.report,
+            || {
+                let mut p = Params::from_value(file, path, v)?
+                    .with_dir(dir)
+                    .with_lua(lua);
+                BRDFS.build(&mut p, None)
+            },
+        )
+    }
+
     fn build_all(&mut self) -> Result<()> {
         for (name, v) in std::mem::take(&mut self.table) {
             let path = format!("materials.{name}");
-            let mut p = Params::from_value(&self.file, &path, v)?
-                .with_dir(&self.dir)
-                .with_lua(self.lua.clone());
-            let b = BRDFS.build(&mut p, None)?;
+            let b = self.build(&path, v)?;
             self.index.insert(name.clone(), self.list.len() as u32);
             self.list.push(b);
             self.names.push(name);
@@ -241,10 +281,7 @@ impl Materials {
                 ))
             }),
             v @ Value::Table(_) => {
-                let mut mp = Params::from_value(&self.file, path, v)?
-                    .with_dir(&self.dir)
-                    .with_lua(self.lua.clone());
-                let b = BRDFS.build(&mut mp, None)?;
+                let b = self.build(path, v)?;
                 self.list.push(b);
                 self.names.push(path.to_string());
                 Ok(self.list.len() as u32 - 1)
@@ -271,6 +308,7 @@ fn build(
     deps: &mut Vec<PathBuf>,
     shading: &mut shading::ShadingContext,
 ) -> Result<Loaded> {
+    let reuse = shading.reuse;
     let file = top.file().to_string();
     let mut film_p = top
         .child("film")?
@@ -308,6 +346,9 @@ fn build(
         list: vec![],
         names: vec![],
         lua: top.lua().cloned(),
+        sandbox: shading.sandbox,
+        reuse,
+        report: RebuildReport::default(),
     };
     mats.build_all()?;
 
@@ -320,8 +361,23 @@ fn build(
         ShapeDesc::Rect(r) => geo.add_rect(r),
         ShapeDesc::Mesh(m) => geo.add_mesh(m),
     };
+    let mut report = RebuildReport::default();
+    // The geometry's key: every shape's digest in order (None: some shape cannot be hashed).
+    let mut geo_keys: Option<Vec<digest::Digest>> = Some(vec![]);
+    let scene_dir_digest = digest::of_bytes("dir", scene_dir.to_string_lossy().as_bytes());
     for (i, v) in list_of(top, "shapes")?.into_iter().enumerate() {
-        let mut sp = Params::from_value(&file, &format!("shapes[{}]", i + 1), v)?.inherit(top);
+        let path = format!("shapes[{}]", i + 1);
+        let shape_key = match &v {
+            Value::Table(m) => {
+                let mut m = m.clone();
+                for k in ["material", "tangent", "frame_map"] {
+                    m.remove(k);
+                }
+                digest::Digester::new(shading.sandbox.lua()).value(&Value::Table(m))
+            }
+            _ => None,
+        };
+        let mut sp = Params::from_value(&file, &path, v)?.inherit(top);
         let mat = mats.resolve(&sp.key_path("material"), sp.take("material"), true)?;
         if sp.has("file") {
             if let Some(Value::Str(f)) = sp.peek("file") {
@@ -330,13 +386,42 @@ fn build(
         }
         let sh = shading.read(&mut sp)?;
         let needs_tangents = sh.maps_frame() || mats.list[mat as usize].needs_frame();
-        let mut shape = SHAPES.build(&mut sp, None)?;
-        if let ShapeDesc::Mesh(m) = &mut shape {
-            if needs_tangents {
-                m.compute_tangents();
-            }
+        let key = shape_key.map(|k| {
+            let t = digest::of_bytes("tangents", &[needs_tangents as u8]);
+            digest::combine("shape", &[k, scene_dir_digest, t])
+        });
+        match (key, &mut geo_keys) {
+            (Some(k), Some(keys)) => keys.push(k),
+            _ => geo_keys = None,
         }
-        add_shape(&mut geo, shape);
+        if matches!(sp.peek("type"), Some(Value::Str(t)) if t == "mesh") {
+            let lua = sp.lua().cloned();
+            let mesh = reuse.part(
+                "mesh",
+                key,
+                &path,
+                lua.as_deref(),
+                &mut report,
+                || match SHAPES.build(&mut sp, None)? {
+                    ShapeDesc::Mesh(mut m) => {
+                        if needs_tangents {
+                            m.compute_tangents();
+                        }
+                        Ok(Arc::new(MeshBvh::build(m, AccelKind::CwBvh)))
+                    }
+                    _ => Err(anyhow!("{file}: {path}: expected a mesh")),
+                },
+            )?;
+            // The BVH over the shapes depends on the mesh itself (its file may have changed):
+            // a stored geometry holds its meshes alive, so their addresses stay unique.
+            if let Some(keys) = &mut geo_keys {
+                let at = (Arc::as_ptr(&mesh) as usize).to_le_bytes();
+                keys.push(digest::of_bytes("mesh at", &at));
+            }
+            geo.add_mesh_bvh(mesh);
+        } else {
+            add_shape(&mut geo, SHAPES.build(&mut sp, None)?);
+        }
         shape_material.push(mat);
         shape_light.push(NONE);
         shape_shading.push(sh);
@@ -346,6 +431,11 @@ fn build(
     let mut environment = None;
     for (i, v) in list_of(top, "lights")?.into_iter().enumerate() {
         let path = format!("lights[{}]", i + 1);
+        let light_key = digest::Digester::new(shading.sandbox.lua()).value(&v);
+        match (light_key, &mut geo_keys) {
+            (Some(k), Some(keys)) => keys.push(digest::combine("light", &[k])),
+            _ => geo_keys = None,
+        }
         let mut lp = Params::from_value(&file, &path, v)?.with_dir(&scene_dir);
         let light = LIGHTS.build(&mut lp, None)?;
         let index = lights.len() as u32;
@@ -386,8 +476,19 @@ fn build(
             }
         });
     }
+    let geo_key = geo_keys.map(|k| digest::combine("geometry", &k));
+    let geometry = reuse.part("bvh", geo_key, "shapes", None, &mut report, || {
+        Ok(Arc::new(geo.build()))
+    })?;
+    report.rebuilt.append(&mut mats.report.rebuilt);
+    report.rebuilt.append(&mut shading.report.rebuilt);
+    for r in [&mats.report, &shading.report] {
+        for (k, n) in &r.reused {
+            *report.reused.entry(k).or_default() += n;
+        }
+    }
     let scene = Scene {
-        geometry: geo.build(),
+        geometry,
         shape_material,
         shape_light,
         shape_shading,
@@ -406,5 +507,6 @@ fn build(
         build_seconds: 0.0,
         bake_seconds: 0.0,
         bake_lua_calls: 0,
+        rebuild: report,
     })
 }

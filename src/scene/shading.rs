@@ -8,8 +8,10 @@
 //!   default 512). Lua maps are baked by default (no Lua runs while rendering); built-in maps are
 //!   exact by default (they are cheap and baking only loses detail) unless `mode = "bake"`.
 
+use super::digest::{self, Digester};
 use super::exact::LuaContext;
 use super::params::Params;
+use super::reuse::{RebuildReport, Reuse};
 use super::value::Value;
 use crate::framemap::baked::Baked;
 use crate::framemap::lua::{self, Exact, Origin};
@@ -58,6 +60,10 @@ pub struct ShadingContext<'a> {
     pub origin: Origin,
     /// Seconds spent baking maps.
     pub bake_seconds: f64,
+    /// Maps built by earlier loads.
+    pub reuse: &'a Reuse,
+    /// What this load built and reused.
+    pub report: RebuildReport,
 }
 
 impl ShadingContext<'_> {
@@ -116,8 +122,28 @@ impl ShadingContext<'_> {
         Ok(out)
     }
 
+    /// Builds a frame map, or reuses it when an earlier load built the same one.
     fn frame_map(&mut self, parent: &Params, key: &str, v: Value) -> Result<FrameMapRef> {
         let path = parent.key_path(key);
+        let digest = (!digest::needs_live_lua(&v))
+            .then(|| Digester::new(self.sandbox.lua()).value(&v))
+            .flatten()
+            .map(|d| {
+                let dir = digest::of_bytes("dir", parent.dir().to_string_lossy().as_bytes());
+                digest::combine("frame_map", &[d, dir])
+            });
+        let reuse = self.reuse;
+        let lua = self.lua.clone();
+        let mut report = std::mem::take(&mut self.report);
+        let out = reuse.part("map", digest, &path, Some(&lua), &mut report, || {
+            self.build_frame_map(parent, &path, v)
+        });
+        self.report = report;
+        out
+    }
+
+    fn build_frame_map(&mut self, parent: &Params, path: &str, v: Value) -> Result<FrameMapRef> {
+        let path = path.to_string();
         let (mut p, func, func_path) = match v {
             Value::Function(f) => (
                 Params::new(parent.file(), &path, Default::default()),

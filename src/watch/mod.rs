@@ -13,16 +13,20 @@
 //! 4 × 4 block: the fast first look), `pass 3: 4/16 spp in 0.21 s`, `done: 16 spp in 0.9 s`,
 //! `error: scene.lua:3: …`.
 //!
-//! Reloads are cheap where it matters: Kirchhoff tables are kept in memory by content hash (a
-//! camera or map edit reuses them, a reverted microsurface finds its old table), built-in maps
-//! need no bake. Baked Lua maps and the BVH are rebuilt on every reload for now.
+//! Reloads rebuild only what changed ([`crate::scene::reuse`]): meshes with their BVHs, baked
+//! frame maps, materials and the top-level BVH are kept by content hash between reloads, so a
+//! camera edit rebuilds nothing, a frame-map edit re-bakes that map alone, a material edit
+//! rebuilds that material alone (and Kirchhoff tables come from the memory or disk cache when
+//! a microsurface is reverted). After `loaded in …` comes one line saying what was rebuilt:
+//! `rebuilt: map shapes[1].frame_map 41.0 ms; reused: 2 materials, 1 mesh, 1 bvh`.
 
 pub mod serve;
 
 use crate::cli::{describe, FilmArgs, SceneArgs};
 use crate::film::output::{self, Format};
 use crate::render::{render_samples, RenderOptions};
-use crate::scene::{load, Loaded};
+use crate::scene::reuse::Reuse;
+use crate::scene::{load_with, Loaded};
 use anyhow::{Context, Result};
 use notify::{RecursiveMode, Watcher};
 use std::collections::HashSet;
@@ -261,6 +265,7 @@ pub fn run(a: WatchArgs) -> Result<()> {
     let mut deps: HashSet<PathBuf> = HashSet::from([canonical(&scene_path)]);
     let mut job: Option<Job> = None;
     let mut last_good = false;
+    let reuse = Reuse::new();
     let live: Option<serve::Shared> = match &a.serve {
         None => None,
         Some(spec) => {
@@ -275,7 +280,7 @@ pub fn run(a: WatchArgs) -> Result<()> {
         // (Re)load.
         let t0 = Instant::now();
         let before = crate::kirchhoff::cache::stats();
-        match load(&scene_path, &opts) {
+        match load_with(&scene_path, &opts, &reuse) {
             Ok(loaded) => {
                 deps = loaded.dependencies.iter().map(|d| canonical(d)).collect();
                 deps.insert(canonical(&scene_path));
@@ -291,6 +296,14 @@ pub fn run(a: WatchArgs) -> Result<()> {
                     loaded.bake_lua_calls,
                     loaded.bake_seconds * 1e3,
                 ));
+                say(&loaded.rebuild.line());
+                if let Some(live) = &live {
+                    let (r, ms) = (loaded.rebuild.clone(), t0.elapsed().as_secs_f64() * 1e3);
+                    serve::update(live, |p| {
+                        p.reload = Some(r);
+                        p.reload_ms = ms;
+                    });
+                }
                 let out = crate::cli::output_path(
                     a.output.as_deref(),
                     loaded.film.output.as_deref(),

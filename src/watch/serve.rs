@@ -2,7 +2,8 @@
 //! pass without a manual refresh, the pass count and timings, and the current error in place.
 //!
 //! Endpoints: `/` (the page), `/image.png` (the latest pass), `/status` (JSON: `version` bumps
-//! with every new image or error, `pass`, `spp`, `total_spp`, `seconds`, `error`, `scene`). The page
+//! with every new image or error, `pass`, `spp`, `total_spp`, `seconds`, `error`, `scene`,
+//! `reload`: what the last reload rebuilt — `{rebuilt: [{kind, path, seconds}], reused: {kind: n}}` — and `reload_ms`). The page
 //! polls `/status` four times a second and reloads the image when `version` changes. A bare port
 //! (`--serve 8000`) binds to 127.0.0.1; another interface must be named explicitly.
 
@@ -27,6 +28,10 @@ pub struct Preview {
     pub error: Option<String>,
     /// The scene file.
     pub scene: String,
+    /// What the last good reload rebuilt and reused, with timings.
+    pub reload: Option<crate::scene::reuse::RebuildReport>,
+    /// Milliseconds the last good reload took.
+    pub reload_ms: f64,
 }
 
 /// Shared handle to the preview state.
@@ -67,7 +72,8 @@ async function poll() {
     if (s.version !== version) {
       version = s.version;
       document.getElementById('status').textContent =
-        `${s.scene}: pass ${s.pass}, ${s.spp}/${s.total_spp} spp, ${s.seconds.toFixed(2)} s`;
+        `${s.scene}: pass ${s.pass}, ${s.spp}/${s.total_spp} spp, ${s.seconds.toFixed(2)} s` +
+        (s.reload ? `; reloaded in ${s.reload_ms.toFixed(0)} ms, rebuilt: ${s.reload.rebuilt.map(p => p.kind + ' ' + p.path).join(', ') || 'nothing'}` : '');
       document.getElementById('error').textContent = s.error || '';
       document.getElementById('image').src = '/image.png?v=' + s.version;
       document.title = s.error ? 'lustre watch: error' : `lustre watch: ${s.spp}/${s.total_spp} spp`;
@@ -112,6 +118,7 @@ pub fn start(addr: &str, shared: Shared) -> anyhow::Result<String> {
                         "version": p.version, "pass": p.pass, "spp": p.spp,
                         "total_spp": p.total_spp, "seconds": p.seconds,
                         "error": p.error, "scene": p.scene,
+                        "reload": p.reload, "reload_ms": p.reload_ms,
                     });
                     tiny_http::Response::from_data(json.to_string().into_bytes())
                         .with_header(header("Content-Type", "application/json"))
