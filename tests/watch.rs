@@ -273,7 +273,12 @@ fn the_preview_server_shows_passes_and_errors() {
     // The fix clears it.
     std::fs::write(&scene, SCENE.replace("FOV", "35")).unwrap();
     w.wait_for("done: 8 spp", 10);
-    assert!(status(&addr)["error"].is_null());
+    let s = status(&addr);
+    assert!(s["error"].is_null());
+    // The status says what the reload rebuilt: a camera edit, so nothing; the material is
+    // reused.
+    assert_eq!(s["reload"]["rebuilt"], serde_json::json!([]), "{s}");
+    assert_eq!(s["reload"]["reused"]["material"], 1, "{s}");
     assert!(get(&addr, "/nope").0.contains("404"));
 }
 

@@ -34,17 +34,24 @@ def main():
             if pattern in l:
                 return t, l
 
-    wait("done:", 120)
+    wait("done:", 900)
     edits = {
         "camera": ("origin = {0, 2.2, 5.2}", ["origin = {0, 2.3, 5.2}", "origin = {0, 2.2, 5.2}"]),
-        "frame map": ('tiles = 40 }', ['tiles = 41 }', 'tiles = 40 }']),
+        "frame map": ('pattern = "twill", tiles = 40', ['pattern = "twill", tiles = 41', 'pattern = "twill", tiles = 40']),
+        # Two variants alternate: the whole material is still held from two reloads ago.
         "microsurface (cached)": ("radius = 8, spacing = 8", ["radius = 8, spacing = 10", "radius = 8, spacing = 8"]),
+        # Three variants cycle: the material is rebuilt and its table comes from the table cache.
+        "microsurface (table cache)": ("radius = 8, spacing = 8", ["radius = 8, spacing = 10", "radius = 8, spacing = 12", "radius = 8, spacing = 8"]),
     }
-    # Warm the microsurface variants once so both are tabulated (then edits hit the cache).
-    for alt in edits["microsurface (cached)"][1]:
-        text = open(scene).read().replace(edits["microsurface (cached)"][0], alt)
+    # Tabulate every microsurface variant once (then edits hit the caches).
+    for alt in edits["microsurface (table cache)"][1]:
+        text = open(scene).read()
+        for o in ["radius = 8, spacing = 8", "radius = 8, spacing = 10", "radius = 8, spacing = 12"]:
+            if o in text:
+                text = text.replace(o, alt)
+                break
         open(scene, "w").write(text)
-        wait("done:", 120)
+        wait("done:", 900)
     cur = open(scene).read()
     print(f"fig6_weave.lua at 512², lustre watch, median of {a.repeats}")
     print("| edit | to preview (ms) | to first full pass (ms) | reload line | rebuilt |")
@@ -52,7 +59,7 @@ def main():
     for name, (orig, alts) in edits.items():
         pre, full, line, rebuilt = [], [], "", ""
         for r in range(a.repeats):
-            alt = alts[r % 2]
+            alt = alts[r % len(alts)]
             base = cur
             for o in [orig] + alts:
                 if o in base:
@@ -68,7 +75,7 @@ def main():
             _, rebuilt = wait("rebuilt:")
             t1, _ = wait("preview")
             t2, _ = wait("pass 1:")
-            wait("done:", 120)
+            wait("done:", 900)
             pre.append((t1 - t0) * 1e3)
             full.append((t2 - t0) * 1e3)
         print(f"| {name} | {statistics.median(pre):.0f} | {statistics.median(full):.0f} | `{line[:120]}` | `{rebuilt[:100]}` |")

@@ -119,7 +119,6 @@ pub fn load(path: &Path, opts: &LoadOptions) -> Result<Loaded> {
 /// Runs, validates and builds the scene at `path`, reusing the parts that an earlier load with
 /// the same `reuse` built and that did not change (see [`reuse`]).
 pub fn load_with(path: &Path, opts: &LoadOptions, reuse: &Reuse) -> Result<Loaded> {
-    reuse.begin();
     let t0 = Instant::now();
     let file = path.display().to_string();
     if !path.is_file() {
@@ -173,6 +172,7 @@ pub fn load_with(path: &Path, opts: &LoadOptions, reuse: &Reuse) -> Result<Loade
     };
     let built = build(&mut top, &mut dependencies, &mut shading)?;
     top.finish()?;
+    reuse.commit();
     let lua_bakes = lua.stats();
     for f in lua.files() {
         if !dependencies.contains(&f) {

@@ -5,7 +5,7 @@
 //! A part is looked up by the digest of its scene value ([`super::digest`]) and by the files it
 //! read while it was built (an image, an OBJ): a file counts as unchanged when its size and
 //! modification time match, or else when its contents still hash the same. Parts used by the
-//! last two loads are kept, so undoing an edit finds the part from before it.
+//! last two successful loads are kept, so undoing an edit finds the part from before it.
 
 use super::digest::{self, Digest};
 use super::exact::LuaContext;
@@ -132,8 +132,9 @@ impl Reuse {
         self.store.lock().unwrap_or_else(|e| e.into_inner())
     }
 
-    /// Starts a load: parts it does not use are dropped after the next load.
-    pub(crate) fn begin(&self) {
+    /// Ends a successful load: parts that neither it nor the load before it used are dropped
+    /// (a failed load changes nothing, so a broken save loses no part).
+    pub(crate) fn commit(&self) {
         let mut s = self.lock();
         s.generation += 1;
         let keep = s.generation.saturating_sub(2);
