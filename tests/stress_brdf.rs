@@ -5,11 +5,19 @@
 #[path = "common/stress.rs"]
 mod stress;
 
-use stress::{brdf_case, cases, check_brdf, run_proptest, BrdfCase, MaterialSpec, SUITE_CASES};
+use stress::{
+    brdf_batch, cases, check_brdf, check_brdf_batch, run_proptest, BrdfCase, MaterialSpec, BATCH,
+    SUITE_CASES,
+};
 
 #[test]
 fn brdfs_stay_finite_nonnegative_reciprocal_and_consistent() {
-    run_proptest("brdf", cases(SUITE_CASES), brdf_case(), check_brdf);
+    run_proptest(
+        "brdf",
+        cases(SUITE_CASES) / BATCH as u64,
+        brdf_batch(),
+        check_brdf_batch,
+    );
 }
 
 #[test]

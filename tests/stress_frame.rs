@@ -7,11 +7,19 @@ mod stress;
 
 use lustre::math::{Vec2, Vec3};
 use lustre::scene::shading::Tangent;
-use stress::{cases, check_frame, frame_case, run_proptest, FrameCase, MapSpec, SUITE_CASES};
+use stress::{
+    cases, check_frame, check_frame_batch, frame_batch, run_proptest, FrameCase, MapSpec, BATCH,
+    SUITE_CASES,
+};
 
 #[test]
 fn frames_are_always_orthonormal_and_fallbacks_counted() {
-    run_proptest("frame", cases(SUITE_CASES), frame_case(), check_frame);
+    run_proptest(
+        "frame",
+        cases(SUITE_CASES) / BATCH as u64,
+        frame_batch(),
+        check_frame_batch,
+    );
 }
 
 #[test]

@@ -5,15 +5,15 @@
 #[path = "common/stress.rs"]
 mod stress;
 
-use stress::{cases, check_triangle, run_proptest, triangle_case, SUITE_CASES};
+use stress::{cases, check_triangle_batch, run_proptest, triangle_batch, BATCH, SUITE_CASES};
 
 #[test]
 fn rays_along_edges_never_leak_out_of_closed_meshes() {
     run_proptest(
         "triangle",
-        cases(SUITE_CASES),
-        triangle_case(),
-        check_triangle,
+        cases(SUITE_CASES) / BATCH as u64,
+        triangle_batch(),
+        check_triangle_batch,
     );
 }
 

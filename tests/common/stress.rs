@@ -19,7 +19,7 @@
 use lustre::brdf::{Brdf, BrdfRef, BRDFS};
 use lustre::framemap::baked::Baked;
 use lustre::framemap::{FrameMap, FrameMapRef, FRAME_MAPS};
-use lustre::geometry::bvh::GeometryBuilder;
+use lustre::geometry::bvh::{Geometry, GeometryBuilder};
 use lustre::geometry::mesh::Mesh;
 use lustre::geometry::{Hit, Ray};
 use lustre::integrator::{shading_frame, Counters};
@@ -424,6 +424,39 @@ pub fn check_brdf(case: &BrdfCase) -> Result<(), String> {
     check_brdf_with(&*brdf, weight_bounded(&case.spec), case.wi, case.wo, case.u)
 }
 
+/// Inputs per batch: one material (map, mesh) is built per batch and checked on this many
+/// inputs, so a case count means (material, inputs) tuples checked.
+pub const BATCH: usize = 100;
+
+/// One material with [`BATCH`] (wi, wo, u) inputs.
+#[derive(Clone, Debug)]
+pub struct BrdfBatch {
+    /// The material.
+    pub spec: MaterialSpec,
+    /// Incident direction, outgoing direction and sample point of each case.
+    pub inputs: Vec<(Vec3, Vec3, Vec2)>,
+}
+
+/// Strategy for [`BrdfBatch`].
+pub fn brdf_batch() -> impl Strategy<Value = BrdfBatch> {
+    (
+        material(),
+        proptest::collection::vec((direction(), direction(), sample_point()), BATCH),
+    )
+        .prop_map(|(spec, inputs)| BrdfBatch { spec, inputs })
+}
+
+/// [`check_brdf`] on every input of a batch (the material is built once).
+pub fn check_brdf_batch(b: &BrdfBatch) -> Result<(), String> {
+    let brdf = build_material(&b.spec)?;
+    let bounded = weight_bounded(&b.spec);
+    for &(wi, wo, u) in &b.inputs {
+        check_brdf_with(&*brdf, bounded, wi, wo, u)
+            .map_err(|e| format!("{e} (wi = {wi:?}, wo = {wo:?}, u = {u:?})"))?;
+    }
+    Ok(())
+}
+
 /// The BRDF properties for one BRDF and inputs; `bounded` asks for sample weights ≤ 1.
 pub fn check_brdf_with(
     brdf: &dyn Brdf,
@@ -656,16 +689,21 @@ pub fn frame_case() -> impl Strategy<Value = FrameCase> {
         3 => (builtin_map(), any::<bool>()).prop_map(|(p, b)| MapSpec::Builtin(p, b)),
         3 => (nasty_vec(), nasty_vec()).prop_map(|(t, n)| MapSpec::Fixed(t, n)),
     ];
-    let ns = direction().prop_map(|d| d.try_normalize().unwrap_or(Vec3::Z));
-    (nasty_vec(), ns, uv_coord(), uv_coord(), tangent, map).prop_map(
-        |(dpdu, ns, u, v, tangent, map)| FrameCase {
+    (
+        nasty_vec(),
+        unit_normal(),
+        uv_coord(),
+        uv_coord(),
+        tangent,
+        map,
+    )
+        .prop_map(|(dpdu, ns, u, v, tangent, map)| FrameCase {
             dpdu,
             ns,
             uv: Vec2::new(u, v),
             tangent,
             map,
-        },
-    )
+        })
 }
 
 fn build_map(spec: &MapSpec) -> Result<Option<FrameMapRef>, String> {
@@ -713,6 +751,60 @@ fn orthonormal(f: &Frame) -> Result<(), String> {
 /// was degenerate; the shading normal kept when no map perturbs it.
 pub fn check_frame(case: &FrameCase) -> Result<(), String> {
     let map = build_map(&case.map)?;
+    check_frame_with(case, map)
+}
+
+/// One map and tangent override with [`BATCH`] hits (∂p/∂u, shading normal, uv).
+#[derive(Clone, Debug)]
+pub struct FrameBatch {
+    /// The tangent override.
+    pub tangent: Tangent,
+    /// The frame map.
+    pub map: MapSpec,
+    /// The hits.
+    pub hits: Vec<(Vec3, Vec3, Vec2)>,
+}
+
+/// Strategy for [`FrameBatch`].
+pub fn frame_batch() -> impl Strategy<Value = FrameBatch> {
+    (
+        frame_case(),
+        proptest::collection::vec(
+            (nasty_vec(), unit_normal(), uv_coord(), uv_coord()),
+            BATCH - 1,
+        ),
+    )
+        .prop_map(|(c, rest)| FrameBatch {
+            tangent: c.tangent,
+            map: c.map,
+            hits: std::iter::once((c.dpdu, c.ns, c.uv))
+                .chain(rest.into_iter().map(|(t, n, u, v)| (t, n, Vec2::new(u, v))))
+                .collect(),
+        })
+}
+
+/// [`check_frame`] on every hit of a batch (the map is built once).
+pub fn check_frame_batch(b: &FrameBatch) -> Result<(), String> {
+    let map = build_map(&b.map)?;
+    for &(dpdu, ns, uv) in &b.hits {
+        let case = FrameCase {
+            dpdu,
+            ns,
+            uv,
+            tangent: b.tangent,
+            map: b.map.clone(),
+        };
+        check_frame_with(&case, map.clone())
+            .map_err(|e| format!("{e} (dpdu = {dpdu:?}, ns = {ns:?}, uv = {uv:?})"))?;
+    }
+    Ok(())
+}
+
+fn unit_normal() -> impl Strategy<Value = Vec3> {
+    direction().prop_map(|d| d.try_normalize().unwrap_or(Vec3::Z))
+}
+
+fn check_frame_with(case: &FrameCase, map: Option<FrameMapRef>) -> Result<(), String> {
     let shading = ShapeShading {
         tangent: case.tangent,
         frame_map: map.clone(),
@@ -917,7 +1009,74 @@ pub fn closed_mesh(case: &TriangleCase) -> (Mesh, Vec<[u32; 3]>) {
 /// an edge or a vertex), at a finite point on the aimed-at location, with unit normals and finite
 /// uvs; the BVH and the flat loop agree.
 pub fn check_triangle(case: &TriangleCase) -> Result<(), String> {
+    let (mesh, edges, geo) = triangle_scene(case);
+    check_triangle_in(case, &mesh, &edges, &geo)
+}
+
+/// The closed mesh of a case, its edges, and the geometry: the mesh plus far copies, enough
+/// to go past the flat-loop threshold and through both BVH levels.
+fn triangle_scene(case: &TriangleCase) -> (Mesh, Vec<[u32; 3]>, Geometry) {
     let (mesh, edges) = closed_mesh(case);
+    let mut builder = GeometryBuilder::default();
+    builder.add_mesh(mesh.clone());
+    let mut far = mesh.clone();
+    for p in &mut far.positions {
+        *p += Vec3::splat(100.0 * case.scale);
+    }
+    for _ in 0..8 {
+        builder.add_mesh(far.clone());
+    }
+    (mesh, edges, builder.build())
+}
+
+/// One closed mesh with [`BATCH`] rays (inside point, target edge, position along it, exact).
+#[derive(Clone, Debug)]
+pub struct TriangleBatch {
+    /// The mesh placement and the first ray.
+    pub first: TriangleCase,
+    /// The other rays.
+    pub rays: Vec<([f32; 4], usize, f32, bool)>,
+}
+
+/// Strategy for [`TriangleBatch`].
+pub fn triangle_batch() -> impl Strategy<Value = TriangleBatch> {
+    let weights =
+        (0.01f32..1.0, 0.01f32..1.0, 0.01f32..1.0, 0.01f32..1.0).prop_map(|w| [w.0, w.1, w.2, w.3]);
+    (
+        triangle_case(),
+        proptest::collection::vec((weights, 0usize..64, along(), any::<bool>()), BATCH - 1),
+    )
+        .prop_map(|(first, rays)| TriangleBatch { first, rays })
+}
+
+/// [`check_triangle`] on every ray of a batch (the geometry is built once).
+pub fn check_triangle_batch(b: &TriangleBatch) -> Result<(), String> {
+    let (mesh, edges, geo) = triangle_scene(&b.first);
+    check_triangle_in(&b.first, &mesh, &edges, &geo)?;
+    for &(inside, target, along, exact_edge) in &b.rays {
+        let case = TriangleCase {
+            inside,
+            target,
+            along,
+            exact_edge,
+            ..b.first.clone()
+        };
+        check_triangle_in(&case, &mesh, &edges, &geo)
+            .map_err(|e| format!("{e} (ray {:?})", (inside, target, along, exact_edge)))?;
+    }
+    Ok(())
+}
+
+fn along() -> impl Strategy<Value = f32> {
+    prop_oneof![Just(0.0f32), Just(1.0), Just(0.5), 0.0f32..=1.0]
+}
+
+fn check_triangle_in(
+    case: &TriangleCase,
+    mesh: &Mesh,
+    edges: &[[u32; 3]],
+    geo: &Geometry,
+) -> Result<(), String> {
     let corners: Vec<Vec3> = mesh.positions[..4].to_vec();
     let wsum: f32 = case.inside.iter().sum();
     let inside = if case.octahedron {
@@ -943,17 +1102,6 @@ pub fn check_triangle(case: &TriangleCase) -> Result<(), String> {
         return Ok(());
     };
     let ray = Ray::new(inside, d);
-    let mut builder = GeometryBuilder::default();
-    builder.add_mesh(mesh.clone());
-    // Enough copies to go past the flat-loop threshold and through the BVH.
-    let mut far = mesh.clone();
-    for p in &mut far.positions {
-        *p += Vec3::splat(100.0 * case.scale);
-    }
-    for _ in 0..8 {
-        builder.add_mesh(far.clone());
-    }
-    let geo = builder.build();
     let flat = geo.intersect_flat(&ray);
     let bvh = geo.intersect(&ray);
     let Some(hit) = flat else {
