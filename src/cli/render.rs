@@ -66,6 +66,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
         progress: !a.quiet,
     };
     let exact_calls_before = crate::scene::exact::exact_calls();
+    crate::scene::exact::take_failures();
     let t_render = Instant::now();
     let (image, stats) = pool.install(|| {
         render(
@@ -79,6 +80,12 @@ pub fn run(a: RenderArgs) -> Result<()> {
     });
     let render_seconds = t_render.elapsed().as_secs_f64();
     let exact_lua_calls = crate::scene::exact::exact_calls() - exact_calls_before;
+    // An exact-mode map that went over its time or memory limit fails the render (no image).
+    let exact_failure = || match crate::scene::exact::take_failures().into_iter().next() {
+        Some(e) => Err(anyhow::anyhow!("{e}")),
+        None => Ok(()),
+    };
+    exact_failure()?;
     let t_aov = Instant::now();
     let mut aov_files = Vec::new();
     if let Some(aovs) = &aovs {
@@ -92,6 +99,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
                 aovs,
             )
         });
+        exact_failure()?;
         for (aov, img) in aovs.iter().zip(images) {
             let path = aov_path(&out, aov.name());
             output::write(&img, &path)?;

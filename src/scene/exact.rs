@@ -40,6 +40,16 @@ pub fn exact_calls() -> u64 {
     CALLS.load(Ordering::Relaxed)
 }
 
+/// Exact-mode functions that hit the time or memory limit while rendering, with the message.
+static FAILURES: Mutex<Vec<String>> = Mutex::new(Vec::new());
+
+/// Takes the messages of exact-mode functions that went over the time or memory limit since the
+/// last call. Such a function is not called again (it returns the fallback value at once), so a
+/// render with one ends quickly; the caller should report the message instead of the image.
+pub fn take_failures() -> Vec<String> {
+    std::mem::take(&mut *FAILURES.lock().unwrap_or_else(|e| e.into_inner()))
+}
+
 thread_local! {
     static VMS: RefCell<HashMap<u64, Option<(Sandbox, Function)>>> = RefCell::new(HashMap::new());
 }
@@ -48,6 +58,8 @@ thread_local! {
 pub struct ThreadFunction {
     id: u64,
     origin: Origin,
+    /// Set once the function went over a limit while rendering: it is not called again.
+    failed: std::sync::atomic::AtomicBool,
 }
 
 impl ThreadFunction {
@@ -56,6 +68,7 @@ impl ThreadFunction {
         ThreadFunction {
             id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
             origin,
+            failed: std::sync::atomic::AtomicBool::new(false),
         }
     }
 
@@ -66,9 +79,34 @@ impl ThreadFunction {
 
     /// Runs `f` with this thread's sandbox and function; `None` if the scene could not be re-run
     /// (it ran at load, so only a script that changed on disk since then fails here).
+    ///
+    /// A call that goes over the time or memory limit is recorded for [`take_failures`] and
+    /// makes every later call return `None` at once (a map that loops forever somewhere would
+    /// otherwise cost the time limit at every shading point).
     pub fn with<R>(&self, f: impl FnOnce(&Sandbox, &Function) -> R) -> Option<R> {
+        if self.failed.load(Ordering::Relaxed) {
+            return None;
+        }
         CALLS.fetch_add(1, Ordering::Relaxed);
-        self.with_uncounted(f)
+        self.with_uncounted(|sb, func| {
+            let r = f(sb, func);
+            match sb.take_limit_error() {
+                None => Some(r),
+                Some(e) => {
+                    if !self.failed.swap(true, Ordering::Relaxed) {
+                        FAILURES
+                            .lock()
+                            .unwrap_or_else(|e| e.into_inner())
+                            .push(format!(
+                                "{e} (in `{}`, while rendering)",
+                                self.origin.key_path
+                            ));
+                    }
+                    None
+                }
+            }
+        })
+        .flatten()
     }
 
     /// Like [`ThreadFunction::with`] without counting the call as an exact-mode call (bakes).
@@ -204,19 +242,35 @@ impl LuaContext {
         // The first texel on the scene's VM: a broken map fails fast, with its message.
         eval(&self.sandbox, f, uv(0, 0))?;
         let workers = ThreadFunction::new(self.origin_of(key_path));
+        // After the first row that fails, the others are skipped and that row is redone first:
+        // a map that loops forever somewhere must cost the time limit twice, not once per row.
+        let first_failed = std::sync::atomic::AtomicUsize::new(usize::MAX);
         let rows: Vec<Option<Vec<T>>> = (0..res)
             .into_par_iter()
             .map(|y| {
-                workers
+                if first_failed.load(Ordering::Relaxed) != usize::MAX {
+                    return None;
+                }
+                let row = workers
                     .with_uncounted(|sb, wf| {
                         (0..res)
                             .map(|x| eval(sb, wf, uv(x, y)))
                             .collect::<anyhow::Result<Vec<T>>>()
                             .ok()
                     })
-                    .flatten()
+                    .flatten();
+                if row.is_none() {
+                    first_failed.fetch_min(y, Ordering::Relaxed);
+                }
+                row
             })
             .collect();
+        let failed = first_failed.into_inner();
+        if failed != usize::MAX {
+            for x in 0..res {
+                eval(&self.sandbox, f, uv(x, failed))?;
+            }
+        }
         let mut out = Vec::with_capacity(res * res);
         for (y, row) in rows.into_iter().enumerate() {
             match row {

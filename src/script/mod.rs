@@ -47,6 +47,9 @@ pub struct Sandbox {
     deadline: Arc<Deadline>,
     /// The module loader's state shared with `require`.
     modules: SharedModules,
+    /// The last time or memory limit error of [`Sandbox::call`], for callers that turn errors
+    /// into a fallback value (exact-mode maps) but must not ignore a runaway script.
+    limit_error: Arc<Mutex<Option<ScriptError>>>,
 }
 
 impl Sandbox {
@@ -74,6 +77,7 @@ impl Sandbox {
             opts,
             deadline,
             modules,
+            limit_error: Arc::default(),
         })
     }
 
@@ -108,8 +112,20 @@ impl Sandbox {
     ) -> Result<R, ScriptError> {
         self.with_time_limit(|| f.call::<R>(args)).map_err(|e| {
             let info = f.info();
-            self.error(e, info.short_src.as_deref().unwrap_or("lua"))
+            let e = self.error(e, info.short_src.as_deref().unwrap_or("lua"));
+            if matches!(e.kind(), ErrorKind::TimeLimit | ErrorKind::Memory) {
+                *self.limit_error.lock().unwrap_or_else(|p| p.into_inner()) = Some(e.clone());
+            }
+            e
         })
+    }
+
+    /// Takes the last time or memory limit error raised by [`Sandbox::call`], if any.
+    pub fn take_limit_error(&self) -> Option<ScriptError> {
+        self.limit_error
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .take()
     }
 
     /// Runs `f` with the deadline armed `time_limit` from now (nested calls keep the earlier
