@@ -2,6 +2,9 @@
 
 use std::collections::BTreeMap;
 
+/// The most values a scene may convert to (about 70 MB of plain data at most).
+pub const MAX_VALUES: usize = 1 << 21;
+
 /// A Lua value converted to plain Rust data (functions are kept as handles for maps).
 #[derive(Clone, Debug)]
 pub enum Value {
@@ -52,17 +55,33 @@ impl Value {
     }
 
     /// Converts a Lua value; `path` names it in errors. Tables mixing list and string keys,
-    /// non-string keys and cycles deeper than 64 levels are errors.
+    /// non-string keys, cycles deeper than 64 levels and more than [`MAX_VALUES`] values in all
+    /// are errors.
     pub fn from_lua(v: mlua::Value, path: &str) -> Result<Option<Value>, String> {
-        Self::convert(v, path, 0)
+        let mut budget = MAX_VALUES;
+        Self::convert(v, path, 0, &mut budget)
     }
 
-    fn convert(v: mlua::Value, path: &str, depth: usize) -> Result<Option<Value>, String> {
+    fn convert(
+        v: mlua::Value,
+        path: &str,
+        depth: usize,
+        budget: &mut usize,
+    ) -> Result<Option<Value>, String> {
         if depth > 64 {
             return Err(format!(
                 "{path}: tables nested deeper than 64 levels (a cycle?)"
             ));
         }
+        // A table shared n times is converted n times: without a budget, 40 levels of
+        // `t = {t, t}` (a few hundred bytes of Lua) would expand to 2⁴⁰ values outside the
+        // sandbox's memory limit.
+        if *budget == 0 {
+            return Err(format!(
+                "{path}: the scene has more than {MAX_VALUES} values (counting a shared table once per use)"
+            ));
+        }
+        *budget -= 1;
         Ok(Some(match v {
             mlua::Value::Nil => return Ok(None),
             mlua::Value::Boolean(b) => Value::Bool(b),
@@ -79,7 +98,7 @@ impl Value {
                     match k {
                         mlua::Value::Integer(i) if i >= 1 && (i as usize) <= len => {
                             let p = format!("{path}[{i}]");
-                            if let Some(v) = Self::convert(v, &p, depth + 1)? {
+                            if let Some(v) = Self::convert(v, &p, depth + 1, budget)? {
                                 list.push((i, v));
                             }
                         }
@@ -90,7 +109,7 @@ impl Value {
                             } else {
                                 format!("{path}.{key}")
                             };
-                            if let Some(v) = Self::convert(v, &p, depth + 1)? {
+                            if let Some(v) = Self::convert(v, &p, depth + 1, budget)? {
                                 map.insert(key, v);
                             }
                         }
