@@ -260,7 +260,8 @@ fn limits_give_clear_messages_in_every_context() {
         ("endless loop in coroutine", "time limit"),
         ("endless pcall", "time limit"),
         ("string.rep bomb", ""),
-        ("table bomb", "memory limit"),
+        // One VM instruction here copies a megabyte, so the time limit may come first.
+        ("table bomb", " limit"),
         ("string doubling", "memory limit"),
         (
             "io.open",
@@ -448,5 +449,63 @@ fn the_cli_refuses_every_escape_with_exit_code_1() {
             );
             assert!(!out.exists(), "{what}");
         }
+    }
+}
+
+#[test]
+fn shared_table_bombs_fail_with_a_clear_error() {
+    // A few hundred bytes of Lua that share one table 2⁴⁰ times must not expand outside the
+    // sandbox's memory limit when the scene is converted.
+    let s = Setup::new();
+    let path = write(
+        &s.scene_dir(),
+        "scene.lua",
+        "local t = {1}\nfor i = 1, 40 do t = {t, t} end\nreturn { shapes = { { type = \"sphere\", extra = t } } }",
+    );
+    let msg = format!("{:#}", load(&path, &options()).err().unwrap());
+    assert!(
+        msg.contains("the scene has more than") && msg.contains("shapes[1].extra"),
+        "{msg}"
+    );
+    // Sharing itself is fine: one color used by many materials.
+    let ok = write(
+        &s.scene_dir(),
+        "ok.lua",
+        "local grey = {0.5, 0.5, 0.5}\nlocal m = {}\nfor i = 1, 100 do m['m' .. i] = { type = 'lambert', reflectance = grey } end\nreturn { materials = m }",
+    );
+    load(&ok, &options()).unwrap_or_else(|e| panic!("{e:#}"));
+}
+
+#[test]
+fn uninterruptible_library_calls_end_the_process_with_a_message() {
+    // A pattern that backtracks for ever runs inside one C call, where the time-limit hook never
+    // fires: the watchdog ends the process (status 1) instead of letting it hang.
+    let find = r#"string.find(string.rep("a", 40), string.rep("a*", 30) .. "b")"#;
+    // The watchdog waits 10 s (ten times the 0.3 s limit, at least 10 s) before it ends the
+    // process, spinning a core meanwhile: two contexts, the scene and a map evaluated by the
+    // per-thread VMs.
+    for (cname, context) in [CONTEXTS[0], CONTEXTS[3]] {
+        let s = Setup::new();
+        let scene = scene_with(&s, context, find);
+        let out = s.scene_dir().join("out.png");
+        let (code, stderr, finished) = render_cli(
+            &scene,
+            &out,
+            &[
+                "--spp",
+                "1",
+                "--width",
+                "8",
+                "--height",
+                "8",
+                "--time-limit",
+                "0.3",
+            ],
+            Duration::from_secs(120),
+        );
+        let what = format!("{cname}: {stderr}");
+        assert!(finished && code == Some(1), "{what}");
+        assert!(stderr.contains("cannot be interrupted"), "{what}");
+        assert!(!out.exists(), "{what}");
     }
 }

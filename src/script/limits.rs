@@ -6,13 +6,14 @@
 //! has passed, the hook errors at every check, and `pcall`, `xpcall` and `coroutine.resume` re-raise
 //! any error they catch, so `while true do pcall(spin) end` cannot swallow the time limit (see
 //! [`CATCH_GUARD`] for the two places Lua runs code with hooks off). Long single C calls (a
-//! pathological `string.find` pattern) cannot be interrupted: hooks only fire in Lua code. The
+//! pathological `string.find` pattern) cannot be interrupted: hooks only fire in Lua code, so
+//! a [`watchdog`] thread ends the process (status 1, with a message) when one overruns. The
 //! deadline is only armed while [`Deadline::arm`]'s guard lives; Lua code run outside it is not
 //! time-limited.
 
 use std::fmt;
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex, Once, Weak};
 use std::time::{Duration, Instant};
 
 use mlua::{HookTriggers, Lua, VmState};
@@ -47,13 +48,22 @@ pub struct Deadline {
 }
 
 impl Deadline {
-    /// A disarmed deadline that will allow `limit` per armed run.
+    /// A disarmed deadline that will allow `limit` per armed run (watched by [`watchdog`]).
     pub fn new(limit: Duration) -> Arc<Self> {
-        Arc::new(Deadline {
+        let d = Arc::new(Deadline {
             epoch: Instant::now(),
             at: AtomicU64::new(0),
             limit,
-        })
+        });
+        watch(&d);
+        d
+    }
+
+    /// How long ago an armed deadline passed, if it has.
+    fn overdue(&self) -> Option<Duration> {
+        let at = self.at.load(Ordering::Relaxed);
+        let now = self.epoch.elapsed().as_nanos();
+        (at != 0 && now > u128::from(at)).then(|| Duration::from_nanos((now - at as u128) as u64))
     }
 
     /// The configured time limit.
@@ -82,6 +92,50 @@ impl Deadline {
     }
 }
 
+/// Deadlines that may be armed, for the [`watchdog`].
+static WATCHED: Mutex<Vec<Weak<Deadline>>> = Mutex::new(Vec::new());
+
+fn watch(d: &Arc<Deadline>) {
+    let mut w = WATCHED.lock().unwrap_or_else(|e| e.into_inner());
+    w.retain(|x| x.strong_count() > 0);
+    w.push(Arc::downgrade(d));
+    static STARTED: Once = Once::new();
+    STARTED.call_once(|| {
+        let _ = std::thread::Builder::new()
+            .name("lustre-lua-watchdog".into())
+            .spawn(watchdog);
+    });
+}
+
+/// The last resort against a script the hook cannot stop: hooks fire only between VM
+/// instructions, so a single library call that runs for ever (`string.find` with a pattern that
+/// backtracks exponentially, such as `("a*"):rep(30) .. "b"` on 40 `a`s) would hang the process.
+/// When an armed deadline has been overdue for ten times its limit (at least 10 s: the hook
+/// checks only every [`HOOK_INTERVAL`] instructions, and instructions that copy megabytes can
+/// make that seconds), the process prints a message and exits with status 1.
+fn watchdog() {
+    loop {
+        std::thread::sleep(Duration::from_millis(100));
+        let list: Vec<Arc<Deadline>> = WATCHED
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .iter()
+            .filter_map(Weak::upgrade)
+            .collect();
+        for d in list {
+            if d.overdue()
+                .is_some_and(|o| o > (d.limit * 10).max(Duration::from_secs(10)))
+            {
+                eprintln!(
+                    "lustre: a script ran longer than {} (time limit) inside a single library call that cannot be interrupted (e.g. string.find with a pattern that backtracks without end); exiting",
+                    format_duration(d.limit)
+                );
+                std::process::exit(1);
+            }
+        }
+    }
+}
+
 /// Restores the previous deadline when dropped (see [`Deadline::arm`]).
 pub struct DeadlineGuard<'a> {
     /// The deadline to restore.
@@ -102,7 +156,7 @@ impl Drop for DeadlineGuard<'_> {
 pub const CATCH_GUARD: &str = r#"
 local expired = ...
 local pcall_, xpcall_, resume_, setmetatable_ = pcall, xpcall, coroutine.resume, setmetatable
-local error, rawget, type = error, rawget, type
+local error, rawget, type, tostring, gsub = error, rawget, type, tostring, string.gsub
 local function check(ok, ...)
   if not ok and expired() then error((...), 0) end
   return ok, ...
@@ -120,7 +174,10 @@ setmetatable = function(t, mt)
   if type(mt) == "table" and rawget(mt, "__gc") ~= nil then
     error("__gc metamethods are not available in Lustre scripts (sandboxed)", 2)
   end
-  return setmetatable_(t, mt)
+  -- Errors (a protected metatable, a bad argument) name the caller's line, not this wrapper.
+  local ok, r = pcall_(setmetatable_, t, mt)
+  if not ok then error((gsub(tostring(r), "to '%?'", "to 'setmetatable'")), 2) end
+  return r
 end
 "#;
 
