@@ -1,0 +1,2 @@
+-- expect: obj_empty.lua: shapes[1].file: 
+return { shapes = { { type = "mesh", file = "empty.obj" } } }
