@@ -1,6 +1,7 @@
-//! The `lustre` command line: `render`, `brdf`, `tabulate` and `watch` (more subcommands arrive
-//! with their features).
+//! The `lustre` command line: `render`, `brdf`, `tabulate`, `watch` and `batch` (more
+//! subcommands arrive with their features).
 
+mod batch;
 mod brdf;
 mod render;
 mod tabulate;
@@ -26,6 +27,8 @@ enum Command {
     Tabulate(tabulate::TabulateArgs),
     /// Render progressively and re-render whenever a file the scene depends on changes.
     Watch(crate::watch::WatchArgs),
+    /// Run a Lua batch script: sweeps, galleries and contact sheets, optionally one shard of it.
+    Batch(batch::BatchArgs),
 }
 
 /// Options shared by every command that loads a scene.
@@ -139,6 +142,7 @@ pub fn main() -> i32 {
         Command::Brdf(a) => brdf::run(a),
         Command::Tabulate(a) => tabulate::run(a),
         Command::Watch(a) => crate::watch::run(a),
+        Command::Batch(a) => batch::run(a),
     };
     match result {
         Ok(()) => 0,

@@ -1,0 +1,45 @@
+//! The manifest: one JSON file per run listing every job of the run (id, parameters, output,
+//! status, error, hash, seconds and stats), the contact sheets (with each cell's rectangle) and
+//! the reports. An unsharded run writes `PATH.json`; shard I of N writes
+//! `PATH.shard-I-of-N.json`, so shards never clobber each other. It is rewritten (atomically)
+//! after every job, so a long batch can be watched and a crashed one still leaves a record.
+
+use super::shard::Shard;
+use std::path::{Path, PathBuf};
+
+/// Where the manifest of `shard` goes, given the unsharded path.
+pub fn path_for(base: &Path, shard: Shard) -> PathBuf {
+    if shard.is_all() {
+        return base.to_path_buf();
+    }
+    let stem = base
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "manifest".into());
+    base.with_file_name(format!(
+        "{stem}.shard-{}-of-{}.json",
+        shard.index, shard.count
+    ))
+}
+
+/// Writes `manifest` to `path` atomically, pretty-printed.
+pub fn write(path: &Path, manifest: &serde_json::Value) -> anyhow::Result<()> {
+    let mut text = serde_json::to_string_pretty(manifest)?;
+    text.push('\n');
+    super::atomic::write(path, text.as_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shards_get_their_own_files() {
+        let base = Path::new("out/sweep.json");
+        assert_eq!(path_for(base, Shard::ALL), base);
+        assert_eq!(
+            path_for(base, Shard { index: 2, count: 4 }),
+            Path::new("out/sweep.shard-2-of-4.json")
+        );
+    }
+}
