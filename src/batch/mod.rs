@@ -258,9 +258,7 @@ pub fn run(opts: &Options) -> Result<Summary> {
         let results = results_json(&plan.jobs, &entries, &hasher);
         let (csv, rows) = report::run(&plan.sandbox, r, &results)?;
         atomic::write(&r.output, csv.as_bytes())?;
-        if !opts.quiet {
-            println!("{}:\n{csv}", r.output.display());
-        }
+        println!("{}:\n{csv}", r.output.display());
         reports_json.push(json!({"output": r.output.display().to_string(),
             "status": "written", "rows": rows}));
     }

@@ -11,8 +11,9 @@ use std::path::PathBuf;
 
 /// Outer margin and gap between cells, pixels.
 const MARGIN: u32 = 6;
-/// Default largest thumbnail width, pixels.
-pub const DEFAULT_CELL: u32 = 192;
+/// Default thumbnail width: the widest output, clamped to these (small renders are enlarged so
+/// their labels fit), pixels.
+pub const DEFAULT_CELL: (u32, u32) = (96, 192);
 /// Most label lines under a cell.
 const LABEL_LINES: usize = 2;
 /// Background, text and failed-cell colours (linear).
@@ -29,7 +30,7 @@ pub struct Sheet {
     pub jobs: Vec<usize>,
     /// Cells per row.
     pub columns: usize,
-    /// Thumbnail width (`None`: the widest output, at most [`DEFAULT_CELL`]).
+    /// Thumbnail width (`None`: the widest output, clamped to [`DEFAULT_CELL`]).
     pub cell_width: Option<u32>,
     /// A title line above the grid.
     pub title: Option<String>,
@@ -61,7 +62,10 @@ pub fn compose(sheet: &Sheet, images: &[Option<Image>]) -> (Image, Vec<Cell>) {
     let columns = sheet.columns.max(1).min(images.len().max(1)) as u32;
     let rows = (images.len() as u32).div_ceil(columns).max(1);
     let widest = images.iter().flatten().map(|i| i.width).max().unwrap_or(64);
-    let cell_w = sheet.cell_width.unwrap_or(widest.min(DEFAULT_CELL)).max(8);
+    let cell_w = sheet
+        .cell_width
+        .unwrap_or(widest.clamp(DEFAULT_CELL.0, DEFAULT_CELL.1))
+        .max(8);
     let cell_h = images
         .iter()
         .flatten()
@@ -237,7 +241,11 @@ mod tests {
         let imgs = vec![Some(solid(32, 24, 0.25)), None, Some(solid(32, 24, 0.75))];
         let (img, cells) = compose(&sheet, &imgs);
         assert_eq!(cells.iter().map(|c| c.job).collect::<Vec<_>>(), [4, 5, 6]);
-        assert_eq!((cells[0].w, cells[0].h), (32, 24));
+        assert_eq!(
+            (cells[0].w, cells[0].h),
+            (96, 72),
+            "enlarged to the smallest cell"
+        );
         assert_eq!(cells[0].y, cells[1].y);
         assert!(cells[2].y > cells[0].y && cells[2].x == cells[0].x);
         let centre = |c: &Cell| img.get(c.x + c.w / 2, c.y + c.h / 2);
@@ -247,6 +255,6 @@ mod tests {
         let ink_below = (cells[0].label_y..cells[0].label_y + 12)
             .any(|y| (cells[0].x..cells[0].x + 8).any(|x| img.get(x, y) == INK));
         assert!(ink_below, "a label under the first cell");
-        assert_eq!(img.width, 2 * MARGIN + 2 * 32 + MARGIN);
+        assert_eq!(img.width, 2 * MARGIN + 2 * 96 + MARGIN);
     }
 }
