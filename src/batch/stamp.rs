@@ -160,7 +160,7 @@ mod tests {
         write(
             &out,
             "abc",
-            &[input.clone()],
+            std::slice::from_ref(&input),
             serde_json::json!({"s": 1}),
             &h,
         )
