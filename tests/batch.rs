@@ -199,12 +199,13 @@ fn shards_together_render_every_job_once_and_match_one_machine() {
     ok(&lustre(one.path(), &["batch", "b.lua", "--quiet"]));
     let whole = json(&one.path().join("out/sweep.json"));
     assert_eq!(whole["summary"]["rendered"], 9);
-    // In one run the orbit shares one build: only the camera changes.
-    let reused: Vec<bool> = whole["jobs"].as_array().unwrap()[..6]
+    // In one run the orbit builds the scene once: the other camera positions rebuild nothing.
+    let built: Vec<usize> = whole["jobs"].as_array().unwrap()[..6]
         .iter()
-        .map(|j| j["record"]["reused_build"].as_bool().unwrap())
+        .map(|j| j["record"]["parts"]["built"].as_object().unwrap().len())
         .collect();
-    assert_eq!(reused, [false, true, true, true, true, true]);
+    assert!(built[0] > 0, "{}", whole["jobs"][0]["record"]["parts"]);
+    assert_eq!(built[1..], [0; 5]);
 
     let n = 4;
     let split = project(SWEEP);
@@ -530,8 +531,8 @@ for i = 0, 7 do
   batch.job { scene = "k.lua", set = { ["camera.origin"] = { 4 * math.sin(t), 0, 4 * math.cos(t) } },
               output = "out/cam_{id}.png" }
 end
--- Not camera variants (the shapes change), so each builds anew: the table comes from memory.
-batch.sweep({ scene = "k.lua", output = "out/r_{radius}.png" }, "shapes[1].radius", { 0.5, 0.7, 0.9 })
+-- The diffuse base is not part of the table: the material is rebuilt, its table found in memory.
+batch.sweep({ scene = "k.lua", output = "out/d_{diffuse}.png" }, "materials.m.diffuse", { 0.1, 0.2, 0.3 })
 batch.manifest("out/m.json")
 "#,
     );
@@ -543,8 +544,21 @@ batch.manifest("out/m.json")
     let jobs = m["jobs"].as_array().unwrap();
     assert_eq!(jobs[0]["record"]["cache"]["misses"], 1);
     for j in &jobs[1..8] {
-        assert_eq!(j["record"]["reused_build"], true);
+        let parts = &j["record"]["parts"];
+        assert_eq!(
+            parts["built"],
+            serde_json::json!({}),
+            "a camera move builds nothing"
+        );
+        assert!(
+            parts["reused"]["material"].as_u64().unwrap() >= 1,
+            "{parts}"
+        );
         assert_eq!(j["record"]["cache"]["misses"], 0);
+    }
+    for j in &jobs[8..] {
+        assert_eq!(j["record"]["parts"]["built"]["material"], 1);
+        assert_eq!(j["record"]["cache"]["memory_hits"], 1);
     }
     // The same images as eight separate `lustre render` runs.
     for (i, j) in jobs.iter().enumerate().step_by(3) {

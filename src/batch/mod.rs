@@ -8,8 +8,9 @@
 //! 2. jobs whose output is up to date are skipped ([`stamp`]: the description hash, the input
 //!    files' and the output's SHA-256 in a sidecar), so a crashed batch resumes;
 //! 3. the rest are rendered one after another, each on all worker threads, every scene load
-//!    going through [`loader::Loader::load`] (builds reused across camera variants, Kirchhoff
-//!    tables through their cache); a failing job is recorded with its error and the others go on;
+//!    going through [`loader::Loader::load`] (built parts shared between jobs by content hash,
+//!    Kirchhoff tables through their cache); a failing job is recorded with its error and the
+//!    others go on;
 //! 4. the manifest of the run is written ([`manifest`]), after every job;
 //! 5. each contact sheet whose cells are all present (rendered by this run or any other shard)
 //!    is composed ([`sheet`]), and once every job is present the reports run ([`report`]).
@@ -315,10 +316,9 @@ fn render_job(
     let t0 = Instant::now();
     let overrides = job.overrides()?;
     let c0 = cache::stats();
-    let prepared = loader.load(&job.scene, &overrides)?;
+    let l = loader.load(&job.scene, &overrides)?;
     let c1 = cache::stats();
     let load_seconds = t0.elapsed().as_secs_f64();
-    let l = &prepared.loaded;
     let spp = job.spp.unwrap_or(l.film.spp);
     let opts = RenderOptions {
         spp,
@@ -330,7 +330,7 @@ fn render_job(
     let (image, stats) = pool.install(|| {
         render(
             &l.scene,
-            &prepared.camera,
+            &l.camera,
             &l.integrator,
             l.film.width,
             l.film.height,
@@ -342,14 +342,14 @@ fn render_job(
     let record = json!({
         "seconds": {
             "load": load_seconds,
-            "script": if prepared.reused { 0.0 } else { l.load_seconds },
-            "build": if prepared.reused { 0.0 } else { l.build_seconds },
-            "bake": if prepared.reused { 0.0 } else { l.bake_seconds },
+            "script": l.load_seconds,
+            "build": l.build_seconds,
+            "bake": l.bake_seconds,
             "tabulate": c1.seconds - c0.seconds,
             "render": render_seconds,
             "total": t0.elapsed().as_secs_f64(),
         },
-        "reused_build": prepared.reused,
+        "parts": loader::rebuild_json(&l.rebuild),
         "samples": stats.samples,
         "rays": stats.rays,
         "nan_samples": stats.nan_samples,
