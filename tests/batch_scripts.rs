@@ -175,3 +175,30 @@ fn the_roughness_sweep_runs_and_makes_its_sheet() {
     assert!(out.join("sheet.png").exists());
     assert!(out.join("metal_u0.020_v0.500.png").exists());
 }
+
+#[test]
+fn the_documented_batch_examples_run() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut n = 0;
+    for doc in ["README.md", "docs/batch.md"] {
+        let text = std::fs::read_to_string(root.join(doc)).unwrap();
+        for block in text.split("```lua batch\n").skip(1) {
+            let src = block.split("```").next().unwrap();
+            // Examples live in scripts/ and name scenes from there.
+            let dir = tempfile::tempdir().unwrap();
+            std::fs::create_dir_all(dir.path().join("scripts")).unwrap();
+            std::fs::create_dir_all(dir.path().join("scenes")).unwrap();
+            std::fs::copy(
+                root.join("scenes/metal.lua"),
+                dir.path().join("scenes/metal.lua"),
+            )
+            .unwrap();
+            std::fs::write(dir.path().join("scripts/example.lua"), src).unwrap();
+            let o = lustre(dir.path(), &["batch", "scripts/example.lua", "--dry-run"]);
+            let jobs = String::from_utf8(o.stdout).unwrap().lines().count();
+            assert_eq!(jobs, 8, "{doc}: {src}");
+            n += 1;
+        }
+    }
+    assert_eq!(n, 2, "one example in the README, one in docs/batch.md");
+}
