@@ -836,6 +836,14 @@ fn install(lua: &Lua, state: &Shared) -> mlua::Result<()> {
     args.set_metatable(Some(meta))?;
     batch.set("args", args)?;
 
+    // Replaced by the real one while reports run (see `install_compare`).
+    batch.set(
+        "compare",
+        lua.create_function(|lua, _: mlua::MultiValue| -> mlua::Result<()> {
+            Err(fail(lua, "batch.compare: only available inside a report's rows function (outputs exist only after rendering)"))
+        })?,
+    )?;
+
     lua.globals().set("batch", batch)?;
     Ok(())
 }
@@ -969,6 +977,11 @@ for i = 1, n do batch.job{ scene = "s.lua", output = "o" .. i .. (batch.args.ext
         assert!(e.contains("read-only"), "{e}");
         let e = err("io.write('x')");
         assert!(e.contains("sandboxed"), "{e}");
+        let e = err("batch.job{ scene = 's.lua' }\nbatch.compare(0, 0)");
+        assert!(
+            e.contains("b.lua:2:") && e.contains("inside a report"),
+            "{e}"
+        );
     }
 
     #[test]
