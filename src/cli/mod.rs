@@ -1,6 +1,7 @@
 //! The `lustre` command line: `render`, `brdf`, `tabulate` and `watch` (more subcommands arrive
 //! with their features).
 
+mod bench;
 mod brdf;
 mod render;
 mod tabulate;
@@ -26,6 +27,9 @@ enum Command {
     Tabulate(tabulate::TabulateArgs),
     /// Render progressively and re-render whenever a file the scene depends on changes.
     Watch(crate::watch::WatchArgs),
+    /// Measure error against time: RMSE to a high-spp reference over a ladder of sample counts,
+    /// for each variant (sampling strategy, table or bake resolution, …), as CSV.
+    Bench(bench::BenchArgs),
 }
 
 /// Options shared by every command that loads a scene.
@@ -139,6 +143,7 @@ pub fn main() -> i32 {
         Command::Brdf(a) => brdf::run(a),
         Command::Tabulate(a) => tabulate::run(a),
         Command::Watch(a) => crate::watch::run(a),
+        Command::Bench(a) => bench::run(a),
     };
     match result {
         Ok(()) => 0,
