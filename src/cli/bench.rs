@@ -185,7 +185,7 @@ fn reference(a: &BenchArgs, base: &[String]) -> Result<Image> {
     );
     let opts = a.scene.load_options(sets)?;
     // A different seed: the reference's noise must not correlate with the measured renders.
-    let (img, _, secs, _) = render_once(&a.scene.scene, &opts, a.reference_spp, 0x5eed_0f_4ef)?;
+    let (img, _, secs, _) = render_once(&a.scene.scene, &opts, a.reference_spp, 0x5eed_f4ef)?;
     std::fs::create_dir_all("target/bench-refs")?;
     output::write(&img, &path)?;
     eprintln!("reference: done in {secs:.1} s");
