@@ -1,7 +1,8 @@
-//! The `lustre` command line: `render`, `brdf`, `tabulate`, `watch` and `batch` (more
+//! The `lustre` command line: `render`, `brdf`, `tabulate`, `watch`, `batch` and `bench` (more
 //! subcommands arrive with their features).
 
 mod batch;
+mod bench;
 mod brdf;
 mod render;
 mod tabulate;
@@ -29,6 +30,9 @@ enum Command {
     Watch(crate::watch::WatchArgs),
     /// Run a Lua batch script: sweeps, galleries and contact sheets, optionally one shard of it.
     Batch(batch::BatchArgs),
+    /// Measure error against time: RMSE to a high-spp reference over a ladder of sample counts,
+    /// for each variant (sampling strategy, table or bake resolution, …), as CSV.
+    Bench(bench::BenchArgs),
 }
 
 /// Options shared by every command that loads a scene.
@@ -143,6 +147,7 @@ pub fn main() -> i32 {
         Command::Tabulate(a) => tabulate::run(a),
         Command::Watch(a) => crate::watch::run(a),
         Command::Batch(a) => batch::run(a),
+        Command::Bench(a) => bench::run(a),
     };
     match result {
         Ok(()) => 0,
