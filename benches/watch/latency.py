@@ -31,6 +31,7 @@ def main():
         end = time.perf_counter() + timeout
         while True:
             t, l = q.get(timeout=max(0.01, end - time.perf_counter()))
+            if os.environ.get("DEBUG"): print(l, file=sys.stderr)
             if pattern in l:
                 return t, l
 
@@ -41,12 +42,12 @@ def main():
         # Two variants alternate: the whole material is still held from two reloads ago.
         "microsurface (cached)": ("radius = 8, spacing = 8", ["radius = 8, spacing = 10", "radius = 8, spacing = 8"]),
         # Three variants cycle: the material is rebuilt and its table comes from the table cache.
-        "microsurface (table cache)": ("radius = 8, spacing = 8", ["radius = 8, spacing = 10", "radius = 8, spacing = 12", "radius = 8, spacing = 8"]),
+        "microsurface (table cache)": ("radius = 8, spacing = 8", ["radius = 8, spacing = 10", "radius = 8, spacing = 20", "radius = 8, spacing = 8"]),
     }
     # Tabulate every microsurface variant once (then edits hit the caches).
     for alt in edits["microsurface (table cache)"][1]:
         text = open(scene).read()
-        for o in ["radius = 8, spacing = 8", "radius = 8, spacing = 10", "radius = 8, spacing = 12"]:
+        for o in ["radius = 8, spacing = 8", "radius = 8, spacing = 10", "radius = 8, spacing = 20"]:
             if o in text:
                 text = text.replace(o, alt)
                 break
