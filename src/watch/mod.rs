@@ -296,7 +296,6 @@ pub fn run(a: WatchArgs) -> Result<()> {
                     loaded.bake_lua_calls,
                     loaded.bake_seconds * 1e3,
                 ));
-                say(&loaded.rebuild.line());
                 if let Some(live) = &live {
                     let (r, ms) = (loaded.rebuild.clone(), t0.elapsed().as_secs_f64() * 1e3);
                     serve::update(live, |p| {
@@ -304,6 +303,7 @@ pub fn run(a: WatchArgs) -> Result<()> {
                         p.reload_ms = ms;
                     });
                 }
+                say(&loaded.rebuild.line());
                 let out = crate::cli::output_path(
                     a.output.as_deref(),
                     loaded.film.output.as_deref(),
@@ -323,10 +323,11 @@ pub fn run(a: WatchArgs) -> Result<()> {
             }
             Err(e) => {
                 let msg = describe(&e);
-                say(&format!("error: {msg}"));
+                // Publish before printing: whoever reads the line may look at the page next.
                 if let Some(live) = &live {
                     serve::update(live, |p| p.error = Some(msg.clone()));
                 }
+                say(&format!("error: {msg}"));
                 if last_good {
                     say("keeping the last good image; fix the scene and save again");
                 }
