@@ -98,10 +98,34 @@ pub fn text(v: &Value) -> String {
     }
 }
 
+/// `v` as a short label: like [`text`], with numbers to 3 significant digits (`0.0317`).
+pub fn short(v: &Value) -> String {
+    match v {
+        Value::Number(x) if x.is_finite() && *x != x.trunc() => {
+            let digits = (2 - x.abs().log10().floor() as i32).clamp(0, 12) as usize;
+            let s = format!("{x:.digits$}");
+            let s = s.trim_end_matches('0').trim_end_matches('.');
+            s.to_string()
+        }
+        Value::List(items) => items.iter().map(short).collect::<Vec<_>>().join("x"),
+        other => text(other),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use std::collections::BTreeMap;
+
+    #[test]
+    fn short_labels_keep_three_significant_digits() {
+        let n = |x: f64| short(&Value::Number(x));
+        assert_eq!(n(0.031676392175), "0.0317");
+        assert_eq!(n(0.5), "0.5");
+        assert_eq!(n(123.456), "123");
+        assert_eq!(n(16.0), "16");
+        assert_eq!(n(-2.71828), "-2.72");
+    }
 
     /// Evaluates a literal in a plain sandbox and converts it back.
     fn read_back(src: &str) -> Value {

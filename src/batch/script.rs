@@ -449,7 +449,7 @@ fn finish_job(s: Spec, id: usize, st: &State, at: &str, what: &str) -> Result<Jo
         None if !job.params.is_empty() => job
             .params
             .iter()
-            .map(|(k, v)| format!("{k}={}", super::literal::text(v)))
+            .map(|(k, v)| format!("{k}={}", super::literal::short(v)))
             .collect::<Vec<_>>()
             .join(" "),
         None => job.name.clone(),
