@@ -54,7 +54,7 @@ fn bench_writes_error_against_time() {
     let rmse = |variant: &str, spp: &str| -> f64 {
         rows.iter()
             .find(|r| r[2] == variant && r[3] == spp)
-            .unwrap_or_else(|| panic!("{variant} {spp} in {csv}"))[6]
+            .unwrap_or_else(|| panic!("{variant} {spp} in {csv}"))[7]
             .parse()
             .unwrap()
     };
@@ -63,6 +63,18 @@ fn bench_writes_error_against_time() {
         let (e1, e16) = (rmse(v, "1"), rmse(v, "16"));
         assert!(e16 < 0.5 * e1 && e16 > 0.0, "{v}: {e1} -> {e16}");
     }
+    // CPU time is measured (all threads; the kernel updates it at scheduler ticks, so a render
+    // of a millisecond may read 0): never negative, and positive for the larger renders.
+    for r in &rows {
+        let cpu: f64 = r[6].parse().unwrap();
+        assert!(cpu >= 0.0 && cpu.is_finite(), "{csv}");
+    }
+    let cpu16: f64 = rows
+        .iter()
+        .filter(|r| r[3] == "16")
+        .map(|r| r[6].parse::<f64>().unwrap())
+        .sum();
+    assert!(cpu16 > 0.0, "{csv}");
     // The point light cannot be hit by BRDF sampling: MIS is far better at equal spp.
     assert!(rmse("mis", "16") < 0.5 * rmse("brdf", "16"), "{csv}");
     // The reference was kept: a second run appends rows and renders no new reference.

@@ -12,6 +12,8 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("csv", nargs="?", default="benches/error_time/out/errors.csv")
     ap.add_argument("-o", "--output", default="docs/images/error_time.png")
+    ap.add_argument("--time", choices=["cpu", "wall"], default="cpu",
+                    help="x axis: CPU seconds of the render (all threads; stable on a shared machine) or wall seconds")
     a = ap.parse_args()
     import matplotlib
     matplotlib.use("Agg")
@@ -28,13 +30,14 @@ def main():
     for ax, ((scene, study), variants) in zip(axes.flat, panels.items()):
         for name, pts in variants.items():
             pts.sort(key=lambda r: int(r["spp"]))
-            t = [float(r["render_seconds"]) for r in pts]
+            col = "cpu_seconds" if a.time == "cpu" else "render_seconds"
+            t = [float(r[col]) for r in pts]
             e = [float(r["rmse"]) for r in pts]
             ax.loglog(t, e, marker="o", ms=3, label=name)
             ax.annotate(f'{pts[0]["spp"]}', (t[0], e[0]), fontsize=7, xytext=(2, 2), textcoords="offset points")
             ax.annotate(f'{pts[-1]["spp"]} spp', (t[-1], e[-1]), fontsize=7, xytext=(2, 2), textcoords="offset points")
         ax.set_title(f"{scene}: {study}", fontsize=10)
-        ax.set_xlabel("render time (s)")
+        ax.set_xlabel("render CPU time (s)" if a.time == "cpu" else "render wall time (s)")
         ax.set_ylabel("RMSE vs reference")
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8)

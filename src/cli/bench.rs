@@ -118,12 +118,24 @@ pub fn errors(img: &Image, reference: &Image) -> Result<(f64, f64)> {
     Ok(((se / n).sqrt(), rel / n))
 }
 
+/// CPU time of this process so far (all threads, from `/proc/self/task/*/schedstat`, in
+/// nanoseconds), or `None` off Linux. Unlike wall time it does not grow when other processes
+/// share the cores, so error-against-time curves measured on a busy machine stay comparable.
+fn cpu_seconds() -> Option<f64> {
+    let mut ns = 0u64;
+    for t in std::fs::read_dir("/proc/self/task").ok()? {
+        let stat = std::fs::read_to_string(t.ok()?.path().join("schedstat")).ok()?;
+        ns += stat.split_whitespace().next()?.parse::<u64>().ok()?;
+    }
+    Some(ns as f64 * 1e-9)
+}
+
 fn render_once(
     scene: &Path,
     opts: &LoadOptions,
     spp: u32,
     seed: u64,
-) -> Result<(Image, f64, f64, u64)> {
+) -> Result<(Image, f64, f64, f64, u64)> {
     let t0 = Instant::now();
     let l = load(scene, opts)?;
     let load_s = t0.elapsed().as_secs_f64();
@@ -134,6 +146,7 @@ fn render_once(
         progress: false,
     };
     let t1 = Instant::now();
+    let c1 = cpu_seconds();
     let (img, stats) = render(
         &l.scene,
         &l.camera,
@@ -142,7 +155,12 @@ fn render_once(
         l.film.height,
         &ropts,
     );
-    Ok((img, load_s, t1.elapsed().as_secs_f64(), stats.nan_samples))
+    let wall = t1.elapsed().as_secs_f64();
+    let cpu = match (c1, cpu_seconds()) {
+        (Some(a), Some(b)) => b - a,
+        _ => f64::NAN,
+    };
+    Ok((img, load_s, wall, cpu, stats.nan_samples))
 }
 
 /// The cached reference for these settings, rendered when missing.
@@ -185,7 +203,7 @@ fn reference(a: &BenchArgs, base: &[String]) -> Result<Image> {
     );
     let opts = a.scene.load_options(sets)?;
     // A different seed: the reference's noise must not correlate with the measured renders.
-    let (img, _, secs, _) = render_once(&a.scene.scene, &opts, a.reference_spp, 0x5eed_f4ef)?;
+    let (img, _, secs, _, _) = render_once(&a.scene.scene, &opts, a.reference_spp, 0x5eed_f4ef)?;
     std::fs::create_dir_all("target/bench-refs")?;
     output::write(&img, &path)?;
     eprintln!("reference: done in {secs:.1} s");
@@ -225,7 +243,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
     if new_file {
         writeln!(
             csv,
-            "scene,study,variant,spp,load_seconds,render_seconds,rmse,relmse,nan_samples"
+            "scene,study,variant,spp,load_seconds,render_seconds,cpu_seconds,rmse,relmse,nan_samples"
         )?;
     }
     let scene_name = a.scene.scene.display().to_string();
@@ -234,22 +252,22 @@ pub fn run(a: BenchArgs) -> Result<()> {
         sets.extend(v.sets.iter().cloned());
         let opts = a.scene.load_options(sets)?;
         for &spp in &rungs {
-            let mut best: Option<(f64, f64)> = None;
+            let mut best: Option<(f64, f64, f64)> = None;
             let mut last = None;
             for _ in 0..a.repeats {
-                let (img, load_s, render_s, nans) =
+                let (img, load_s, render_s, cpu_s, nans) =
                     pool.install(|| render_once(&a.scene.scene, &opts, spp, 0))?;
                 if best.is_none_or(|b| render_s < b.1) {
-                    best = Some((load_s, render_s));
+                    best = Some((load_s, render_s, cpu_s));
                 }
                 last = Some((img, nans));
             }
             let (img, nans) = last.expect("at least one repeat");
-            let (load_s, render_s) = best.expect("at least one repeat");
+            let (load_s, render_s, cpu_s) = best.expect("at least one repeat");
             let (rmse, relmse) = errors(&img, &reference)?;
             writeln!(
                 csv,
-                "{scene_name},{},{},{spp},{load_s:.6},{render_s:.6},{rmse:.6e},{relmse:.6e},{nans}",
+                "{scene_name},{},{},{spp},{load_s:.6},{render_s:.6},{cpu_s:.6},{rmse:.6e},{relmse:.6e},{nans}",
                 a.study, v.name
             )?;
             csv.flush()?;
