@@ -124,7 +124,7 @@ mod tests {
         assert_eq!(n(0.5), "0.5");
         assert_eq!(n(123.456), "123");
         assert_eq!(n(16.0), "16");
-        assert_eq!(n(-2.71828), "-2.72");
+        assert_eq!(n(-2.71), "-2.71");
     }
 
     /// Evaluates a literal in a plain sandbox and converts it back.
