@@ -509,3 +509,170 @@ fn uninterruptible_library_calls_end_the_process_with_a_message() {
         assert!(!out.exists(), "{what}");
     }
 }
+
+/// Runs `lustre batch script.lua` in `dir` (the current folder); kills it after 120 s.
+fn batch_cli(dir: &Path, extra: &[&str]) -> (Option<i32>, String, bool) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_lustre"))
+        .args(["batch", "script.lua", "--quiet", "--time-limit", "0.3"])
+        .args(extra)
+        .current_dir(dir)
+        .env("LUSTRE_CACHE", "off")
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    let mut finished = true;
+    while child.try_wait().unwrap().is_none() {
+        if start.elapsed() > Duration::from_secs(120) {
+            let _ = child.kill();
+            finished = false;
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let o = child.wait_with_output().unwrap();
+    (
+        o.status.code(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+        finished,
+    )
+}
+
+const BATCH_SCENE: &str = r#"return { film = { width = 8, height = 8, spp = 1 },
+  camera = { origin = {0, 0, 4}, target = {0, 0, 0} },
+  lights = { { type = "constant", radiance = {1, 1, 1} } },
+  shapes = { { type = "sphere" } } }"#;
+
+#[test]
+fn batch_scripts_are_sandboxed_too() {
+    // The attacks in the batch script itself, and inside a report's rows function (which runs
+    // after the renders).
+    let contexts = [
+        (
+            "batch script",
+            "local leak = (ATTACK)\nerror(\"LEAK \" .. tostring(leak))",
+        ),
+        (
+            "batch report",
+            "batch.job { scene = \"scene.lua\", output = \"out/a.png\" }\n\
+             batch.report { output = \"out/r.csv\", rows = function(results)\n\
+               local leak = (ATTACK)\n  error(\"LEAK \" .. tostring(leak))\nend }",
+        ),
+    ];
+    let attacks = [
+        "io.open",
+        "os.execute",
+        "os.remove",
+        "dofile",
+        "load(string.dump)",
+        "require ..",
+        "require abs",
+        "package.loadlib",
+        "debug",
+        "collectgarbage stop",
+        "setmetatable _G",
+        "endless loop",
+        "endless pcall",
+        "string doubling",
+    ];
+    let mut problems = Vec::new();
+    for (cname, context) in contexts {
+        for aname in attacks {
+            let s = Setup::new();
+            let attack = ATTACKS.iter().find(|(n, _)| *n == aname).unwrap().1;
+            let fill = |t: &str| {
+                t.replace("SECRET_FILE", s.outside("secret.txt").to_str().unwrap())
+                    .replace("SECRET_DIR", s.dir.path().join("outside").to_str().unwrap())
+                    .replace("PWN", s.outside("pwned").to_str().unwrap())
+            };
+            write(&s.scene_dir(), "scene.lua", BATCH_SCENE);
+            write(
+                &s.scene_dir(),
+                "script.lua",
+                &context.replace("ATTACK", &fill(attack)),
+            );
+            let (code, stderr, finished) = batch_cli(&s.scene_dir(), &[]);
+            let mut bad = Vec::new();
+            if !finished {
+                bad.push("did not end".to_string());
+            }
+            if code != Some(1) {
+                bad.push(format!("exit code {code:?}"));
+            }
+            for (word, what) in [
+                (SECRET, "the secret leaked"),
+                ("LEAK", "the attack returned"),
+                ("panicked", "panic"),
+            ] {
+                if stderr.contains(word) {
+                    bad.push(what.into());
+                }
+            }
+            if !stderr.contains("script.lua") {
+                bad.push("the message does not name the script".into());
+            }
+            if s.outside("pwned").exists() || !s.outside("secret.txt").exists() {
+                bad.push("a command ran or a file outside changed".into());
+            }
+            if !bad.is_empty() {
+                problems.push(format!(
+                    "{cname} / {aname}: {} — {}",
+                    bad.join(", "),
+                    stderr.trim()
+                ));
+            }
+        }
+    }
+    assert!(problems.is_empty(), "\n{}", problems.join("\n"));
+}
+
+#[test]
+fn batch_outputs_stay_inside_the_current_folder() {
+    // A batch script chooses its output files: none may land outside the current folder (a
+    // script could otherwise overwrite any .png, .exr, .csv or .json file the user can write).
+    let s = Setup::new();
+    let abs = |name: &str| s.outside(name).to_str().unwrap().to_string();
+    let cases = [
+        format!("batch.job {{ scene = \"scene.lua\", output = {:?} }}", abs("job.png")),
+        "batch.job { scene = \"scene.lua\", output = \"../outside/job.png\" }".to_string(),
+        "batch.job { scene = \"scene.lua\", output = \"out/../../outside/job.png\" }".to_string(),
+        format!(
+            "batch.job {{ scene = \"scene.lua\", output = \"out/a.png\" }}\nbatch.sheet {{ output = {:?} }}",
+            abs("sheet.png")
+        ),
+        format!(
+            "batch.job {{ scene = \"scene.lua\", output = \"out/a.png\" }}\nbatch.report {{ output = {:?}, rows = function(r) return {{}} end }}",
+            abs("r.csv")
+        ),
+        format!(
+            "batch.job {{ scene = \"scene.lua\", output = \"out/a.png\" }}\nbatch.manifest({:?})",
+            abs("m.json")
+        ),
+    ];
+    write(&s.scene_dir(), "scene.lua", BATCH_SCENE);
+    for src in &cases {
+        write(&s.scene_dir(), "script.lua", src);
+        let (code, stderr, finished) = batch_cli(&s.scene_dir(), &[]);
+        let written: Vec<_> = std::fs::read_dir(s.dir.path().join("outside"))
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| !n.starts_with("secret"))
+            .collect();
+        assert!(finished && code == Some(1), "{src}: {code:?} {stderr}");
+        assert!(written.is_empty(), "{src}: wrote {written:?} outside");
+        assert!(
+            stderr.contains("outside the current folder"),
+            "{src}: {stderr}"
+        );
+    }
+    // Inside is fine.
+    write(
+        &s.scene_dir(),
+        "script.lua",
+        "batch.job { scene = \"scene.lua\", output = \"out/../ok.png\" }",
+    );
+    let (code, stderr, _) = batch_cli(&s.scene_dir(), &[]);
+    assert_eq!(code, Some(0), "{stderr}");
+    assert!(s.scene_dir().join("ok.png").exists());
+}

@@ -190,6 +190,9 @@ fn arg_value(text: &str) -> Value {
 fn check_outputs(jobs: &[Job], sheets: &[Sheet], reports: &[Report]) -> Result<()> {
     let mut seen: BTreeMap<PathBuf, String> = BTreeMap::new();
     let mut claim = |path: &Path, what: String| -> Result<()> {
+        if !inside_current_folder(path) {
+            return Err(anyhow!("{what} writes {}, {OUTSIDE}", path.display()));
+        }
         let key = normalize(path);
         if let Some(prev) = seen.get(&key) {
             return Err(anyhow!(
@@ -242,6 +245,22 @@ fn resolve_sheet(d: SheetDecl, jobs: &[Job]) -> Result<Sheet> {
         labels,
         declared_at: d.declared_at,
     })
+}
+
+/// Why an output path was refused.
+const OUTSIDE: &str =
+    "outside the current folder (batch outputs are relative paths that stay inside it)";
+
+/// Whether `p` is relative and stays inside the current folder once `.` and `..` are resolved:
+/// a script must not choose files elsewhere to overwrite.
+pub fn inside_current_folder(p: &Path) -> bool {
+    p.is_relative()
+        && !normalize(p).components().any(|c| {
+            matches!(
+                c,
+                Component::ParentDir | Component::Prefix(_) | Component::RootDir
+            )
+        })
 }
 
 /// Removes `.` and folds `x/..` without touching the file system.
@@ -758,6 +777,9 @@ fn install(lua: &Lua, state: &Shared) -> mlua::Result<()> {
                     lua,
                     &format!("batch.manifest: {path:?}: the manifest is JSON (.json)"),
                 ));
+            }
+            if !inside_current_folder(Path::new(&path)) {
+                return Err(fail(lua, &format!("batch.manifest: {path:?}: {OUTSIDE}")));
             }
             lock(&s).manifest = Some(normalize(Path::new(&path)));
             Ok(())
