@@ -676,3 +676,34 @@ fn batch_outputs_stay_inside_the_current_folder() {
     assert_eq!(code, Some(0), "{stderr}");
     assert!(s.scene_dir().join("ok.png").exists());
 }
+
+#[test]
+fn a_scene_cannot_choose_an_output_outside_the_current_folder() {
+    // `film.output` is the script's choice (unlike -o): it must not name a file elsewhere.
+    let s = Setup::new();
+    for (out, ok) in [
+        (s.outside("abs.png").to_str().unwrap().to_string(), false),
+        ("../outside/rel.png".to_string(), false),
+        ("sub/../inside.png".to_string(), true),
+    ] {
+        let scene = write(
+            &s.scene_dir(),
+            "scene.lua",
+            &BATCH_SCENE.replace("spp = 1 }", &format!("spp = 1, output = {out:?} }}")),
+        );
+        let o = Command::new(env!("CARGO_BIN_EXE_lustre"))
+            .args(["render", scene.to_str().unwrap(), "--quiet"])
+            .current_dir(s.scene_dir())
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        if ok {
+            assert!(o.status.success(), "{out}: {stderr}");
+            assert!(s.scene_dir().join("inside.png").exists());
+        } else {
+            assert_eq!(o.status.code(), Some(1), "{out}: {stderr}");
+            assert!(stderr.contains("outside the current folder"), "{stderr}");
+            assert!(!s.outside("abs.png").exists() && !s.outside("rel.png").exists());
+        }
+    }
+}
