@@ -53,7 +53,7 @@ where
             all.extend(f.into_iter().map(|e| format!("{name} chunk {c}: {e}")));
         }
         let d = done.fetch_add(1, Ordering::Relaxed) + 1;
-        if d % step == 0 {
+        if d.is_multiple_of(step) {
             eprintln!(
                 "{name}: {:>5.1}% ({} cases, {:.0} s)",
                 100.0 * d as f64 / chunks as f64,

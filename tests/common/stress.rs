@@ -524,7 +524,7 @@ pub fn check_brdf_with(
     }
     let fs = brdf.eval(wi, s.wo, uv);
     let ps = brdf.pdf(wi, s.wo, uv);
-    if !finite_nonneg(fs) || !(ps.is_finite() && ps > 0.0) {
+    if !(finite_nonneg(fs) && ps.is_finite() && ps > 0.0) {
         return Err(format!("at the sampled wo = {}: eval {fs}, pdf {ps}", s.wo));
     }
     if !rel_close(ps as f64, s.pdf as f64, 1e-3, 0.0) {
