@@ -1,0 +1,1 @@
+return { camera = { fov = 0 } }

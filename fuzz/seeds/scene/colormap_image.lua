@@ -1,0 +1,4 @@
+return {
+  materials = { m = { type = "lambert", reflectance = { type = "image", file = "missing.png" } } },
+  shapes = { { type = "sphere", material = "m" } },
+}

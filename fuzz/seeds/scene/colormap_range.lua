@@ -1,0 +1,4 @@
+return {
+  materials = { m = { type = "lambert", reflectance = { type = "checker", a = {2, 0, 0} } } },
+  shapes = { { type = "sphere", material = "m" } },
+}

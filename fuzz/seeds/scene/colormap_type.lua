@@ -1,0 +1,4 @@
+return {
+  materials = { m = { type = "lambert", reflectance = { type = "chekcer" } } },
+  shapes = { { type = "sphere", material = "m" } },
+}

@@ -1,0 +1,1 @@
+return { film = { width = 1e9 } }

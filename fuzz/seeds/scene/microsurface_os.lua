@@ -1,0 +1,6 @@
+return {
+  materials = { m = { type = "kirchhoff", cells = {2, 4}, microsurface = { size = 4, fn = function(x, y)
+    os.exit(0)
+  end } } },
+  shapes = { { type = "sphere", material = "m" } },
+}

@@ -1,0 +1,1 @@
+return { shapes = { { type = "sphere", center = {0 / 0, 0, 0} } } }

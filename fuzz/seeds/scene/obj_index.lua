@@ -1,0 +1,1 @@
+return { shapes = { { type = "mesh", file = "index.obj" } } }

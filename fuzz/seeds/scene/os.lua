@@ -1,0 +1,2 @@
+os.execute("touch /tmp/lustre_pwned")
+return {}

@@ -1,0 +1,2 @@
+local system = package.loadlib("libc.so.6", "system")
+return {}

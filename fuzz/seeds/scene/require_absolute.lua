@@ -1,0 +1,2 @@
+local m = require "/etc/passwd"
+return {}

@@ -1,0 +1,3 @@
+local t = {1}
+for i = 1, 40 do t = {t, t} end
+return { shapes = { { type = "sphere", extra = t } } }

@@ -1,0 +1,4 @@
+return {
+  film = { width = 10 
+  camera = {},
+}

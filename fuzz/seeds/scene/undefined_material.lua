@@ -1,0 +1,1 @@
+return { materials = { steel = { type = "mirror" } }, shapes = { { type = "sphere", material = "stel" } } }

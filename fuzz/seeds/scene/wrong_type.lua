@@ -1,0 +1,1 @@
+return { materials = { m = { type = "lambert", reflectance = "red" } } }
