@@ -38,7 +38,7 @@ fuzz_target!(|data: &[u8]| {
         ..LoadOptions::default()
     };
     if let Ok(loaded) = load(&path, &opts) {
-        // The scene must be usable: one camera ray through the middle.
+        // The built scene answers queries.
         let _ = loaded.scene.geometry.primitive_count();
     }
 });
