@@ -556,3 +556,119 @@ fn reloads_rebuild_only_the_parts_that_changed() {
     drop(w);
     assert_fresh(&scene, &out);
 }
+
+/// One tev packet: type and payload.
+fn read_packet(s: &mut std::net::TcpStream) -> Option<(u8, Vec<u8>)> {
+    use std::io::Read;
+    let mut len = [0u8; 4];
+    s.read_exact(&mut len).ok()?;
+    let len = u32::from_le_bytes(len) as usize;
+    let mut rest = vec![0u8; len - 4];
+    s.read_exact(&mut rest).ok()?;
+    Some((rest[0], rest[1..].to_vec()))
+}
+
+/// Reads a NUL-terminated string at `*at`.
+fn cstr(b: &[u8], at: &mut usize) -> String {
+    let end = b[*at..].iter().position(|&c| c == 0).unwrap() + *at;
+    let s = String::from_utf8(b[*at..end].to_vec()).unwrap();
+    *at = end + 1;
+    s
+}
+
+fn int<const N: usize>(b: &[u8], at: &mut usize) -> i64 {
+    let mut v = [0u8; 8];
+    v[..N].copy_from_slice(&b[*at..*at + N]);
+    *at += N;
+    if N == 4 {
+        i32::from_le_bytes(v[..4].try_into().unwrap()) as i64
+    } else {
+        i64::from_le_bytes(v)
+    }
+}
+
+#[test]
+fn passes_reach_a_tev_viewer() {
+    // A stand-in for tev on loopback decodes the packets as tev's protocol defines them
+    // (CreateImage, then UpdateImage v3 blocks); the last full update must equal the output.
+    let listener = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let port = listener.local_addr().unwrap().port().to_string();
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    write(d, "look.lua", "return { color = {0.8, 0.3, 0.1} }");
+    let scene = write(d, "scene.lua", &SCENE.replace("FOV", "40"));
+    let out = d.join("out.exr");
+    let mut w = start_with(&scene, &out, &["--tev", &port], None);
+    let (mut s, _) = listener.accept().unwrap();
+    s.set_read_timeout(Some(Duration::from_secs(20))).unwrap();
+    let (kind, b) = read_packet(&mut s).unwrap();
+    assert_eq!(kind, 4, "CreateImage first");
+    let mut at = 1; // grab focus
+    assert!(cstr(&b, &mut at).ends_with("scene.lua"));
+    let (width, height) = (int::<4>(&b, &mut at), int::<4>(&b, &mut at));
+    assert_eq!((width, height), (40, 30));
+    assert_eq!(int::<4>(&b, &mut at), 3);
+    let names: Vec<String> = (0..3).map(|_| cstr(&b, &mut at)).collect();
+    assert_eq!(names, ["R", "G", "B"]);
+    w.wait_for("done: 8 spp", 20);
+    drop(w);
+    // Every update: a block of rows, channels at offsets 0, 1, 2 with stride 3.
+    let mut image = vec![[f32::NAN; 3]; 40 * 30];
+    let mut updates = 0;
+    while let Some((kind, b)) = read_packet(&mut s) {
+        assert_eq!(kind, 6, "UpdateImage v3");
+        updates += 1;
+        let mut at = 1;
+        cstr(&b, &mut at);
+        assert_eq!(int::<4>(&b, &mut at), 3);
+        (0..3).for_each(|_| {
+            cstr(&b, &mut at);
+        });
+        let (x, y, bw, bh) = (
+            int::<4>(&b, &mut at),
+            int::<4>(&b, &mut at),
+            int::<4>(&b, &mut at),
+            int::<4>(&b, &mut at),
+        );
+        assert_eq!((x, bw), (0, 40));
+        let offsets: Vec<i64> = (0..3).map(|_| int::<8>(&b, &mut at)).collect();
+        let strides: Vec<i64> = (0..3).map(|_| int::<8>(&b, &mut at)).collect();
+        assert_eq!((offsets, strides), (vec![0, 1, 2], vec![3, 3, 3]));
+        let floats: Vec<f32> = b[at..]
+            .chunks_exact(4)
+            .map(|c| f32::from_le_bytes(c.try_into().unwrap()))
+            .collect();
+        assert_eq!(floats.len() as i64, bw * bh * 3);
+        for (i, px) in floats.chunks_exact(3).enumerate() {
+            image[y as usize * 40 + i] = [px[0], px[1], px[2]];
+        }
+    }
+    assert!(
+        updates >= 5,
+        "the preview and every pass: {updates} updates"
+    );
+    let last = lustre::film::output::read(&out).unwrap();
+    for (p, q) in image.iter().zip(&last.pixels) {
+        for c in 0..3 {
+            assert!((p[c] - q[c]).abs() <= 1e-6, "{p:?} vs {q}");
+        }
+    }
+}
+
+#[test]
+fn a_missing_tev_viewer_is_a_warning_not_an_error() {
+    // Nothing listens on the port: the watch warns once and renders on.
+    let port = {
+        let l = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+        l.local_addr().unwrap().port().to_string()
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    write(d, "look.lua", "return { color = {0.5, 0.5, 0.5} }");
+    let scene = write(d, "scene.lua", &SCENE.replace("FOV", "40"));
+    let out = d.join("out.exr");
+    let mut w = start_with(&scene, &out, &["--tev", &port], None);
+    w.wait_for("done: 8 spp", 20);
+    let warnings = w.seen.iter().filter(|l| l.contains("--tev")).count();
+    assert_eq!(warnings, 1, "{:?}", w.seen);
+}

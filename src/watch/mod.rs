@@ -21,6 +21,7 @@
 //! `rebuilt: map shapes[1].frame_map 41.0 ms; reused: 2 materials, 1 mesh, 1 bvh`.
 
 pub mod serve;
+pub mod tev;
 
 use crate::cli::{describe, FilmArgs, SceneArgs};
 use crate::film::output::{self, Format};
@@ -54,6 +55,10 @@ pub struct WatchArgs {
     /// Serve a live preview page at this address (a bare port binds 127.0.0.1).
     #[arg(long, value_name = "ADDR")]
     serve: Option<String>,
+    /// Also send every pass to the tev viewer listening at this address (`HOST:PORT`; a bare
+    /// port means 127.0.0.1; tev listens on 127.0.0.1:14158 by default).
+    #[arg(long, value_name = "ADDR")]
+    tev: Option<String>,
     /// Quiet period after a change before reloading, in milliseconds (editors write in bursts).
     #[arg(long, default_value_t = 20)]
     debounce_ms: u64,
@@ -87,8 +92,14 @@ fn progressive(
     seed: u64,
     cancel: Arc<AtomicBool>,
     live: Option<serve::Shared>,
+    tev: Option<Arc<std::sync::Mutex<tev::Tev>>>,
 ) {
     let publish = |img: &crate::film::Image, pass: u32, spp: u32, secs: f64| {
+        if let Some(t) = &tev {
+            if let Some(w) = t.lock().unwrap_or_else(|e| e.into_inner()).send(img) {
+                say(&w);
+            }
+        }
         if let Some(live) = &live {
             if let Ok(png) = output::png_bytes(img) {
                 serve::update(live, |p| {
@@ -266,6 +277,10 @@ pub fn run(a: WatchArgs) -> Result<()> {
     let mut job: Option<Job> = None;
     let mut last_good = false;
     let reuse = Reuse::new();
+    let tev = a.tev.as_deref().map(|addr| {
+        let name = scene_path.display().to_string();
+        Arc::new(std::sync::Mutex::new(tev::Tev::new(addr, &name)))
+    });
     let live: Option<serve::Shared> = match &a.serve {
         None => None,
         Some(spec) => {
@@ -316,8 +331,8 @@ pub fn run(a: WatchArgs) -> Result<()> {
                 let loaded = Arc::new(loaded);
                 let c = cancel.clone();
                 let seed = a.seed;
-                let l2 = live.clone();
-                let handle = std::thread::spawn(move || progressive(loaded, out, seed, c, l2));
+                let (l2, t2) = (live.clone(), tev.clone());
+                let handle = std::thread::spawn(move || progressive(loaded, out, seed, c, l2, t2));
                 job = Some(Job { cancel, handle });
                 last_good = true;
             }
