@@ -8,6 +8,9 @@
 //! debounced. Every pass rewrites the output atomically, so image viewers that auto-reload
 //! follow along.
 //!
+//! `--serve ADDR` serves a live page ([`serve`]); `--tev ADDR` sends every pass to the tev HDR
+//! viewer ([`tev`]).
+//!
 //! Progress goes to stdout, one line per event, for people and for scripts:
 //! `loaded in 12 ms (script …, build …; tables: …; maps: …)`, `preview in 40 ms` (one sample per
 //! 4 × 4 block: the fast first look), `pass 3: 4/16 spp in 0.21 s`, `done: 16 spp in 0.9 s`,
