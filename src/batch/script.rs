@@ -483,6 +483,21 @@ fn add_job(lua: &Lua, state: &Shared, s: Spec, what: &str) -> mlua::Result<Table
 }
 
 /// A Lua error at the calling line: `script.lua:12: batch.job: …`.
+/// Fails (naming the caller's line) when `t` has a key outside `keys`.
+fn only_keys(lua: &Lua, t: &Table, what: &str, keys: &[&str]) -> mlua::Result<()> {
+    for pair in t.clone().pairs::<mlua::Value, mlua::Value>() {
+        let (k, _) = pair?;
+        let k = k.to_string().unwrap_or_default();
+        if !keys.contains(&k.as_str()) {
+            return Err(fail(
+                lua,
+                &format!("{what}: unknown key {k:?}{}", suggest(&k, keys)),
+            ));
+        }
+    }
+    Ok(())
+}
+
 fn fail(lua: &Lua, msg: &str) -> mlua::Error {
     mlua::Error::runtime(format!("{}{msg}", caller_where(lua)))
 }
@@ -641,16 +656,7 @@ fn install(lua: &Lua, state: &Shared) -> mlua::Result<()> {
         "sheet",
         lua.create_function(move |lua, t: Table| {
             const KEYS: &[&str] = &["output", "jobs", "columns", "width", "title", "label"];
-            for pair in t.pairs::<mlua::Value, mlua::Value>() {
-                let (k, _) = pair?;
-                let k = k.to_string().unwrap_or_default();
-                if !KEYS.contains(&k.as_str()) {
-                    return Err(fail(
-                        lua,
-                        &format!("batch.sheet: unknown key {k:?}{}", suggest(&k, KEYS)),
-                    ));
-                }
-            }
+            only_keys(lua, &t, "batch.sheet", KEYS)?;
             let output: String = t
                 .get::<Option<String>>("output")?
                 .ok_or_else(|| fail(lua, "batch.sheet: output: missing (the PNG to write)"))?;
@@ -711,16 +717,7 @@ fn install(lua: &Lua, state: &Shared) -> mlua::Result<()> {
         "report",
         lua.create_function(move |lua, t: Table| {
             const KEYS: &[&str] = &["output", "rows", "columns"];
-            for pair in t.pairs::<mlua::Value, mlua::Value>() {
-                let (k, _) = pair?;
-                let k = k.to_string().unwrap_or_default();
-                if !KEYS.contains(&k.as_str()) {
-                    return Err(fail(
-                        lua,
-                        &format!("batch.report: unknown key {k:?}{}", suggest(&k, KEYS)),
-                    ));
-                }
-            }
+            only_keys(lua, &t, "batch.report", KEYS)?;
             let output: String = t.get::<Option<String>>("output")?.ok_or_else(|| {
                 fail(lua, "batch.report: output: missing (the CSV file to write)")
             })?;
