@@ -1,9 +1,58 @@
 //! The perspective pinhole camera (Mitsuba 3's `perspective`: look-at, fov along an axis).
+//!
+//! Parameters (the scene's `camera` table):
+//! - `type` (`"perspective"`, default `"perspective"`): the only camera.
+//! - `origin` ({x, y, z}, default {0, 0, 0}): the eye.
+//! - `target` ({x, y, z}, default {0, 0, -1}): the point looked at.
+//! - `up` ({x, y, z}, default {0, 1, 0}): the up direction.
+//! - `fov` (degrees in (0, 180), default 40): the field of view along `fov_axis`.
+//! - `fov_axis` (`"x"` | `"y"` | `"diagonal"` | `"smaller"` | `"larger"`, default `"x"`).
 
 use crate::geometry::Ray;
 use crate::math::{Vec2, Vec3};
+use crate::plugin::{Default, Param, Range, Schema, Type};
 use crate::scene::params::Params;
 use anyhow::Result;
+
+/// The `camera` table.
+pub static CAMERA: Schema = Schema {
+    name: "camera",
+    title: "The `camera` table",
+    doc: "a perspective pinhole camera looking from origin at target",
+    params: &[
+        Param::choice("type", &["perspective"], "the camera model"),
+        Param::new(
+            "origin",
+            Type::Vec3,
+            Default::Numbers(&[0.0, 0.0, 0.0]),
+            "the eye",
+        ),
+        Param::new(
+            "target",
+            Type::Vec3,
+            Default::Numbers(&[0.0, 0.0, -1.0]),
+            "the point looked at",
+        ),
+        Param::new(
+            "up",
+            Type::Vec3,
+            Default::Numbers(&[0.0, 1.0, 0.0]),
+            "the up direction",
+        ),
+        Param::number(
+            "fov",
+            Range::open(0.0, 180.0),
+            40.0,
+            "the field of view in degrees along fov_axis",
+        ),
+        Param::choice(
+            "fov_axis",
+            &["x", "y", "diagonal", "smaller", "larger"],
+            "the image axis fov is measured along",
+        ),
+    ],
+    example: r#"{ type = "perspective", origin = {0, 1.6, 6}, target = {0, 1, 0}, up = {0, 1, 0}, fov = 40 }"#,
+};
 
 /// A pinhole camera.
 #[derive(Clone, Debug)]
@@ -19,22 +68,16 @@ pub struct Camera {
 }
 
 impl Camera {
-    /// Builds the camera from its parameters for a `width` × `height` film.
-    ///
-    /// Parameters: `type` ("perspective"), `origin` ({x,y,z}, default {0,0,0}), `target`
-    /// (default {0,0,-1}), `up` (default {0,1,0}), `fov` (degrees in (0, 180), default 40),
-    /// `fov_axis` ("x" | "y" | "diagonal" | "smaller" | "larger", default "x").
+    /// Builds the camera from its parameters ([`CAMERA`]) for a `width` × `height` film.
     pub fn from_params(p: &mut Params, width: u32, height: u32) -> Result<Camera> {
-        let kind = p.choice("type", &["perspective"])?;
+        p.add_declarations(CAMERA.params);
+        let kind = p.choice("type")?;
         debug_assert_eq!(kind, "perspective");
-        let origin = p.vec3_or("origin", Vec3::ZERO)?;
-        let target = p.vec3_or("target", Vec3::new(0.0, 0.0, -1.0))?;
-        let up = p.vec3_or("up", Vec3::Y)?;
-        let fov = p.number_or("fov", 40.0)?;
-        if !(fov > 0.0 && fov < 180.0) {
-            return Err(p.error_at("fov", &format!("expected degrees in (0, 180), got {fov}")));
-        }
-        let axis = p.choice("fov_axis", &["x", "y", "diagonal", "smaller", "larger"])?;
+        let origin = p.vec3("origin")?;
+        let target = p.vec3("target")?;
+        let up = p.vec3("up")?;
+        let fov = p.number("fov")?;
+        let axis = p.choice("fov_axis")?;
         let forward = (target - origin)
             .try_normalize()
             .ok_or_else(|| p.error_at("target", "equals origin"))?;

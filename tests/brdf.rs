@@ -357,7 +357,10 @@ fn bad_params_name_the_key_path() {
     let e = err(&[("alpha", num(0.0))]);
     assert!(e.contains("materials.x.alpha:"), "{e}");
     let e = err(&[("alpha", string("rough"))]);
-    assert!(e.contains("materials.x.alpha: expected a number"), "{e}");
+    assert!(
+        e.contains("materials.x.alpha: roughness along both axes (isotropic), a number in [0.0001, 1]; got \"rough\""),
+        "{e}"
+    );
     let e = err(&[("alpha_u", num(0.1))]);
     assert!(
         e.contains("materials.x.alpha_v") && e.contains("together"),

@@ -213,7 +213,7 @@ fn render_writes_stats_and_honours_set_and_flags() {
     );
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr)
-        .contains("shapes[1].radius: expected a number > 0, got -2"));
+        .contains("shapes[1].radius: the sphere's radius, a number > 0; got -2"));
     assert!(!bad.exists());
     let leftovers: Vec<_> = std::fs::read_dir(dir.path())
         .unwrap()

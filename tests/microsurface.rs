@@ -320,8 +320,8 @@ fn fractal_rms_and_spectral_slope() {
     let spec = dft(&s.heights);
     assert!(spec[bin(64, 17, 0)].norm() < 1e-15 && spec[bin(64, 16, 0)].norm() > 1e-6);
     for (bad, what) in [
-        ("alpha = 6", "expected a number in (0, 6), got 6"),
-        ("alpha = 0", "expected a number in (0, 6), got 0"),
+        ("alpha = 6", "a number in (0, 6); got 6"),
+        ("alpha = 0", "a number in (0, 6); got 0"),
         ("cutoff = 0.5, check_spacing = false", "resolution ≥ 128"),
     ] {
         let e = error(
@@ -575,7 +575,7 @@ fn errors_name_the_key_path_and_suggest_names() {
     let e = error("{ type = 'gaussian', sigma = -1, correlation = 1 }", 1.0);
     assert_eq!(
         e,
-        "scene.lua: materials.m.microsurface.sigma: expected a number > 0, got -1"
+        "scene.lua: materials.m.microsurface.sigma: σ, the rms height in µm, a number > 0; got -1"
     );
     let e = error("{ type = 'gausian', sigma = 0.1, correlation = 1 }", 1.0);
     assert!(
@@ -583,7 +583,10 @@ fn errors_name_the_key_path_and_suggest_names() {
         "{e}"
     );
     let e = error("{ type = 'gaussian', sigma = 0.1, corelation = 1 }", 1.0);
-    assert!(e.contains("correlation: missing"), "{e}");
+    assert!(
+        e.contains("correlation: T, the correlation length in µm, a number > 0; missing"),
+        "{e}"
+    );
     let e = error(
         "{ type = 'gaussian', sigma = 0.1, correlation = 1, sede = 2 }",
         1.0,

@@ -354,7 +354,11 @@ fn bad_params_name_the_key_path() {
     let e = err(&[("nv", num(2e7))]);
     assert!(e.contains("materials.x.nv:"), "{e}");
     let e = err(&[("nu", string("sharp"))]);
-    assert!(e.contains("materials.x.nu: expected a number"), "{e}");
+    assert!(
+        e.contains("materials.x.nu: Phong exponent along the tangent")
+            && e.contains("; got \"sharp\""),
+        "{e}"
+    );
     let e = err(&[("rs", num(1.5))]);
     assert!(e.contains("materials.x.rs:") && e.contains("[0, 1]"), "{e}");
     let e = err(&[("rd", Value::List(vec![num(0.5), num(-0.1), num(0.5)]))]);

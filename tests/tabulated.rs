@@ -72,7 +72,7 @@ fn bad_lua_models_are_load_errors() {
     let path = write(dir.path(), "s.lua", &scene("fn = 3"));
     let err = format!("{:#}", load(&path, &LoadOptions::default()).err().unwrap());
     assert!(
-        err.contains("materials.m.fn: expected a Lua function"),
+        err.contains("materials.m.fn: the model f(wi, wo)") && err.contains("a Lua function("),
         "{err}"
     );
 }

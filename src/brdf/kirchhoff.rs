@@ -38,6 +38,7 @@ use crate::kirchhoff::quadrature;
 use crate::kirchhoff::table::{transfer, Table};
 use crate::math::spectrum;
 use crate::microsurface::{self, HeightField};
+use crate::plugin::{Default, Entry, Param, Range, Type};
 use crate::scene::params::Params;
 use crate::scene::value::Value;
 use anyhow::Result;
@@ -198,11 +199,89 @@ pub fn tabulate(surfaces: &[HeightField], s: &Settings) -> Table {
     Table::from_transfer(s.cells, [&rgb[0], &rgb[1], &rgb[2]])
 }
 
+const WAVELENGTH: Type = Type::Number(Range::closed(0.1, 20.0));
+
+/// The registered plugin and its parameters.
+pub const ENTRY: Entry<BrdfRef> = Entry {
+    name: "kirchhoff",
+    doc: "a lighting model computed from a microsurface (Kirchhoff integral), tabulated",
+    params: &[
+        Param::required(
+            "microsurface",
+            Type::OneOf(&microsurface::PARAM_TYPES),
+            "the height field the model is computed from (µm)",
+        ),
+        Param::new(
+            "conductor",
+            Type::Bool,
+            Default::Computed("true unless ior is given"),
+            "a perfect conductor (η → ∞, |R| = 1), the paper's model",
+        ),
+        Param::optional(
+            "ior",
+            Type::OneOf(&[
+                Type::Number(Range::left_open(0.0, 1e4)),
+                Type::Numbers(2, "{n, k}"),
+            ]),
+            "relative index of refraction; {n, k} is a complex index (a metal)",
+        ),
+        Param::choice(
+            "fresnel",
+            &["unpolarized", "kajiya"],
+            "physical unpolarized reflectance or the paper's A1 (real ior only)",
+        ),
+        Param::new(
+            "wavelengths",
+            Type::OneOf(&[WAVELENGTH, Type::List(&WAVELENGTH)]),
+            Default::Numbers(&[0.65, 0.55, 0.45]),
+            "wavelengths in µm: one → grey, three → R, G, B, other counts through CIE 1931",
+        ),
+        Param::optional(
+            "spectral",
+            Type::Integer(Range::closed(4.0, 64.0)),
+            "this many wavelengths over 0.38–0.78 µm through CIE 1931 (instead of wavelengths)",
+        ),
+        Param::new(
+            "cells",
+            Type::Numbers(2, "{theta, phi}"),
+            Default::Numbers(&[24.0, 96.0]),
+            "table cells per hemisphere: latitude bands × azimuth sectors",
+        ),
+        Param::choice(
+            "method",
+            &["auto", "fft", "geometric", "quadrature"],
+            "how the integral is computed: series, geometric optics or direct quadrature",
+        ),
+        Param::new(
+            "realizations",
+            Type::Integer(Range::closed(1.0, 256.0)),
+            Default::Computed("1; 4 for random surfaces"),
+            "surface realizations averaged (random surfaces: removes speckle)",
+        ),
+        Param::integer(
+            "samples",
+            Range::closed(1.0, 8.0),
+            2,
+            "incident directions per cell side averaged",
+        ),
+        Param::new(
+            "diffuse",
+            Type::Texture(Range::UNIT),
+            Default::Number(0.0),
+            "a Lambertian base under the microsurface (dyed fibres, paint)",
+        ),
+    ],
+    example: r#"{ type = "kirchhoff", cells = {8, 32}, ior = 1.55,
+  microsurface = { type = "threads", radius = 5, spacing = 10, size = 40 } }"#,
+    source: file!(),
+    build,
+};
+
 /// Reads the Fresnel parameters.
 fn read_fresnel(p: &mut Params) -> Result<Fresnel> {
     let has_ior = p.has("ior");
-    let conductor = p.bool_or("conductor", !has_ior)?;
-    let kajiya = p.choice("fresnel", &["unpolarized", "kajiya"])? == "kajiya";
+    let conductor = p.bool_opt("conductor")?.unwrap_or(!has_ior);
+    let kajiya = p.choice("fresnel")? == "kajiya";
     if conductor {
         if has_ior {
             return Err(p.error_at(
@@ -217,7 +296,7 @@ fn read_fresnel(p: &mut Params) -> Result<Fresnel> {
     }
     let eta = match p.peek("ior") {
         Some(Value::List(_)) => {
-            let v = p.numbers("ior", 2)?.expect("present");
+            let v = p.numbers("ior")?.unwrap_or_default();
             Complex64::new(v[0], v[1])
         }
         _ => Complex64::new(p.number("ior")?, 0.0),
@@ -248,7 +327,7 @@ fn read_fresnel(p: &mut Params) -> Result<Fresnel> {
 /// Reads the wavelengths and their RGB weights.
 fn read_wavelengths(p: &mut Params) -> Result<(Vec<f64>, Vec<[f64; 3]>)> {
     if p.has("spectral") {
-        let n = p.integer_or("spectral", 16, 4, 64)? as usize;
+        let n = p.integer_opt("spectral")?.unwrap_or(16) as usize;
         if p.has("wavelengths") && p.peek("wavelengths").is_some() {
             return Err(p.error_at("spectral", "give either spectral or wavelengths, not both"));
         }
@@ -263,21 +342,10 @@ fn read_wavelengths(p: &mut Params) -> Result<(Vec<f64>, Vec<[f64; 3]>)> {
             .iter()
             .map(|v| match v {
                 Value::Number(x) => Ok(*x),
-                other => Err(p.error_at(
-                    "wavelengths",
-                    &format!("expected numbers (µm), got {}", other.show()),
-                )),
+                other => Err(p.invalid("wavelengths", &other.show())),
             })
             .collect::<Result<Vec<f64>>>()?,
-        Some(other) => {
-            return Err(p.error_at(
-                "wavelengths",
-                &format!(
-                    "expected a wavelength or a list of them (µm), got {}",
-                    other.show()
-                ),
-            ))
-        }
+        Some(other) => return Err(p.invalid("wavelengths", &other.show())),
     };
     if ls.is_empty() || ls.len() > 64 || ls.iter().any(|l| !(0.1..=20.0).contains(l)) {
         return Err(p.error_at(
@@ -297,22 +365,19 @@ fn read_wavelengths(p: &mut Params) -> Result<(Vec<f64>, Vec<[f64; 3]>)> {
 pub fn build(p: &mut Params) -> Result<BrdfRef> {
     let fresnel = read_fresnel(p)?;
     let (wavelengths, weights) = read_wavelengths(p)?;
-    let cells = read_cells(p, DEFAULT_CELLS)?;
-    let method = match p
-        .choice("method", &["auto", "fft", "geometric", "quadrature"])?
-        .as_str()
-    {
+    let cells = read_cells(p)?;
+    let method = match p.choice("method")?.as_str() {
         "fft" => Method::Fft,
         "geometric" => Method::Geometric,
         "quadrature" => Method::Quadrature,
         _ => Method::Auto,
     };
-    let samples = p.integer_or("samples", 2, 1, 8)? as usize;
-    let diffuse = p.texture_or("diffuse", crate::math::Rgb::ZERO, 1.0)?;
+    let samples = p.integer("samples")? as usize;
+    let diffuse = p.texture("diffuse")?;
     let lambda_min = wavelengths.iter().copied().fold(f64::INFINITY, f64::min);
     let ms = microsurface::read(p, "microsurface", lambda_min)?;
     let default_real = if ms.surface.is_random() { 4 } else { 1 };
-    let realizations = p.integer_or("realizations", default_real, 1, 256)? as u64;
+    let realizations = p.integer_opt("realizations")?.unwrap_or(default_real) as u64;
     if method == Method::Fft {
         let k = 2.0 * PI / lambda_min;
         let x = 2.0 * k * ms.heights.max_deviation();

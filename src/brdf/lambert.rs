@@ -7,6 +7,7 @@
 use super::{same_hemisphere_up, Brdf, BrdfRef, BrdfSample};
 use crate::math::sampling::{cosine_hemisphere, cosine_hemisphere_pdf};
 use crate::math::{Rgb, Vec2, Vec3, INV_PI};
+use crate::plugin::{Entry, Param};
 use crate::scene::params::Params;
 use crate::texture::Texture;
 use anyhow::Result;
@@ -18,9 +19,23 @@ pub struct Lambert {
     pub reflectance: Texture,
 }
 
+/// The registered plugin and its parameters.
+pub const ENTRY: Entry<BrdfRef> = Entry {
+    name: "lambert",
+    doc: "ideal diffuse reflector",
+    params: &[Param::reflectance(
+        "reflectance",
+        &[0.5, 0.5, 0.5],
+        "diffuse albedo",
+    )],
+    example: r#"{ type = "lambert", reflectance = {0.6, 0.5, 0.4} }"#,
+    source: file!(),
+    build,
+};
+
 /// Builds a [`Lambert`] from its parameters.
 pub fn build(p: &mut Params) -> Result<BrdfRef> {
-    let reflectance = p.texture_or("reflectance", Rgb::splat(0.5), 1.0)?;
+    let reflectance = p.texture("reflectance")?;
     Ok(Arc::new(Lambert { reflectance }))
 }
 

@@ -43,6 +43,7 @@
 
 use super::{Brdf, BrdfRef, BrdfSample};
 use crate::math::{Rgb, Vec2, Vec3};
+use crate::plugin::{Entry, Param, Range, Type};
 use crate::scene::params::Params;
 use crate::texture::Texture;
 use anyhow::Result;
@@ -90,17 +91,53 @@ pub struct Microfacet {
     pub alpha_v: f64,
 }
 
+const ALPHA: Range = Range::closed(MIN_ALPHA, 1.0);
+
+/// The registered plugin and its parameters.
+pub const ENTRY: Entry<BrdfRef> = Entry {
+    name: "microfacet",
+    doc: "rough perfect conductor (GGX or Beckmann)",
+    params: &[
+        Param::reflectance(
+            "reflectance",
+            &[1.0, 1.0, 1.0],
+            "scale on the reflected radiance",
+        ),
+        Param::choice(
+            "distribution",
+            &["ggx", "beckmann"],
+            "the distribution of microfacet normals",
+        ),
+        Param::number("alpha", ALPHA, 0.1, "roughness along both axes (isotropic)"),
+        Param::optional(
+            "alpha_u",
+            Type::Number(ALPHA),
+            "roughness along the tangent (give alpha_u and alpha_v together, instead of alpha)",
+        ),
+        Param::optional(
+            "alpha_v",
+            Type::Number(ALPHA),
+            "roughness along the binormal (give alpha_u and alpha_v together, instead of alpha)",
+        ),
+        Param::choice(
+            "shadowing",
+            &["separable", "correlated"],
+            "the Smith masking-shadowing form",
+        ),
+    ],
+    example: r#"{ type = "microfacet", distribution = "ggx", alpha_u = 0.05, alpha_v = 0.3 }"#,
+    source: file!(),
+    build,
+};
+
 /// Builds a [`Microfacet`] from its parameters.
 pub fn build(p: &mut Params) -> Result<BrdfRef> {
-    let reflectance = p.texture_or("reflectance", Rgb::ONE, 1.0)?;
-    let distribution = match p.choice("distribution", &["ggx", "beckmann"])?.as_str() {
+    let reflectance = p.texture("reflectance")?;
+    let distribution = match p.choice("distribution")?.as_str() {
         "beckmann" => Distribution::Beckmann,
         _ => Distribution::Ggx,
     };
-    let shadowing = match p
-        .choice("shadowing", &["separable", "correlated"])?
-        .as_str()
-    {
+    let shadowing = match p.choice("shadowing")?.as_str() {
         "correlated" => Shadowing::Correlated,
         _ => Shadowing::Separable,
     };
@@ -119,11 +156,11 @@ pub fn build(p: &mut Params) -> Result<BrdfRef> {
                 "missing (alpha_u and alpha_v must be given together)",
             ));
         }
-        let u = p.number_in("alpha_u", 0.1, MIN_ALPHA, 1.0)?;
-        let v = p.number_in("alpha_v", 0.1, MIN_ALPHA, 1.0)?;
+        let u = p.number_opt("alpha_u")?.unwrap_or_default();
+        let v = p.number_opt("alpha_v")?.unwrap_or_default();
         (u, v)
     } else {
-        let a = p.number_in("alpha", 0.1, MIN_ALPHA, 1.0)?;
+        let a = p.number("alpha")?;
         (a, a)
     };
     Ok(Arc::new(Microfacet::new(

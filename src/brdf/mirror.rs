@@ -6,6 +6,7 @@
 
 use super::{Brdf, BrdfRef, BrdfSample};
 use crate::math::{Rgb, Vec2, Vec3};
+use crate::plugin::{Entry, Param};
 use crate::scene::params::Params;
 use crate::texture::Texture;
 use anyhow::Result;
@@ -17,9 +18,23 @@ pub struct Mirror {
     pub reflectance: Texture,
 }
 
+/// The registered plugin and its parameters.
+pub const ENTRY: Entry<BrdfRef> = Entry {
+    name: "mirror",
+    doc: "smooth perfect conductor (a delta BRDF)",
+    params: &[Param::reflectance(
+        "reflectance",
+        &[1.0, 1.0, 1.0],
+        "scale on the reflected radiance",
+    )],
+    example: r#"{ type = "mirror", reflectance = 0.9 }"#,
+    source: file!(),
+    build,
+};
+
 /// Builds a [`Mirror`] from its parameters.
 pub fn build(p: &mut Params) -> Result<BrdfRef> {
-    let reflectance = p.texture_or("reflectance", Rgb::ONE, 1.0)?;
+    let reflectance = p.texture("reflectance")?;
     Ok(Arc::new(Mirror { reflectance }))
 }
 

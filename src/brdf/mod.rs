@@ -14,7 +14,7 @@ pub mod phong_aniso;
 pub mod tabulated;
 
 use crate::math::{Rgb, Vec2, Vec3};
-use crate::plugin::{Entry, Registry};
+use crate::plugin::{Kind, Registry};
 use std::sync::Arc;
 
 /// A sampled direction with its Monte Carlo weight.
@@ -61,38 +61,15 @@ pub type BrdfRef = Arc<dyn Brdf>;
 
 /// Every BRDF plugin, by scene name.
 pub static BRDFS: Registry<BrdfRef> = Registry {
-    kind: "material",
+    kind: Kind::Material,
+    common: &[],
     entries: &[
-        Entry {
-            name: "lambert",
-            doc: "ideal diffuse reflector",
-            build: lambert::build,
-        },
-        Entry {
-            name: "mirror",
-            doc: "smooth perfect conductor (a delta BRDF)",
-            build: mirror::build,
-        },
-        Entry {
-            name: "microfacet",
-            doc: "rough perfect conductor (GGX or Beckmann)",
-            build: microfacet::build,
-        },
-        Entry {
-            name: "phong_aniso",
-            doc: "Ashikhmin–Shirley anisotropic Phong: Schlick-Fresnel specular lobe over a diffuse base",
-            build: phong_aniso::build,
-        },
-        Entry {
-            name: "kirchhoff",
-            doc: "a lighting model computed from a microsurface (Kirchhoff integral), tabulated",
-            build: kirchhoff::build,
-        },
-        Entry {
-            name: "tabulated",
-            doc: "a custom lighting model: a Lua f(wi, wo) tabulated over hemisphere cells",
-            build: tabulated::build,
-        },
+        lambert::ENTRY,
+        mirror::ENTRY,
+        microfacet::ENTRY,
+        phong_aniso::ENTRY,
+        kirchhoff::ENTRY,
+        tabulated::ENTRY,
     ],
 };
 

@@ -56,6 +56,7 @@
 use super::{Brdf, BrdfRef, BrdfSample};
 use crate::math::sampling::cosine_hemisphere;
 use crate::math::{Rgb, Vec2, Vec3};
+use crate::plugin::{Entry, Param, Range};
 use crate::scene::params::Params;
 use crate::texture::Texture;
 use anyhow::Result;
@@ -111,12 +112,41 @@ pub struct PhongAniso {
     norm: f64,
 }
 
+/// The registered plugin and its parameters.
+pub const ENTRY: Entry<BrdfRef> = Entry {
+    name: "phong_aniso",
+    doc: "Ashikhmin–Shirley anisotropic Phong: Schlick-Fresnel specular lobe over a diffuse base",
+    params: &[
+        Param::number(
+            "nu",
+            Range::closed(0.0, MAX_EXPONENT),
+            100.0,
+            "Phong exponent along the tangent (larger is sharper)",
+        ),
+        Param::number(
+            "nv",
+            Range::closed(0.0, MAX_EXPONENT),
+            100.0,
+            "Phong exponent along the binormal",
+        ),
+        Param::reflectance(
+            "rs",
+            &[0.05, 0.05, 0.05],
+            "specular reflectance at normal incidence (Schlick's R0)",
+        ),
+        Param::reflectance("rd", &[0.5, 0.5, 0.5], "diffuse reflectance"),
+    ],
+    example: r#"{ type = "phong_aniso", nu = 400, nv = 12, rs = 0.3, rd = {0.5, 0.1, 0.1} }"#,
+    source: file!(),
+    build,
+};
+
 /// Builds a [`PhongAniso`] from its parameters.
 pub fn build(p: &mut Params) -> Result<BrdfRef> {
-    let nu = p.number_in("nu", 100.0, 0.0, MAX_EXPONENT)?;
-    let nv = p.number_in("nv", 100.0, 0.0, MAX_EXPONENT)?;
-    let rs = p.texture_or("rs", Rgb::splat(0.05), 1.0)?;
-    let rd = p.texture_or("rd", Rgb::splat(0.5), 1.0)?;
+    let nu = p.number("nu")?;
+    let nv = p.number("nv")?;
+    let rs = p.texture("rs")?;
+    let rd = p.texture("rd")?;
     Ok(Arc::new(PhongAniso::new(nu, nv, rs, rd)))
 }
 

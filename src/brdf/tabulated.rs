@@ -16,8 +16,8 @@ use super::{Brdf, BrdfRef, BrdfSample};
 use crate::kirchhoff::cells::Cells;
 use crate::kirchhoff::table::Table;
 use crate::math::{Rgb, Vec2, Vec3};
+use crate::plugin::{Default, Entry, Param, Range, Signature, Type};
 use crate::scene::params::Params;
-use crate::scene::value::Value;
 use crate::texture::Texture;
 use anyhow::{anyhow, Result};
 use glam::DVec3;
@@ -191,50 +191,72 @@ impl Brdf for TableBrdf {
     }
 }
 
-/// Reads `cells = {theta, phi}` with a default.
-pub fn read_cells(p: &mut Params, default: Cells) -> Result<Cells> {
-    match p.numbers("cells", 2)? {
-        None => Ok(default),
-        Some(v) => {
-            let ok = |x: f64| x == x.trunc() && (1.0..=512.0).contains(&x);
-            if !(ok(v[0]) && ok(v[1])) || v[0] * v[1] > 8192.0 {
-                return Err(p.error_at(
-                    "cells",
-                    &format!(
-                        "expected {{theta, phi}}: integers in [1, 512] with theta · phi ≤ 8192, got {{{}, {}}}",
-                        v[0], v[1]
-                    ),
-                ));
-            }
-            Ok(Cells {
-                n_theta: v[0] as usize,
-                n_phi: v[1] as usize,
-            })
-        }
+/// A lighting model written in Lua.
+pub static MODEL_FN: Signature = Signature {
+    human: "function(wix, wiy, wiz, wox, woy, woz) → r, g, b",
+    alias: "lustre.ModelFunction",
+    luals: "fun(wix: number, wiy: number, wiz: number, wox: number, woy: number, woz: number): number, number?, number?",
+};
+
+/// The registered plugin and its parameters.
+pub const ENTRY: Entry<BrdfRef> = Entry {
+    name: "tabulated",
+    doc: "a custom lighting model: a Lua f(wi, wo) tabulated over hemisphere cells",
+    params: &[
+        Param::required(
+            "fn",
+            Type::Function(&MODEL_FN),
+            "the model f(wi, wo) without the cosine, directions in the surface frame",
+        ),
+        Param::new(
+            "cells",
+            Type::Numbers(2, "{theta, phi}"),
+            Default::Numbers(&[16.0, 64.0]),
+            "table cells per hemisphere: latitude bands × azimuth sectors",
+        ),
+        Param::integer(
+            "samples",
+            Range::closed(1.0, 8.0),
+            1,
+            "directions per cell side averaged for each cell pair (samples⁴ calls per pair)",
+        ),
+    ],
+    example: r#"{ type = "tabulated", cells = {8, 32},
+  fn = function(wix, wiy, wiz, wox, woy, woz)
+    local hz = wiz + woz
+    return 0.2 + 2 * (hz * hz / ((wix + wox) ^ 2 + (wiy + woy) ^ 2 + hz * hz)) ^ 20
+  end }"#,
+    source: file!(),
+    build,
+};
+
+/// Reads `cells = {theta, phi}` (with its declared default).
+pub fn read_cells(p: &mut Params) -> Result<Cells> {
+    let v = p.numbers_or_default("cells")?;
+    let ok = |x: f64| x == x.trunc() && (1.0..=512.0).contains(&x);
+    if !(ok(v[0]) && ok(v[1])) || v[0] * v[1] > 8192.0 {
+        return Err(p.error_at(
+            "cells",
+            &format!(
+                "{}: integers in [1, 512] with theta · phi ≤ 8192; got {{{}, {}}}",
+                p.expects("cells"),
+                v[0],
+                v[1]
+            ),
+        ));
     }
+    Ok(Cells {
+        n_theta: v[0] as usize,
+        n_phi: v[1] as usize,
+    })
 }
 
 /// Builds a `tabulated` BRDF.
 pub fn build(p: &mut Params) -> Result<BrdfRef> {
     let path = p.key_path("fn");
-    let f = match p.take("fn") {
-        Some(Value::Function(f)) => f,
-        other => {
-            let got = other.map_or("nothing".to_string(), |v| v.show());
-            return Err(p.error_at(
-                "fn",
-                &format!("expected a Lua function f(wi, wo), got {got}"),
-            ));
-        }
-    };
-    let cells = read_cells(
-        p,
-        Cells {
-            n_theta: 16,
-            n_phi: 64,
-        },
-    )?;
-    let k = p.integer_or("samples", 1, 1, 8)? as usize;
+    let f = p.function("fn")?;
+    let cells = read_cells(p)?;
+    let k = p.integer("samples")? as usize;
     let ctx = p.lua().cloned().ok_or_else(|| {
         anyhow!(
             "{}: {path}: Lua models need a scene loaded by Lustre",

@@ -1,9 +1,55 @@
 //! The film: pixel accumulation, reconstruction filters, and atomic PNG/EXR output.
+//!
+//! Parameters (the scene's `film` table, read by the scene loader):
+//! - `width` (integer in [1, 32768], default 512), `height` (integer in [1, 32768], default
+//!   384): the image size in pixels.
+//! - `spp` (integer in [1, 16777216], default 16): samples per pixel.
+//! - `filter` (`"box"` | `"tent"`, default `"box"`): the pixel reconstruction filter.
+//! - `output` (string, default none: `SCENE.png`): the output image, PNG or EXR.
 
 pub mod output;
 
 use crate::math::sampling::tent;
 use crate::math::{Rgb, Vec2};
+use crate::plugin::{Param, Range, Schema, Type};
+
+/// The `film` table.
+pub static FILM: Schema = Schema {
+    name: "film",
+    title: "The `film` table",
+    doc: "the image: size, samples per pixel, reconstruction filter, output file",
+    params: &[
+        Param::integer(
+            "width",
+            Range::closed(1.0, 32768.0),
+            512,
+            "image width in pixels",
+        ),
+        Param::integer(
+            "height",
+            Range::closed(1.0, 32768.0),
+            384,
+            "image height in pixels",
+        ),
+        Param::integer(
+            "spp",
+            Range::closed(1.0, 16777216.0),
+            16,
+            "samples per pixel",
+        ),
+        Param::choice(
+            "filter",
+            &["box", "tent"],
+            "the pixel reconstruction filter",
+        ),
+        Param::optional(
+            "output",
+            Type::Str,
+            "the output image, .png (8-bit sRGB) or .exr (linear); default SCENE.png",
+        ),
+    ],
+    example: r#"{ width = 320, height = 240, spp = 16, filter = "tent", output = "out.png" }"#,
+};
 
 /// Pixel reconstruction filter, applied by importance sampling the filter (each sample lands
 /// in one pixel with weight 1, so pixels stay independent and renders deterministic).

@@ -8,9 +8,49 @@
 
 use super::FrameMap;
 use crate::math::{Vec2, Vec3};
+use crate::plugin::{Param, Schema, Signature, Type};
 use crate::scene::exact::ThreadFunction;
+use crate::scene::params::Params;
 use crate::script::Sandbox;
+use anyhow::Result;
 use mlua::{Function, MultiValue};
+
+/// A frame map written in Lua.
+pub static FRAME_FN: Signature = Signature {
+    human: "function(u, v) → tx, ty, tz, nx, ny, nz",
+    alias: "lustre.FrameFunction",
+    luals: "fun(u: number, v: number, x?: number, y?: number, z?: number): number|number[], number|number[]?, number?, number?, number?, number?",
+};
+
+const POINT: Param = Param::bool(
+    "point",
+    false,
+    "the function also receives the hit point (x, y, z); such maps are always exact",
+);
+const TYPE: Param = Param::optional("type", Type::Choice(&["lua"]), "may say \"lua\"");
+
+/// The keys only the `{ fn = … }` table form takes (besides [`super::MAP_KEYS`]).
+pub static OWN: [Param; 2] = [POINT, TYPE];
+
+/// The table form `{ fn = function(u, v) … end, … }`.
+pub static TABLE: Schema = Schema {
+    name: "lua_frame_map",
+    title: "Lua frame maps: `{ fn = … }`",
+    doc: "a frame map written in Lua, with its options (a bare function takes the defaults)",
+    params: &[super::FN, POINT, super::MODE, super::RESOLUTION, TYPE],
+    example: r#"{ fn = function(u, v)
+    local a = math.rad(30 * math.sin(2 * math.pi * v))
+    return math.cos(a), math.sin(a), 0, 0, 0, 1
+  end, resolution = 256 }"#,
+};
+
+/// Reads the options of the `{ fn = … }` form besides `mode` and `resolution`: `type` (which may
+/// only say `"lua"`) and `point` (returned).
+pub fn options(p: &mut Params) -> Result<bool> {
+    p.add_declarations(&OWN);
+    p.choice_opt("type")?;
+    p.bool("point")
+}
 
 /// Reads a Lua frame-map result; `None` if it is not one of the accepted shapes.
 pub fn parse_result(values: &MultiValue) -> Option<(Vec3, Vec3)> {

@@ -5,6 +5,11 @@
 //! ∂p/∂u made orthogonal to the shading normal, y = the binormal, z = the shading normal). The
 //! binormal of the result is their cross product, and the frame is re-orthonormalized; a
 //! degenerate or NaN result falls back to the plain frame and is counted.
+//!
+//! Parameters every frame map table takes (read by [`crate::scene::shading`]):
+//! - `mode` (`"exact"` | `"bake"`, default `"exact"` for built-in maps, `"bake"` for Lua maps):
+//!   evaluate the map at every shading point, or sample it once at load into a texture.
+//! - `resolution` (integer in [1, 16384], default 512): texels per side of the bake.
 
 pub mod baked;
 pub mod lua;
@@ -13,7 +18,7 @@ pub mod stripes;
 pub mod weave;
 
 use crate::math::{Frame, Vec2, Vec3};
-use crate::plugin::{Entry, Registry};
+use crate::plugin::{Default, Kind, Param, Range, Registry, Type};
 use std::sync::Arc;
 
 /// A perturbation of the surface frame.
@@ -30,26 +35,43 @@ pub trait FrameMap: Send + Sync {
 /// Shared handle to a frame map.
 pub type FrameMapRef = Arc<dyn FrameMap>;
 
+const MODE: Param = Param::new(
+    "mode",
+    Type::Choice(&["exact", "bake"]),
+    Default::Computed("\"exact\" for built-in maps, \"bake\" for Lua maps"),
+    "evaluate at every shading point, or sample once at load into a texture",
+);
+const RESOLUTION: Param = Param::integer(
+    "resolution",
+    Range::closed(1.0, 16384.0),
+    512,
+    "texels per side when the map is baked",
+);
+const FN: Param = Param::required(
+    "fn",
+    Type::Function(&lua::FRAME_FN),
+    "the map: perturbed tangent and normal in the plain frame",
+);
+
+/// The keys every frame map table takes.
+pub static COMMON: [Param; 2] = [MODE, RESOLUTION];
+
+/// The keys a frame-map bag accepts before its kind is known: `fn` (the Lua form), `mode` and
+/// `resolution`.
+pub static MAP_KEYS: [Param; 3] = [FN, MODE, RESOLUTION];
+
+/// What a `frame_map` parameter accepts.
+pub static PARAM_TYPES: [Type; 3] = [
+    Type::Plugin(Kind::FrameMap),
+    Type::Function(&lua::FRAME_FN),
+    Type::Table(&lua::TABLE),
+];
+
 /// Every built-in frame map, by scene name.
 pub static FRAME_MAPS: Registry<FrameMapRef> = Registry {
-    kind: "frame map",
-    entries: &[
-        Entry {
-            name: "stripes",
-            doc: "alternating tangent directions on stripes",
-            build: stripes::build,
-        },
-        Entry {
-            name: "rotate",
-            doc: "rotates the tangent by a constant angle",
-            build: rotate::build,
-        },
-        Entry {
-            name: "weave",
-            doc: "woven threads: warp/weft pattern with bulging threads",
-            build: weave::build,
-        },
-    ],
+    kind: Kind::FrameMap,
+    common: &COMMON,
+    entries: &[stripes::ENTRY, rotate::ENTRY, weave::ENTRY],
 };
 
 /// The perturbed frame from a map's local (tangent, normal), or `None` if they are degenerate

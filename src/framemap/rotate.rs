@@ -3,17 +3,17 @@
 //!
 //! Parameters:
 //! - `angle` (default 0): the rotation of the tangent towards the binormal, in degrees — a number;
-//!   a Lua function `function(u, v) return degrees end` (baked at load on `resolution`² texels,
-//!   interpolated as unit vectors so 359° and 1° blend through 0°; or evaluated per shading point
-//!   with `mode = "exact"`); or a color map (e.g. `{ type = "image", file = "aniso.png" }`) whose
-//!   red channel times `scale` gives the degrees.
+//!   a Lua function `function(u, v) return degrees end` (baked at load on 512² texels,
+//!   interpolated as unit vectors so 359° and 1° blend through 0°); a table
+//!   `{ fn = function(u, v) … end, mode = "bake" | "exact", resolution = 512 }` to choose how the
+//!   Lua angle is evaluated (`"exact"`: Lua at every shading point); or a color map (e.g.
+//!   `{ type = "image", file = "aniso.png" }`) whose red channel times `scale` gives the degrees.
 //! - `scale` (number, default 360): degrees per unit of a color map's red channel.
-//! - `resolution` (integer, default 512): texels per side when a Lua angle is baked.
-//! - `mode` (`"bake"` or `"exact"`, default `"bake"`): how a Lua angle is evaluated.
 
 use super::baked::Baked;
 use super::{rotated_tangent, FrameMap, FrameMapRef};
 use crate::math::{Vec2, Vec3};
+use crate::plugin::{Default, Entry, Param, Range, Schema, Signature, Type};
 use crate::scene::exact::ThreadFunction;
 use crate::scene::params::Params;
 use crate::scene::value::Value;
@@ -39,6 +39,69 @@ pub struct Exact {
     func: ThreadFunction,
 }
 
+/// An angle map written in Lua.
+pub static ANGLE_FN: Signature = Signature {
+    human: "function(u, v) → degrees",
+    alias: "lustre.AngleFunction",
+    luals: "fun(u: number, v: number): number",
+};
+
+/// The `{ fn = … }` form of a Lua angle.
+pub static ANGLE_TABLE: Schema = Schema {
+    name: "lua_angle",
+    title: "Lua angles: `{ fn = … }`",
+    doc: "a rotation angle written in Lua, for `rotate`'s `angle`, with its options",
+    params: &[
+        Param::required(
+            "fn",
+            Type::Function(&ANGLE_FN),
+            "the tangent's rotation in degrees at (u, v)",
+        ),
+        Param::choice(
+            "mode",
+            &["bake", "exact"],
+            "sample once at load into a texture, or call Lua at every shading point",
+        ),
+        Param::integer(
+            "resolution",
+            Range::closed(1.0, 16384.0),
+            512,
+            "texels per side when baked",
+        ),
+    ],
+    example: r#"{ fn = function(u, v) return 45 * math.sin(6.283 * u) end, mode = "exact" }"#,
+};
+
+static ANGLE_TYPES: [Type; 4] = [
+    Type::Number(Range::ANY),
+    Type::Function(&ANGLE_FN),
+    Type::Table(&ANGLE_TABLE),
+    Type::Texture(Range::NON_NEGATIVE),
+];
+
+/// The registered plugin and its parameters.
+pub const ENTRY: Entry<FrameMapRef> = Entry {
+    name: "rotate",
+    doc: "rotates the tangent by a constant or a mapped angle (an anisotropy-rotation map)",
+    params: &[
+        Param::new(
+            "angle",
+            Type::OneOf(&ANGLE_TYPES),
+            Default::Number(0.0),
+            "rotation of the tangent towards the binormal, in degrees (a color map: red × scale)",
+        ),
+        Param::number(
+            "scale",
+            Range::ANY,
+            360.0,
+            "degrees per unit of a color map's red channel",
+        ),
+    ],
+    example: r#"{ type = "rotate", angle = function(u, v) return 90 * v end }"#,
+    source: file!(),
+    build,
+};
+
 /// Builds a rotation from its parameters.
 pub fn build(p: &mut Params) -> Result<FrameMapRef> {
     let is_fn = match p.peek("angle") {
@@ -50,11 +113,11 @@ pub fn build(p: &mut Params) -> Result<FrameMapRef> {
         return lua_angle(p);
     }
     if matches!(p.peek("angle"), Some(Value::Table(_))) {
-        let map = p.texture_or("angle", crate::math::Rgb::ZERO, f32::MAX)?;
-        let scale = p.number_or("scale", 360.0)? as f32;
+        let map = p.texture("angle")?;
+        let scale = p.number("scale")? as f32;
         return Ok(Arc::new(Mapped { map, scale }));
     }
-    let angle = p.number_or("angle", 0.0)? as f32;
+    let angle = p.number("angle")? as f32;
     Ok(Arc::new(Rotate {
         tangent: rotated_tangent(angle.to_radians()),
     }))
@@ -65,25 +128,27 @@ fn lua_angle(p: &mut Params) -> Result<FrameMapRef> {
     let (f, mut opts, path) = match p.take("angle").expect("peeked") {
         Value::Function(f) => (f, None, p.key_path("angle")),
         Value::Table(t) => {
-            let mut o = Params::new(p.file(), &p.key_path("angle"), t).inherit(p);
+            let mut o = Params::new(p.file(), &p.key_path("angle"), t)
+                .inherit(p)
+                .declare(ANGLE_TABLE.params);
             let path = o.key_path("fn");
-            match o.take("fn") {
-                Some(Value::Function(f)) => (f, Some(o), path),
-                _ => return Err(o.error_at("fn", "expected a Lua function")),
-            }
+            let f = o.function("fn")?;
+            (f, Some(o), path)
         }
         _ => unreachable!("peeked a function or a table"),
     };
     let (mode, res) = match opts.as_mut() {
         Some(o) => {
-            let mode = o.choice("mode", &["bake", "exact"])?;
-            let res = o.integer_or("resolution", 512, 1, 16384)? as usize;
+            let mode = o.choice("mode")?;
+            let res = o.integer("resolution")? as usize;
             o.finish()?;
             (mode, res)
         }
+        // A bare function: the frame map's own `mode` and `resolution` if the caller left them
+        // (the scene loader reads them first, so there they are the defaults: bake at 512²).
         None => (
-            p.choice("mode", &["bake", "exact"])?,
-            p.integer_or("resolution", 512, 1, 16384)? as usize,
+            p.choice_opt("mode")?.unwrap_or_else(|| "bake".into()),
+            p.integer_opt("resolution")?.unwrap_or(512) as usize,
         ),
     };
     let ctx = p.lua().cloned().ok_or_else(|| {

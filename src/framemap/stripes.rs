@@ -8,6 +8,7 @@
 
 use super::{rotated_tangent, FrameMap, FrameMapRef};
 use crate::math::{Vec2, Vec3};
+use crate::plugin::{Default, Entry, Param, Range, Type};
 use crate::scene::params::Params;
 use anyhow::Result;
 use std::sync::Arc;
@@ -19,11 +20,39 @@ pub struct Stripes {
     tangents: [Vec3; 2],
 }
 
+/// The registered plugin and its parameters.
+pub const ENTRY: Entry<FrameMapRef> = Entry {
+    name: "stripes",
+    doc: "alternating tangent directions on stripes (the paper's Fig. 5)",
+    params: &[
+        Param::number(
+            "count",
+            Range::POSITIVE,
+            8.0,
+            "stripes per unit of the parameter",
+        ),
+        Param::choice(
+            "direction",
+            &["u", "v"],
+            "the parameter the stripes alternate along",
+        ),
+        Param::new(
+            "angles",
+            Type::Numbers(2, "{a, b}"),
+            Default::Numbers(&[0.0, 90.0]),
+            "tangent angle in degrees on even and odd stripes",
+        ),
+    ],
+    example: r#"{ type = "stripes", count = 12, angles = {0, 90} }"#,
+    source: file!(),
+    build,
+};
+
 /// Builds a [`Stripes`] from its parameters.
 pub fn build(p: &mut Params) -> Result<FrameMapRef> {
-    let count = p.positive_or("count", 8.0)? as f32;
-    let along_v = p.choice("direction", &["u", "v"])? == "v";
-    let angles = p.numbers("angles", 2)?.unwrap_or(vec![0.0, 90.0]);
+    let count = p.number("count")? as f32;
+    let along_v = p.choice("direction")? == "v";
+    let angles = p.numbers_or_default("angles")?;
     let tangents = [0, 1].map(|i| rotated_tangent((angles[i] as f32).to_radians()));
     Ok(Arc::new(Stripes {
         count,

@@ -8,12 +8,13 @@
 //!   `"satin"` (5-harness satin), or a list of rows of 0/1 (1 = warp on top); rows run along v,
 //!   columns along u.
 //! - `tiles` (number or {u, v}, default {8, 8}): pattern repeats per unit of u and v.
-//! - `width` (number in (0, 1], default 0.85): thread width as a fraction of a cell.
+//! - `width` (number in [0.001, 1], default 0.85): thread width as a fraction of a cell.
 //! - `bulge` (degrees in [0, 89], default 35): normal tilt at a thread's edge (its roundness).
 //! - `crossing` (degrees in [0, 60], default 12): tilt of a thread where it dives under.
 
 use super::{FrameMap, FrameMapRef};
 use crate::math::{Vec2, Vec3, PI};
+use crate::plugin::{Default, Entry, Param, Range, Type};
 use crate::scene::params::Params;
 use crate::scene::value::Value;
 use anyhow::{anyhow, Result};
@@ -95,16 +96,57 @@ fn pattern(p: &mut Params) -> Result<Vec<Vec<u8>>> {
     }
 }
 
+const CELL: Type = Type::Integer(Range::closed(0.0, 1.0));
+const ROW: Type = Type::List(&CELL);
+
+/// The registered plugin and its parameters.
+pub const ENTRY: Entry<FrameMapRef> = Entry {
+    name: "weave",
+    doc: "woven threads: warp/weft pattern with bulging threads that cross over and under",
+    params: &[
+        Param::new(
+            "pattern",
+            Type::OneOf(&[Type::Choice(&["plain", "twill", "satin"]), Type::List(&ROW)]),
+            Default::Str("plain"),
+            "which thread lies on top, cell by cell: a named pattern or rows of 0/1 (1 = warp)",
+        ),
+        Param::new(
+            "tiles",
+            Type::OneOf(&[Type::Number(Range::POSITIVE), Type::Numbers(2, "{u, v}")]),
+            Default::Numbers(&[8.0, 8.0]),
+            "pattern repeats per unit of u and v",
+        ),
+        Param::number(
+            "width",
+            Range::closed(1e-3, 1.0),
+            0.85,
+            "thread width as a fraction of a cell",
+        ),
+        Param::number(
+            "bulge",
+            Range::closed(0.0, 89.0),
+            35.0,
+            "normal tilt in degrees at a thread's edge (its roundness)",
+        ),
+        Param::number(
+            "crossing",
+            Range::closed(0.0, 60.0),
+            12.0,
+            "tilt in degrees of a thread where it dives under",
+        ),
+    ],
+    example: r#"{ type = "weave", pattern = "twill", tiles = 20, bulge = 40 }"#,
+    source: file!(),
+    build,
+};
+
 /// Builds a [`Weave`] from its parameters.
 pub fn build(p: &mut Params) -> Result<FrameMapRef> {
     let pat = pattern(p)?;
-    let tiles = p.vec2_or_number("tiles")?.unwrap_or(Vec2::splat(8.0));
-    if tiles.min_element() <= 0.0 {
-        return Err(p.error_at("tiles", "expected repeats > 0"));
-    }
-    let width = p.number_in("width", 0.85, 1e-3, 1.0)? as f32;
-    let bulge = p.number_in("bulge", 35.0, 0.0, 89.0)? as f32;
-    let crossing = p.number_in("crossing", 12.0, 0.0, 60.0)? as f32;
+    let tiles = p.pair("tiles")?;
+    let width = p.number("width")? as f32;
+    let bulge = p.number("bulge")? as f32;
+    let crossing = p.number("crossing")? as f32;
     Ok(Arc::new(Weave::new(&pat, tiles, width, bulge, crossing)))
 }
 

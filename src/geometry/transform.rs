@@ -83,7 +83,8 @@ impl Transform {
         };
         let mut m = Affine3A::IDENTITY;
         for (i, step) in steps.into_iter().enumerate() {
-            let mut sp = Params::from_value(&file, &format!("{path}[{}]", i + 1), step)?;
+            let mut sp = Params::from_value(&file, &format!("{path}[{}]", i + 1), step)?
+                .declare(crate::scene::shapes::TO_WORLD_STEP.params);
             m = step_matrix(&mut sp)? * m;
         }
         if !(m.matrix3.determinant().abs() > 1e-12) || !m.is_finite() {
@@ -108,7 +109,7 @@ fn step_matrix(sp: &mut Params) -> Result<Affine3A> {
     let m = match present[0] {
         "scale" => Affine3A::from_scale(sp.vec3_or_number("scale")?.unwrap_or(Vec3::ONE)),
         "rotate" => {
-            let r = sp.numbers("rotate", 4)?.unwrap_or_default();
+            let r = sp.numbers("rotate")?.unwrap_or_default();
             let axis = Vec3::new(r[0] as f32, r[1] as f32, r[2] as f32);
             if axis.length_squared() == 0.0 {
                 return Err(sp.error_at("rotate", "the rotation axis is zero"));
@@ -120,7 +121,7 @@ fn step_matrix(sp: &mut Params) -> Result<Affine3A> {
         }
         "translate" => Affine3A::from_translation(sp.vec3_opt("translate")?.unwrap_or_default()),
         _ => {
-            let v = sp.numbers("matrix", 16)?.unwrap_or_default();
+            let v = sp.numbers("matrix")?.unwrap_or_default();
             let a: Vec<f32> = v.iter().map(|x| *x as f32).collect();
             // Row-major in the scene; glam is column-major.
             let m = Mat4::from_cols_slice(&a).transpose();

@@ -1,5 +1,14 @@
 //! Integrators: `path` (unidirectional path tracing with next-event estimation and MIS) and
 //! `direct` (Whitted-style direct lighting, recursing only through delta BRDFs).
+//!
+//! Parameters (the scene's `integrator` table):
+//! - `type` (`"path"` | `"direct"`, default `"path"`).
+//! - `max_depth` (integer in [-1, 1048576], not 0; default -1 for `path`, as Mitsuba 3, and 16
+//!   for `direct`'s specular chains): 1 = emitters only, 2 = direct light, -1 = unbounded.
+//! - `rr_depth` (integer in [1, 1048576], default 5): depth from which Russian roulette may end
+//!   paths.
+//! - `strategy` (`"mis"` | `"brdf"` | `"light"`, default `"mis"`): which direct-light sampling
+//!   strategies are used (for benchmarks).
 
 pub mod aov;
 
@@ -9,6 +18,7 @@ use crate::geometry::{spawn_ray, Hit, Ray};
 use crate::math::sampler::Sampler;
 use crate::math::sampling::power_heuristic;
 use crate::math::{max_channel, Frame, Rgb, Vec3};
+use crate::plugin::{Entry, Param, Range, Registry};
 use crate::scene::params::Params;
 use crate::scene::shading::{ShapeShading, Tangent};
 use crate::scene::Scene;
@@ -128,25 +138,74 @@ pub enum Strategy {
     Light,
 }
 
+const DEPTH: Range = Range::closed(-1.0, (1 << 20) as f64);
+const RR_DEPTH: Param = Param::integer(
+    "rr_depth",
+    Range::closed(1.0, (1 << 20) as f64),
+    5,
+    "depth from which Russian roulette may end paths",
+);
+const STRATEGY: Param = Param::choice(
+    "strategy",
+    &["mis", "brdf", "light"],
+    "direct-light sampling: both strategies by MIS, BRDF sampling only, light sampling only",
+);
+
+/// Every integrator, by scene name (the scene's `integrator` table; the default is `path`).
+pub static INTEGRATORS: Registry<Integrator> = Registry {
+    kind: crate::plugin::Kind::Integrator,
+    common: &[],
+    entries: &[
+        Entry {
+            name: "path",
+            doc: "unidirectional path tracing with next-event estimation and MIS",
+            params: &[
+                Param::integer(
+                    "max_depth",
+                    DEPTH,
+                    -1,
+                    "longest path as in Mitsuba 3: 1 = emitters only, 2 = direct light, -1 = unbounded (not 0)",
+                ),
+                RR_DEPTH,
+                STRATEGY,
+            ],
+            example: r#"{ type = "path", max_depth = 6 }"#,
+            source: file!(),
+            build: |p| Integrator::read(p, Kind::Path),
+        },
+        Entry {
+            name: "direct",
+            doc: "Whitted-style direct lighting, recursing only through delta BRDFs",
+            params: &[
+                Param::integer(
+                    "max_depth",
+                    DEPTH,
+                    16,
+                    "longest specular chain, counted as for path (-1 = unbounded, not 0)",
+                ),
+                RR_DEPTH,
+                STRATEGY,
+            ],
+            example: r#"{ type = "direct" }"#,
+            source: file!(),
+            build: |p| Integrator::read(p, Kind::Direct),
+        },
+    ],
+};
+
 impl Integrator {
-    /// Reads `type` ("path" | "direct"), `max_depth` (default −1 for path, as Mitsuba 3, and 16
-    /// for direct's specular chains; ≥ 1 or −1), `rr_depth` (default 5) and `strategy` ("mis" | "brdf" | "light").
+    /// Builds the integrator named by the bag's `type` (default `"path"`), see [`INTEGRATORS`].
     pub fn from_params(p: &mut Params) -> Result<Integrator> {
-        let kind = match p.choice("type", &["path", "direct"])?.as_str() {
-            "path" => Kind::Path,
-            _ => Kind::Direct,
-        };
-        let max_depth = p.integer_or(
-            "max_depth",
-            if kind == Kind::Path { -1 } else { 16 },
-            -1,
-            1 << 20,
-        )? as i32;
+        INTEGRATORS.build(p, Some("path"))
+    }
+
+    fn read(p: &mut Params, kind: Kind) -> Result<Integrator> {
+        let max_depth = p.integer("max_depth")? as i32;
         if max_depth == 0 {
-            return Err(p.error_at("max_depth", "expected −1 (unbounded) or a depth ≥ 1, got 0"));
+            return Err(p.invalid("max_depth", "0"));
         }
-        let rr_depth = p.integer_or("rr_depth", 5, 1, 1 << 20)? as i32;
-        let strategy = match p.choice("strategy", &["mis", "brdf", "light"])?.as_str() {
+        let rr_depth = p.integer("rr_depth")? as i32;
+        let strategy = match p.choice("strategy")?.as_str() {
             "mis" => Strategy::Mis,
             "brdf" => Strategy::Brdf,
             _ => Strategy::Light,

@@ -3,12 +3,23 @@
 //! Parameters: only the common `size` and `resolution` (see [`super`]).
 
 use super::{Grid, HeightField, Microsurface, MicrosurfaceRef};
+use crate::plugin::Entry;
 use crate::scene::params::Params;
 use anyhow::Result;
 use std::sync::Arc;
 
 /// The flat patch.
 pub struct Flat;
+
+/// The registered plugin (no parameters of its own).
+pub const ENTRY: Entry<MicrosurfaceRef> = Entry {
+    name: "flat",
+    doc: "a perfectly flat patch",
+    params: &[],
+    example: r#"{ type = "flat", size = 8 }"#,
+    source: file!(),
+    build,
+};
 
 /// Builds a [`Flat`] patch.
 pub fn build(_p: &mut Params) -> Result<MicrosurfaceRef> {

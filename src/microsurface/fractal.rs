@@ -17,6 +17,7 @@
 
 use super::spectral::{synthesize, Rng};
 use super::{location, num, Grid, HeightField, Microsurface, MicrosurfaceRef};
+use crate::plugin::{Entry, Param, Range, Type};
 use crate::scene::params::Params;
 use crate::scene::value::show_number;
 use anyhow::{anyhow, Result};
@@ -38,22 +39,36 @@ pub struct Fractal {
     at: String,
 }
 
+/// The registered plugin and its parameters.
+pub const ENTRY: Entry<MicrosurfaceRef> = Entry {
+    name: "fractal",
+    doc: "a random surface with a 1/f^α power spectrum",
+    params: &[
+        Param::required("rms", Type::Number(Range::POSITIVE), "the rms height in µm"),
+        Param::number(
+            "alpha",
+            Range::open(0.0, 6.0),
+            2.0,
+            "α, the exponent of the power spectrum S(f) ∝ |f|^−α",
+        ),
+        Param::integer("seed", super::SEED_RANGE, 1, "which realization"),
+        Param::optional(
+            "cutoff",
+            Type::Number(Range::POSITIVE),
+            "the shortest wavelength in the spectrum, µm (without it: the grid's Nyquist limit)",
+        ),
+    ],
+    example: r#"{ type = "fractal", rms = 0.05, alpha = 2.5, size = 8 }"#,
+    source: file!(),
+    build,
+};
+
 /// Builds a [`Fractal`] surface from its parameters.
 pub fn build(p: &mut Params) -> Result<MicrosurfaceRef> {
-    let rms = p.positive("rms")?;
-    let alpha = p.number_or("alpha", 2.0)?;
-    if !(alpha > 0.0 && alpha < 6.0) {
-        return Err(p.error_at(
-            "alpha",
-            &format!("expected a number in (0, 6), got {}", show_number(alpha)),
-        ));
-    }
-    let seed = p.integer_or("seed", 1, 0, 1 << 53)? as u64;
-    let cutoff = if p.has("cutoff") {
-        Some(p.positive("cutoff")?)
-    } else {
-        None
-    };
+    let rms = p.number("rms")?;
+    let alpha = p.number("alpha")?;
+    let seed = p.integer("seed")? as u64;
+    let cutoff = p.number_opt("cutoff")?;
     Ok(Arc::new(Fractal {
         rms,
         alpha,

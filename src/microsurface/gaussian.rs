@@ -24,6 +24,7 @@
 
 use super::spectral::{synthesize, Rng};
 use super::{location, num, Grid, HeightField, Microsurface, MicrosurfaceRef};
+use crate::plugin::{Entry, Param, Range, Type};
 use crate::scene::params::Params;
 use crate::scene::value::show_number;
 use anyhow::{anyhow, Result};
@@ -46,11 +47,38 @@ pub struct Gaussian {
     at: String,
 }
 
+/// The registered plugin and its parameters.
+pub const ENTRY: Entry<MicrosurfaceRef> = Entry {
+    name: "gaussian",
+    doc: "a Gaussian random surface with correlation σ² exp(−τ²/T²)",
+    params: &[
+        Param::required(
+            "sigma",
+            Type::Number(Range::POSITIVE),
+            "σ, the rms height in µm",
+        ),
+        Param::required(
+            "correlation",
+            Type::Number(Range::POSITIVE),
+            "T, the correlation length in µm",
+        ),
+        Param::integer(
+            "seed",
+            super::SEED_RANGE,
+            1,
+            "which realization (the surface is a deterministic function of the seed)",
+        ),
+    ],
+    example: r#"{ type = "gaussian", sigma = 0.05, correlation = 1, size = 8 }"#,
+    source: file!(),
+    build,
+};
+
 /// Builds a [`Gaussian`] surface from its parameters.
 pub fn build(p: &mut Params) -> Result<MicrosurfaceRef> {
-    let sigma = p.positive("sigma")?;
-    let correlation = p.positive("correlation")?;
-    let seed = p.integer_or("seed", 1, 0, 1 << 53)? as u64;
+    let sigma = p.number("sigma")?;
+    let correlation = p.number("correlation")?;
+    let seed = p.integer("seed")? as u64;
     Ok(Arc::new(Gaussian {
         sigma,
         correlation,

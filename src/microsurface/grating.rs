@@ -18,6 +18,7 @@
 //! grid's band (|m|, |n| < resolution/2).
 
 use super::{location, num, Grid, HeightField, Microsurface, MicrosurfaceRef};
+use crate::plugin::{Entry, Param, Range, Type};
 use crate::scene::params::Params;
 use crate::scene::value::show_number;
 use anyhow::{anyhow, Result};
@@ -43,12 +44,44 @@ pub struct Grating {
     at: String,
 }
 
+/// The registered plugin and its parameters.
+pub const ENTRY: Entry<MicrosurfaceRef> = Entry {
+    name: "grating",
+    doc: "a sinusoidal grating h = a·cos(2π x′/period), optionally crossed",
+    params: &[
+        Param::required(
+            "amplitude",
+            Type::Number(Range::POSITIVE),
+            "a, the height amplitude in µm",
+        ),
+        Param::required(
+            "period",
+            Type::Number(Range::POSITIVE),
+            "the grating period in µm",
+        ),
+        Param::number(
+            "angle",
+            Range::ANY,
+            0.0,
+            "direction of the wave vector from the tangent, in degrees (0: grooves across the tangent)",
+        ),
+        Param::bool(
+            "crossed",
+            false,
+            "add the same grating turned by 90°",
+        ),
+    ],
+    example: r#"{ type = "grating", amplitude = 0.1, period = 2, size = 8 }"#,
+    source: file!(),
+    build,
+};
+
 /// Builds a [`Grating`] from its parameters.
 pub fn build(p: &mut Params) -> Result<MicrosurfaceRef> {
-    let amplitude = p.positive("amplitude")?;
-    let period = p.positive("period")?;
-    let angle = p.number_or("angle", 0.0)?;
-    let crossed = p.bool_or("crossed", false)?;
+    let amplitude = p.number("amplitude")?;
+    let period = p.number("period")?;
+    let angle = p.number("angle")?;
+    let crossed = p.bool("crossed")?;
     Ok(Arc::new(Grating {
         amplitude,
         period,

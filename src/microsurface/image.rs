@@ -14,6 +14,7 @@
 
 use super::{Grid, HeightField, Microsurface, MicrosurfaceRef};
 use crate::film::output;
+use crate::plugin::{Entry, Param, Range, Type};
 use crate::scene::params::Params;
 use anyhow::{anyhow, Context, Result};
 use std::path::Path;
@@ -28,10 +29,28 @@ pub struct ImageSurface {
     texels: Vec<f64>,
 }
 
+/// The registered plugin and its parameters.
+pub const ENTRY: Entry<MicrosurfaceRef> = Entry {
+    name: "image",
+    doc: "a PNG or EXR height map",
+    params: &[
+        Param::required("file", Type::File, "the height map image (its red channel)"),
+        Param::number(
+            "height",
+            Range::ANY,
+            1.0,
+            "the height in µm of one unit of the red channel",
+        ),
+    ],
+    example: r#"{ type = "image", file = "heights.png", height = 0.1, size = 8 }"#,
+    source: file!(),
+    build,
+};
+
 /// Builds an [`ImageSurface`] from its parameters.
 pub fn build(p: &mut Params) -> Result<MicrosurfaceRef> {
     let path = p.file_path("file")?;
-    let scale = p.number_or("height", 1.0)?;
+    let scale = p.number("height")?;
     let (w, h, red) = read_red(&path).map_err(|e| p.error_at("file", &format!("{e:#}")))?;
     if w == 0 || h == 0 {
         return Err(p.error_at("file", "the image is empty"));

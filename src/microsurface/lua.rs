@@ -17,6 +17,7 @@
 
 use super::{num, Grid, HeightField, Microsurface, MicrosurfaceRef};
 use crate::math::Vec2;
+use crate::plugin::{Param, Schema, Signature, Type};
 use crate::scene::exact::LuaContext;
 use crate::scene::params::Params;
 use crate::scene::value::show_number;
@@ -24,6 +25,44 @@ use crate::script::Sandbox;
 use anyhow::{anyhow, Result};
 use mlua::Function;
 use std::sync::Arc;
+
+/// A height function h(x, y) in Lua.
+pub static HEIGHT_FN: Signature = Signature {
+    human: "function(x, y) → h (µm)",
+    alias: "lustre.HeightFunction",
+    luals: "fun(x: number, y: number): number",
+};
+
+const FN: Param = Param::required(
+    "fn",
+    Type::Function(&HEIGHT_FN),
+    "the height h(x, y) in µm of a point (x, y) of the patch, in µm",
+);
+const CHECK_PERIODIC: Param = Param::bool(
+    "check_periodic",
+    true,
+    "check that the function tiles the patch (equal heights on opposite seams)",
+);
+const TYPE: Param = Param::optional("type", Type::Choice(&["lua"]), "may say \"lua\"");
+
+/// The keys of the table form read here (the common ones are [`super::COMMON`]).
+pub static OWN: [Param; 3] = [FN, CHECK_PERIODIC, TYPE];
+
+/// The table form `{ fn = function(x, y) … end, … }`.
+pub static TABLE: Schema = Schema {
+    name: "lua_microsurface",
+    title: "Lua microsurfaces: `{ fn = … }`",
+    doc: "a height function written in Lua, with its options (a bare function takes the defaults)",
+    params: &[
+        FN,
+        CHECK_PERIODIC,
+        TYPE,
+        super::SIZE,
+        super::RESOLUTION,
+        super::CHECK_SPACING,
+    ],
+    example: r#"{ fn = function(x, y) return 0.05 * math.sin(2 * math.pi * x / 4) end, size = 8 }"#,
+};
 
 /// A height function in Lua.
 pub struct LuaSurface {
@@ -40,11 +79,10 @@ pub struct LuaSurface {
 
 /// Builds a [`LuaSurface`] from a bag holding `fn` (at key path `fn_path`) and its options.
 pub fn from_table(p: &mut Params, fn_path: &str) -> Result<MicrosurfaceRef> {
+    p.add_declarations(&OWN);
     let func = p.function("fn")?;
-    if p.has("type") {
-        p.choice("type", &["lua"])?;
-    }
-    let check_periodic = p.bool_or("check_periodic", true)?;
+    p.choice_opt("type")?;
+    let check_periodic = p.bool("check_periodic")?;
     let ctx = p.lua().cloned().ok_or_else(|| {
         anyhow!(
             "{}: {fn_path}: Lua microsurfaces need a scene loaded by Lustre",

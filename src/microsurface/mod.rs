@@ -32,7 +32,7 @@ pub mod lua;
 pub mod spectral;
 pub mod threads;
 
-use crate::plugin::{Entry, Registry};
+use crate::plugin::{Default, Kind, Param, Range, Registry, Type, TYPE_KEY};
 use crate::scene::params::Params;
 use crate::scene::value::{show_number, Value};
 use anyhow::{anyhow, Result};
@@ -139,40 +139,49 @@ pub trait Microsurface: Send + Sync {
 /// Shared handle to a microsurface.
 pub type MicrosurfaceRef = Arc<dyn Microsurface>;
 
+/// Seeds of random surfaces: integers exactly representable in a Lua number.
+pub const SEED_RANGE: Range = Range::closed(0.0, 9_007_199_254_740_992.0);
+
+const SIZE: Param = Param::number(
+    "size",
+    Range::POSITIVE,
+    DEFAULT_SIZE,
+    "the side of the periodic patch, in µm",
+);
+const RESOLUTION: Param = Param::new(
+    "resolution",
+    Type::Integer(Range::closed(4.0, MAX_RESOLUTION as f64)),
+    Default::Computed("a spacing of λ/4 for the shortest wavelength"),
+    "samples per side of the patch",
+);
+const CHECK_SPACING: Param = Param::bool(
+    "check_spacing",
+    true,
+    "reject a grid spacing coarser than λ/4 for the shortest wavelength",
+);
+
+/// The keys every microsurface table takes.
+pub static COMMON: [Param; 3] = [SIZE, RESOLUTION, CHECK_SPACING];
+
+/// What a `microsurface` parameter accepts.
+pub static PARAM_TYPES: [Type; 4] = [
+    Type::Plugin(Kind::Microsurface),
+    Type::Function(&lua::HEIGHT_FN),
+    Type::Table(&lua::TABLE),
+    Type::Str,
+];
+
 /// Every built-in microsurface, by scene name.
 pub static MICROSURFACES: Registry<MicrosurfaceRef> = Registry {
-    kind: "microsurface",
+    kind: Kind::Microsurface,
+    common: &COMMON,
     entries: &[
-        Entry {
-            name: "flat",
-            doc: "a perfectly flat patch",
-            build: flat::build,
-        },
-        Entry {
-            name: "grating",
-            doc: "a sinusoidal grating h = a·cos(2π x′/period), optionally crossed",
-            build: grating::build,
-        },
-        Entry {
-            name: "gaussian",
-            doc: "a Gaussian random surface with correlation σ² exp(−τ²/T²)",
-            build: gaussian::build,
-        },
-        Entry {
-            name: "fractal",
-            doc: "a random surface with a 1/f^α power spectrum",
-            build: fractal::build,
-        },
-        Entry {
-            name: "threads",
-            doc: "parallel cylindrical threads, or a plain weave of them (the paper's Fig. 6)",
-            build: threads::build,
-        },
-        Entry {
-            name: "image",
-            doc: "a PNG or EXR height map",
-            build: image::build,
-        },
+        flat::ENTRY,
+        grating::ENTRY,
+        gaussian::ENTRY,
+        fractal::ENTRY,
+        threads::ENTRY,
+        image::ENTRY,
     ],
 };
 
@@ -234,9 +243,7 @@ pub fn read(p: &mut Params, key: &str, lambda_min: f64) -> Result<Sampled> {
             ),
         ));
     }
-    let v = p
-        .take(key)
-        .ok_or_else(|| p.error_at(key, "missing (a microsurface is required)"))?;
+    let v = p.take(key).ok_or_else(|| p.missing(key))?;
     let (mut bag, bare_fn) = match v {
         Value::Function(f) => {
             let mut m = BTreeMap::new();
@@ -261,7 +268,8 @@ pub fn read(p: &mut Params, key: &str, lambda_min: f64) -> Result<Sampled> {
     };
     let is_lua =
         bag.peek("fn").is_some() || matches!(bag.peek("type"), Some(Value::Str(s)) if s == "lua");
-    let size = bag.positive_or("size", DEFAULT_SIZE)?;
+    bag.add_declarations(&COMMON);
+    let size = bag.number("size")?;
     let grid = read_grid(&mut bag, size, lambda_min)?;
     let (surface, kind): (MicrosurfaceRef, String) = if is_lua {
         let fn_path = if bare_fn {
@@ -271,10 +279,12 @@ pub fn read(p: &mut Params, key: &str, lambda_min: f64) -> Result<Sampled> {
         };
         (lua::from_table(&mut bag, &fn_path)?, "lua".to_string())
     } else {
+        bag.add_declarations(&TYPE_KEY);
         let name = bag.string("type")?;
         let entry = MICROSURFACES
             .get(&name)
             .map_err(|e| bag.error_at("type", &e.to_string()))?;
+        bag.add_declarations(entry.params);
         ((entry.build)(&mut bag)?, name)
     };
     bag.finish()?;
@@ -314,8 +324,8 @@ fn read_grid(p: &mut Params, size: f64, lambda_min: f64) -> Result<Grid> {
             ),
         ));
     }
-    let n = p.integer_or("resolution", default as i64, 4, MAX_RESOLUTION as i64)? as usize;
-    let check = p.bool_or("check_spacing", true)?;
+    let n = p.integer_opt("resolution")?.unwrap_or(default as i64) as usize;
+    let check = p.bool("check_spacing")?;
     let spacing = size / n as f64;
     let limit = lambda_min / 4.0;
     if check && spacing > limit * (1.0 + 1e-12) {

@@ -25,6 +25,7 @@
 //! an error if this changes the spacing by more than 1%, or if r spans fewer than 2 grid spacings.
 
 use super::{location, num, Grid, HeightField, Microsurface, MicrosurfaceRef};
+use crate::plugin::{Entry, Param, Range, Type};
 use crate::scene::params::Params;
 use crate::scene::value::show_number;
 use anyhow::{anyhow, Result};
@@ -48,10 +49,42 @@ pub struct Threads {
     at: String,
 }
 
+/// The registered plugin and its parameters.
+pub const ENTRY: Entry<MicrosurfaceRef> = Entry {
+    name: "threads",
+    doc: "parallel cylindrical threads, or a plain weave of them (the paper's Fig. 6)",
+    params: &[
+        Param::required(
+            "radius",
+            Type::Number(Range::POSITIVE),
+            "r, the thread radius in µm",
+        ),
+        Param::required(
+            "spacing",
+            Type::Number(Range::POSITIVE),
+            "distance between neighbouring thread axes in µm (at least the radius)",
+        ),
+        Param::bool(
+            "woven",
+            false,
+            "a plain weave of warp and weft instead of parallel threads",
+        ),
+        Param::number(
+            "crimp",
+            Range::closed(0.0, 4.0),
+            1.0,
+            "rise of a woven thread over a crossing, in radii (woven = true only)",
+        ),
+    ],
+    example: r#"{ type = "threads", radius = 2, spacing = 4, size = 16 }"#,
+    source: file!(),
+    build,
+};
+
 /// Builds [`Threads`] from their parameters.
 pub fn build(p: &mut Params) -> Result<MicrosurfaceRef> {
-    let radius = p.positive("radius")?;
-    let spacing = p.positive("spacing")?;
+    let radius = p.number("radius")?;
+    let spacing = p.number("spacing")?;
     if spacing < radius {
         return Err(p.error_at(
             "spacing",
@@ -63,9 +96,9 @@ pub fn build(p: &mut Params) -> Result<MicrosurfaceRef> {
             ),
         ));
     }
-    let woven = p.bool_or("woven", false)?;
+    let woven = p.bool("woven")?;
     let crimp = if woven {
-        p.number_in("crimp", 1.0, 0.0, 4.0)?
+        p.number("crimp")?
     } else {
         if p.has("crimp") {
             return Err(p.error_at(

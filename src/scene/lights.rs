@@ -1,14 +1,15 @@
 //! Light plugins.
 //!
-//! - `point`: `position` ({x,y,z}, default {0,0,0}), `intensity` (color in W/sr, default {1,1,1}).
+//! - `point`: `position` ({x, y, z}, default {0, 0, 0}), `intensity` (color in W/sr, default
+//!   {1, 1, 1}).
 //! - `area`: `shape` (a `rectangle` or `sphere` table, required; it may carry a `material`,
-//!   default none: the emitter reflects nothing), `radiance` (color, default {1,1,1}); one-sided,
-//!   emitting along the shape's normal.
-//! - `constant`: `radiance` (color, default {1,1,1}): a uniform environment.
+//!   default none: the emitter reflects nothing), `radiance` (color, default {1, 1, 1});
+//!   one-sided, emitting along the shape's normal.
+//! - `constant`: `radiance` (color, default {1, 1, 1}): a uniform environment.
 
 use super::shapes::{ShapeDesc, SHAPES};
 use crate::math::{Rgb, Vec3};
-use crate::plugin::{Entry, Registry};
+use crate::plugin::{Default, Entry, Kind, Param, Range, Registry, Type};
 use crate::scene::params::Params;
 use crate::scene::value::Value;
 use anyhow::Result;
@@ -38,23 +39,69 @@ pub enum LightDesc {
     },
 }
 
+const RADIANCE: Param = Param::new(
+    "radiance",
+    Type::Color(Range::NON_NEGATIVE),
+    Default::Numbers(&[1.0, 1.0, 1.0]),
+    "emitted radiance (linear RGB)",
+);
+
+/// The keys an area light's shape takes besides its plugin's.
+pub static AREA_SHAPE_KEYS: [Param; 1] = [Param::new(
+    "material",
+    super::shapes::MATERIAL_TYPE,
+    Default::Computed("none: the emitter reflects nothing"),
+    "the emitter's material: a name from materials, or a material table",
+)];
+
 /// Every light plugin, by scene name.
 pub static LIGHTS: Registry<LightDesc> = Registry {
-    kind: "light",
+    kind: Kind::Light,
+    common: &[],
     entries: &[
         Entry {
             name: "point",
             doc: "isotropic point light (intensity in W/sr)",
+            params: &[
+                Param::new(
+                    "position",
+                    Type::Vec3,
+                    Default::Numbers(&[0.0, 0.0, 0.0]),
+                    "where the light is",
+                ),
+                Param::new(
+                    "intensity",
+                    Type::Color(Range::NON_NEGATIVE),
+                    Default::Numbers(&[1.0, 1.0, 1.0]),
+                    "radiant intensity in W/sr (linear RGB)",
+                ),
+            ],
+            example: r#"{ type = "point", position = {3, 3, 2}, intensity = {12, 12, 12} }"#,
+            source: file!(),
             build: point,
         },
         Entry {
             name: "area",
             doc: "one-sided area light on a rectangle or sphere",
+            params: &[
+                Param::required(
+                    "shape",
+                    Type::Plugin(Kind::Shape),
+                    "the emitting rectangle or sphere (it may carry a material)",
+                ),
+                RADIANCE,
+            ],
+            example: r#"{ type = "area", radiance = {8, 8, 8},
+  shape = { type = "rectangle", to_world = { {scale = 0.5}, {rotate = {1, 0, 0, 90}}, {translate = {0, 3, 0}} } } }"#,
+            source: file!(),
             build: area,
         },
         Entry {
             name: "constant",
             doc: "uniform environment radiance",
+            params: &[RADIANCE],
+            example: r#"{ type = "constant", radiance = {0.1, 0.1, 0.12} }"#,
+            source: file!(),
             build: constant,
         },
     ],
@@ -62,16 +109,15 @@ pub static LIGHTS: Registry<LightDesc> = Registry {
 
 fn point(p: &mut Params) -> Result<LightDesc> {
     Ok(LightDesc::Point {
-        position: p.vec3_or("position", Vec3::ZERO)?,
-        intensity: p.color_or("intensity", Rgb::ONE)?,
+        position: p.vec3("position")?,
+        intensity: p.color("intensity")?,
     })
 }
 
 fn area(p: &mut Params) -> Result<LightDesc> {
-    let radiance = p.color_or("radiance", Rgb::ONE)?;
-    let mut sp = p
-        .child("shape")?
-        .ok_or_else(|| p.error_at("shape", "missing (a rectangle or sphere table)"))?;
+    let radiance = p.color("radiance")?;
+    let mut sp = p.child("shape")?.ok_or_else(|| p.missing("shape"))?;
+    sp.add_declarations(&AREA_SHAPE_KEYS);
     let material = sp.take("material").map(|v| (sp.key_path("material"), v));
     let shape = SHAPES.build(&mut sp, None)?;
     match &shape {
@@ -95,6 +141,6 @@ fn area(p: &mut Params) -> Result<LightDesc> {
 
 fn constant(p: &mut Params) -> Result<LightDesc> {
     Ok(LightDesc::Constant {
-        radiance: p.color_or("radiance", Rgb::ONE)?,
+        radiance: p.color("radiance")?,
     })
 }

@@ -148,6 +148,7 @@ pub fn load(path: &Path, opts: &LoadOptions) -> Result<Loaded> {
     };
     let lua = Arc::new(exact::LuaContext::new(sandbox.clone(), origin.clone()));
     let mut top = Params::new(&file, "", root)
+        .declare(crate::plugin::catalog::SCENE.params)
         .with_dir(&dir)
         .with_lua(Some(lua.clone()));
     let mut shading = shading::ShadingContext {
@@ -175,16 +176,12 @@ pub fn load(path: &Path, opts: &LoadOptions) -> Result<Loaded> {
 }
 
 fn film_settings(p: &mut Params) -> Result<FilmSettings> {
-    let width = p.integer_or("width", 512, 1, 1 << 15)? as u32;
-    let height = p.integer_or("height", 384, 1, 1 << 15)? as u32;
-    let spp = p.integer_or("spp", 16, 1, 1 << 24)? as u32;
-    let filter_name = p.choice("filter", &["box", "tent"])?;
+    let width = p.integer("width")? as u32;
+    let height = p.integer("height")? as u32;
+    let spp = p.integer("spp")? as u32;
+    let filter_name = p.choice("filter")?;
     let filter = Filter::from_name(&filter_name).unwrap_or(Filter::Box);
-    let output = if p.has("output") {
-        Some(PathBuf::from(p.string("output")?))
-    } else {
-        None
-    };
+    let output = p.string_opt("output")?.map(PathBuf::from);
     Ok(FilmSettings {
         width,
         height,
@@ -272,19 +269,13 @@ fn build(
     shading: &mut shading::ShadingContext,
 ) -> Result<Loaded> {
     let file = top.file().to_string();
-    let mut film_p = top
-        .child("film")?
-        .unwrap_or_else(|| Params::new(&file, "film", BTreeMap::new()));
+    let mut film_p = top.child_or_empty("film")?;
     let film = film_settings(&mut film_p)?;
     film_p.finish()?;
-    let mut cam_p = top
-        .child("camera")?
-        .unwrap_or_else(|| Params::new(&file, "camera", BTreeMap::new()));
+    let mut cam_p = top.child_or_empty("camera")?;
     let camera = Camera::from_params(&mut cam_p, film.width, film.height)?;
     cam_p.finish()?;
-    let mut int_p = top
-        .child("integrator")?
-        .unwrap_or_else(|| Params::new(&file, "integrator", BTreeMap::new()));
+    let mut int_p = top.child_or_empty("integrator")?;
     let integrator = Integrator::from_params(&mut int_p)?;
     int_p.finish()?;
 
@@ -321,12 +312,12 @@ fn build(
         ShapeDesc::Mesh(m) => geo.add_mesh(m),
     };
     for (i, v) in list_of(top, "shapes")?.into_iter().enumerate() {
-        let mut sp = Params::from_value(&file, &format!("shapes[{}]", i + 1), v)?.inherit(top);
+        let mut sp = Params::from_value(&file, &format!("shapes[{}]", i + 1), v)?
+            .inherit(top)
+            .declare(&shapes::ENTRY_KEYS);
         let mat = mats.resolve(&sp.key_path("material"), sp.take("material"), true)?;
-        if sp.has("file") {
-            if let Some(Value::Str(f)) = sp.peek("file") {
-                deps.push(scene_dir.join(f));
-            }
+        if let Some(Value::Str(f)) = sp.peek("file") {
+            deps.push(scene_dir.join(f));
         }
         let sh = shading.read(&mut sp)?;
         let needs_tangents = sh.maps_frame() || mats.list[mat as usize].needs_frame();

@@ -1,17 +1,27 @@
-//! The params bag every plugin factory reads: typed getters that name the key path in errors,
-//! and a final check that rejects keys nobody read (listing the accepted ones).
+//! The params bag every plugin factory reads: typed getters that take their type, range and
+//! default from the parameter's declaration ([`crate::plugin::Param`]), errors that name the key
+//! path and quote the declared meaning (`materials.steel.alpha_u: roughness along the tangent, a
+//! number in [0.0001, 1]; got -1`), and a final check that rejects keys nobody read (listing the
+//! declared ones).
+//!
+//! A bag gets its declarations from the registry that builds it (or from the scene loader, for
+//! plain tables); reading a key the bag does not declare is a bug in Lustre, reported by
+//! [`Params::finish`] (the tests run every scene and example through it).
 
 use super::exact::LuaContext;
 use super::value::{show_number, Value};
-use crate::math::{Rgb, Vec3};
+use crate::math::{Rgb, Vec2, Vec3};
+use crate::plugin::param::find;
 use crate::plugin::suggest;
+use crate::plugin::{Default, Param, Range, Type};
 use crate::texture::Texture;
 use anyhow::{anyhow, Result};
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
-/// A table of parameters with its location (`file`, key path) and the keys read so far.
+/// A table of parameters with its location (`file`, key path), its declarations and the keys
+/// read so far.
 pub struct Params {
     file: String,
     path: String,
@@ -19,6 +29,8 @@ pub struct Params {
     map: BTreeMap<String, Value>,
     read: BTreeSet<String>,
     lua: Option<Arc<LuaContext>>,
+    decls: Vec<&'static [Param]>,
+    undeclared: Mutex<BTreeSet<String>>,
 }
 
 impl Params {
@@ -31,6 +43,8 @@ impl Params {
             map,
             read: BTreeSet::new(),
             lua: None,
+            decls: Vec::new(),
+            undeclared: Mutex::new(BTreeSet::new()),
         }
     }
 
@@ -63,42 +77,59 @@ impl Params {
         self.with_dir(&parent.dir).with_lua(parent.lua.clone())
     }
 
+    /// Declares the keys the bag accepts (in addition to any declared before).
+    pub fn declare(mut self, params: &'static [Param]) -> Params {
+        self.add_declarations(params);
+        self
+    }
+
+    /// Declares more accepted keys; the first declaration of a name wins.
+    pub fn add_declarations(&mut self, params: &'static [Param]) {
+        if !self.decls.iter().any(|d| std::ptr::eq(*d, params)) {
+            self.decls.push(params);
+        }
+    }
+
+    /// Every declared parameter, in declaration order.
+    pub fn declarations(&self) -> impl Iterator<Item = &'static Param> + '_ {
+        self.decls.iter().flat_map(|d| d.iter())
+    }
+
+    /// The declaration of `key`, if the bag has one (without recording anything).
+    pub fn declaration(&self, key: &str) -> Option<&'static Param> {
+        self.decls.iter().find_map(|d| find(d, key))
+    }
+
+    /// The declaration of `key`; a bag with declarations records an undeclared read (a bug,
+    /// reported by [`Params::finish`]).
+    fn lookup(&self, key: &str) -> Option<&'static Param> {
+        let d = self.declaration(key);
+        if d.is_none() && !self.decls.is_empty() {
+            self.undeclared
+                .lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .insert(key.to_string());
+        }
+        d
+    }
+
+    /// The declaration of `key` that a typed getter needs.
+    fn param(&self, key: &str) -> Result<&'static Param> {
+        self.lookup(key)
+            .ok_or_else(|| self.bug(key, "is read but not declared"))
+    }
+
+    fn bug(&self, key: &str, what: &str) -> anyhow::Error {
+        anyhow!(
+            "{}: {}: internal error in Lustre: the parameter {what} (please report this)",
+            self.file,
+            self.key_path(key)
+        )
+    }
+
     /// The scene's Lua context, when the bag came from a loaded scene.
     pub fn lua(&self) -> Option<&Arc<LuaContext>> {
         self.lua.as_ref()
-    }
-
-    /// A required Lua function.
-    pub fn function(&mut self, key: &str) -> Result<mlua::Function> {
-        match self.take(key) {
-            Some(Value::Function(f)) => Ok(f),
-            other => {
-                let got = other.map_or("nothing".to_string(), |v| v.show());
-                Err(self.error_at(key, &format!("expected a Lua function, got {got}")))
-            }
-        }
-    }
-
-    /// A color parameter that may also be a color map (see [`crate::texture`]); every value
-    /// must lie in [0, `hi`].
-    pub fn texture_or(&mut self, key: &str, default: Rgb, hi: f32) -> Result<Texture> {
-        crate::texture::read(self, key, default, hi)
-    }
-
-    /// A file parameter resolved against the scene's folder; it must exist.
-    pub fn file_path(&mut self, key: &str) -> Result<PathBuf> {
-        let name = self.string(key)?;
-        let path = self.dir.join(&name);
-        if !path.is_file() {
-            return Err(self.error_at(
-                key,
-                &format!("file {name:?} not found (looked in {})", self.dir.display()),
-            ));
-        }
-        if let Some(lua) = &self.lua {
-            lua.record_file(&path);
-        }
-        Ok(path)
     }
 
     /// The folder relative file parameters resolve against.
@@ -106,7 +137,8 @@ impl Params {
         &self.dir
     }
 
-    /// Looks at the raw value of `key` without marking it read.
+    /// Looks at the raw value of `key` without marking it read (a look, not a read: it needs no
+    /// declaration).
     pub fn peek(&self, key: &str) -> Option<&Value> {
         self.map.get(key)
     }
@@ -120,6 +152,8 @@ impl Params {
     pub fn key_path(&self, key: &str) -> String {
         if self.path.is_empty() {
             key.to_string()
+        } else if key.is_empty() {
+            self.path.clone()
         } else {
             format!("{}.{key}", self.path)
         }
@@ -130,155 +164,228 @@ impl Params {
         anyhow!("{}: {}: {msg}", self.file, self.key_path(key))
     }
 
+    /// "meaning, expectation" for `key` from its declaration (what errors quote).
+    pub fn expects(&self, key: &str) -> String {
+        match self.declaration(key) {
+            Some(d) => d.expects(),
+            None => "an invalid value".into(),
+        }
+    }
+
+    /// The error for a bad value of `key`: `file: path.key: meaning, expectation; got …`.
+    pub fn invalid(&self, key: &str, got: &str) -> anyhow::Error {
+        self.error_at(key, &format!("{}; got {got}", self.expects(key)))
+    }
+
+    /// The error for a missing required `key`.
+    pub fn missing(&self, key: &str) -> anyhow::Error {
+        self.error_at(key, &format!("{}; missing", self.expects(key)))
+    }
+
     /// Whether `key` is present (marks it as accepted).
     pub fn has(&mut self, key: &str) -> bool {
+        self.lookup(key);
         self.read.insert(key.to_string());
         self.map.contains_key(key)
     }
 
     /// Takes the raw value of `key` (marks it as accepted).
     pub fn take(&mut self, key: &str) -> Option<Value> {
+        self.lookup(key);
         self.read.insert(key.to_string());
         self.map.remove(key)
     }
 
-    /// A nested bag for the table at `key`, if present.
+    /// A nested bag for the table at `key`, if present; a key declared as a plain table
+    /// ([`Type::Table`]) hands the nested bag that table's declarations.
     pub fn child(&mut self, key: &str) -> Result<Option<Params>> {
+        let schema = self.lookup(key).and_then(|d| {
+            d.ty.alternatives().into_iter().find_map(|t| match t {
+                Type::Table(s) => Some(s.params),
+                _ => None,
+            })
+        });
         match self.take(key) {
             None => Ok(None),
-            Some(v) => Params::from_value(&self.file, &self.key_path(key), v)
-                .map(|c| Some(c.inherit(self))),
+            Some(v @ (Value::Table(_) | Value::List(_))) => {
+                let mut c = Params::from_value(&self.file, &self.key_path(key), v.clone())
+                    .map_err(|_| self.invalid(key, &v.show()))?
+                    .inherit(self);
+                if let Some(s) = schema {
+                    c.add_declarations(s);
+                }
+                Ok(Some(c))
+            }
+            Some(v) if self.declaration(key).is_some() => Err(self.invalid(key, &v.show())),
+            Some(v) => Params::from_value(&self.file, &self.key_path(key), v).map(Some),
         }
     }
 
-    fn number_opt(&mut self, key: &str) -> Result<Option<f64>> {
-        match self.take(key) {
-            None => Ok(None),
-            Some(Value::Number(x)) if x.is_finite() => Ok(Some(x)),
-            Some(Value::Number(x)) => Err(self.error_at(
-                key,
-                &format!("expected a finite number, got {}", show_number(x)),
-            )),
-            Some(v) => Err(self.error_at(key, &format!("expected a number, got {}", v.show()))),
-        }
-    }
-
-    /// A required finite number.
-    pub fn number(&mut self, key: &str) -> Result<f64> {
-        self.number_opt(key)?
-            .ok_or_else(|| self.error_at(key, "missing (a number is required)"))
-    }
-
-    /// A finite number with a default.
-    pub fn number_or(&mut self, key: &str, default: f64) -> Result<f64> {
-        Ok(self.number_opt(key)?.unwrap_or(default))
-    }
-
-    /// A number in `[lo, hi]` (with a default), with `what` describing the range in errors.
-    pub fn number_in(&mut self, key: &str, default: f64, lo: f64, hi: f64) -> Result<f64> {
-        let x = self.number_or(key, default)?;
-        if x < lo || x > hi {
-            return Err(self.error_at(
-                key,
-                &format!(
-                    "expected a number in [{}, {}], got {}",
-                    show_number(lo),
-                    show_number(hi),
-                    show_number(x)
-                ),
-            ));
-        }
-        Ok(x)
-    }
-
-    /// A number > 0 with a default.
-    pub fn positive_or(&mut self, key: &str, default: f64) -> Result<f64> {
-        let x = self.number_or(key, default)?;
-        if x <= 0.0 {
-            return Err(self.error_at(
-                key,
-                &format!("expected a number > 0, got {}", show_number(x)),
-            ));
-        }
-        Ok(x)
-    }
-
-    /// A required number > 0.
-    pub fn positive(&mut self, key: &str) -> Result<f64> {
-        let x = self.number(key)?;
-        if x <= 0.0 {
-            return Err(self.error_at(
-                key,
-                &format!("expected a number > 0, got {}", show_number(x)),
-            ));
-        }
-        Ok(x)
-    }
-
-    /// An integer (with a default) in `[lo, hi]`.
-    pub fn integer_or(&mut self, key: &str, default: i64, lo: i64, hi: i64) -> Result<i64> {
-        let x = self.number_or(key, default as f64)?;
-        if x != x.trunc() || x < lo as f64 || x > hi as f64 {
-            return Err(self.error_at(
-                key,
-                &format!(
-                    "expected an integer in [{lo}, {hi}], got {}",
-                    show_number(x)
-                ),
-            ));
-        }
-        Ok(x as i64)
-    }
-
-    /// A boolean with a default.
-    pub fn bool_or(&mut self, key: &str, default: bool) -> Result<bool> {
-        match self.take(key) {
-            None => Ok(default),
-            Some(Value::Bool(b)) => Ok(b),
-            Some(v) => {
-                Err(self.error_at(key, &format!("expected true or false, got {}", v.show())))
+    /// The nested bag at `key`, or an empty one (with the same declarations) when absent.
+    pub fn child_or_empty(&mut self, key: &str) -> Result<Params> {
+        match self.child(key)? {
+            Some(c) => Ok(c),
+            None => {
+                let mut c =
+                    Params::new(&self.file, &self.key_path(key), BTreeMap::new()).inherit(self);
+                if let Some(Type::Table(s)) = self.declaration(key).map(|d| &d.ty) {
+                    c.add_declarations(s.params);
+                }
+                Ok(c)
             }
         }
     }
 
-    fn string_opt(&mut self, key: &str) -> Result<Option<String>> {
+    /// The alternative of `key`'s declared type that `pick` selects (a getter's own kind).
+    fn typed<T>(&self, key: &str, pick: impl Fn(&'static Type) -> Option<T>) -> Result<T> {
+        let d = self.param(key)?;
+        d.ty.alternatives()
+            .into_iter()
+            .find_map(pick)
+            .ok_or_else(|| self.bug(key, "is read with a getter that does not match its type"))
+    }
+
+    /// The static default of `key` as `f`'s type, or the error for a missing required key.
+    fn default_of<T>(&self, key: &str, f: impl Fn(&Default) -> Option<T>) -> Result<T> {
+        let d = self.param(key)?;
+        if matches!(d.default, Default::Required) {
+            return Err(self.missing(key));
+        }
+        f(&d.default).ok_or_else(|| {
+            self.bug(
+                key,
+                "has no static default of this type; the plugin must supply it",
+            )
+        })
+    }
+
+    /// A number (in its declared range), if present.
+    pub fn number_opt(&mut self, key: &str) -> Result<Option<f64>> {
+        let range = self.typed(key, |t| match t {
+            Type::Number(r) | Type::Integer(r) => Some(*r),
+            _ => None,
+        })?;
         match self.take(key) {
             None => Ok(None),
-            Some(Value::Str(s)) => Ok(Some(s)),
-            Some(v) => Err(self.error_at(key, &format!("expected a string, got {}", v.show()))),
+            Some(Value::Number(x)) if x.is_finite() && range.contains(x) => Ok(Some(x)),
+            Some(v) => Err(self.invalid(key, &v.show())),
         }
     }
 
-    /// A required string.
+    /// A number in its declared range, with its declared default (or required).
+    pub fn number(&mut self, key: &str) -> Result<f64> {
+        match self.number_opt(key)? {
+            Some(x) => Ok(x),
+            None => self.default_of(key, |d| match d {
+                Default::Number(x) => Some(*x),
+                Default::Integer(i) => Some(*i as f64),
+                _ => None,
+            }),
+        }
+    }
+
+    /// A whole number (in its declared range), if present.
+    pub fn integer_opt(&mut self, key: &str) -> Result<Option<i64>> {
+        let range = self.typed(key, |t| match t {
+            Type::Integer(r) => Some(*r),
+            _ => None,
+        })?;
+        match self.take(key) {
+            None => Ok(None),
+            Some(Value::Number(x)) if x == x.trunc() && x.abs() < 9.1e15 && range.contains(x) => {
+                Ok(Some(x as i64))
+            }
+            Some(v) => Err(self.invalid(key, &v.show())),
+        }
+    }
+
+    /// A whole number in its declared range, with its declared default (or required).
+    pub fn integer(&mut self, key: &str) -> Result<i64> {
+        match self.integer_opt(key)? {
+            Some(x) => Ok(x),
+            None => self.default_of(key, |d| match d {
+                Default::Integer(i) => Some(*i),
+                _ => None,
+            }),
+        }
+    }
+
+    /// A boolean, if present.
+    pub fn bool_opt(&mut self, key: &str) -> Result<Option<bool>> {
+        self.typed(key, |t| matches!(t, Type::Bool).then_some(()))?;
+        match self.take(key) {
+            None => Ok(None),
+            Some(Value::Bool(b)) => Ok(Some(b)),
+            Some(v) => Err(self.invalid(key, &v.show())),
+        }
+    }
+
+    /// A boolean with its declared default (or required).
+    pub fn bool(&mut self, key: &str) -> Result<bool> {
+        match self.bool_opt(key)? {
+            Some(b) => Ok(b),
+            None => self.default_of(key, |d| match d {
+                Default::Bool(b) => Some(*b),
+                _ => None,
+            }),
+        }
+    }
+
+    /// A string (free text, a file name or a choice), if present; a choice must be one of the
+    /// declared values.
+    pub fn string_opt(&mut self, key: &str) -> Result<Option<String>> {
+        let choices = self.typed(key, |t| match t {
+            Type::Str | Type::File => Some(None),
+            Type::Choice(c) => Some(Some(*c)),
+            _ => None,
+        })?;
+        match self.take(key) {
+            None => Ok(None),
+            Some(Value::Str(s)) => match choices {
+                Some(c) if !c.contains(&s.as_str()) => Err(self.error_at(
+                    key,
+                    &format!(
+                        "{}; got {s:?}{}",
+                        self.expects(key),
+                        suggest(&s, c).split(" (known").next().unwrap_or_default()
+                    ),
+                )),
+                _ => Ok(Some(s)),
+            },
+            Some(v) => Err(self.invalid(key, &v.show())),
+        }
+    }
+
+    /// A string with its declared default (or required).
     pub fn string(&mut self, key: &str) -> Result<String> {
-        self.string_opt(key)?
-            .ok_or_else(|| self.error_at(key, "missing (a string is required)"))
-    }
-
-    /// A string with a default.
-    pub fn string_or(&mut self, key: &str, default: &str) -> Result<String> {
-        Ok(self.string_opt(key)?.unwrap_or_else(|| default.to_string()))
-    }
-
-    /// A string that must be one of `choices` (the first is the default).
-    pub fn choice(&mut self, key: &str, choices: &[&str]) -> Result<String> {
-        let s = self.string_or(key, choices[0])?;
-        if !choices.contains(&s.as_str()) {
-            return Err(self.error_at(key, &format!("unknown value {s:?}{}", suggest(&s, choices))));
+        match self.string_opt(key)? {
+            Some(s) => Ok(s),
+            None => self.default_of(key, |d| match d {
+                Default::Str(s) => Some(s.to_string()),
+                _ => None,
+            }),
         }
-        Ok(s)
     }
 
-    /// A list of exactly `n` finite numbers, or `None` when absent.
-    pub fn numbers(&mut self, key: &str, n: usize) -> Result<Option<Vec<f64>>> {
+    /// One of the declared choices (the declared default when absent).
+    pub fn choice(&mut self, key: &str) -> Result<String> {
+        self.string(key)
+    }
+
+    /// One of the declared choices, if present.
+    pub fn choice_opt(&mut self, key: &str) -> Result<Option<String>> {
+        self.string_opt(key)
+    }
+
+    /// A list of exactly the declared count of finite numbers, if present.
+    pub fn numbers(&mut self, key: &str) -> Result<Option<Vec<f64>>> {
+        let n = self.typed(key, |t| match t {
+            Type::Numbers(n, _) => Some(*n),
+            Type::Vec3 => Some(3),
+            _ => None,
+        })?;
         let Some(v) = self.take(key) else {
             return Ok(None);
-        };
-        let bad = |p: &Params, v: &Value| {
-            p.error_at(
-                key,
-                &format!("expected a list of {n} finite numbers, got {}", v.show()),
-            )
         };
         match &v {
             Value::List(items) if items.len() == n => {
@@ -286,85 +393,200 @@ impl Params {
                 for it in items {
                     match it {
                         Value::Number(x) if x.is_finite() => out.push(*x),
-                        _ => return Err(bad(self, &v)),
+                        _ => return Err(self.invalid(key, &v.show())),
                     }
                 }
                 Ok(Some(out))
             }
-            _ => Err(bad(self, &v)),
+            _ => Err(self.invalid(key, &v.show())),
         }
     }
 
-    /// A 3-vector `{x, y, z}`, or the default.
-    pub fn vec3_or(&mut self, key: &str, default: Vec3) -> Result<Vec3> {
-        Ok(self.vec3_opt(key)?.unwrap_or(default))
+    /// The declared list default of `key`.
+    fn numbers_default(&self, key: &str) -> Result<Vec<f64>> {
+        self.default_of(key, |d| match d {
+            Default::Numbers(v) => Some(v.to_vec()),
+            Default::Number(x) => Some(vec![*x; 3]),
+            _ => None,
+        })
+    }
+
+    /// A list of the declared count of numbers, or the declared default.
+    pub fn numbers_or_default(&mut self, key: &str) -> Result<Vec<f64>> {
+        match self.numbers(key)? {
+            Some(v) => Ok(v),
+            None => self.numbers_default(key),
+        }
     }
 
     /// A 3-vector `{x, y, z}`, if present.
     pub fn vec3_opt(&mut self, key: &str) -> Result<Option<Vec3>> {
         Ok(self
-            .numbers(key, 3)?
+            .numbers(key)?
             .map(|v| Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32)))
+    }
+
+    /// A 3-vector `{x, y, z}` with its declared default (or required).
+    pub fn vec3(&mut self, key: &str) -> Result<Vec3> {
+        match self.vec3_opt(key)? {
+            Some(v) => Ok(v),
+            None => {
+                let v = self.numbers_default(key)?;
+                Ok(Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32))
+            }
+        }
     }
 
     /// A 3-vector `{x, y, z}` or a single number for all three, if present.
     pub fn vec3_or_number(&mut self, key: &str) -> Result<Option<Vec3>> {
-        if let Some(Value::Number(x)) = self.map.get(key) {
-            let x = *x;
-            self.take(key);
-            if !x.is_finite() {
-                return Err(self.error_at(
-                    key,
-                    &format!("expected a finite number, got {}", show_number(x)),
-                ));
-            }
-            return Ok(Some(Vec3::splat(x as f32)));
+        if let Some(Value::Number(_)) = self.peek(key) {
+            return Ok(self.number_opt(key)?.map(|x| Vec3::splat(x as f32)));
         }
         self.vec3_opt(key)
     }
 
-    /// A 2-vector `{u, v}` or a single number for both, if present.
-    pub fn vec2_or_number(&mut self, key: &str) -> Result<Option<glam::Vec2>> {
-        if let Some(Value::Number(x)) = self.map.get(key) {
-            let x = *x;
-            self.take(key);
-            if !x.is_finite() {
-                return Err(self.error_at(
-                    key,
-                    &format!("expected a finite number, got {}", show_number(x)),
-                ));
+    /// A pair `{a, b}` or one number for both, each in the declared number range, with the
+    /// declared default (a number or a pair).
+    pub fn pair(&mut self, key: &str) -> Result<Vec2> {
+        let range = self.typed(key, |t| match t {
+            Type::Number(r) => Some(*r),
+            _ => None,
+        })?;
+        let v = match self.peek(key) {
+            Some(Value::List(_)) => self.numbers(key)?.unwrap_or_default(),
+            Some(_) => vec![self.number(key)?; 2],
+            None => {
+                self.take(key);
+                self.default_of(key, |d| match d {
+                    Default::Number(x) => Some(vec![*x; 2]),
+                    Default::Numbers(v) => Some(v.to_vec()),
+                    _ => None,
+                })?
             }
-            return Ok(Some(glam::Vec2::splat(x as f32)));
+        };
+        if !v.iter().all(|x| range.contains(*x)) {
+            let shown: Vec<String> = v.iter().map(|x| show_number(*x)).collect();
+            return Err(self.invalid(key, &format!("{{{}}}", shown.join(", "))));
         }
-        Ok(self
-            .numbers(key, 2)?
-            .map(|v| glam::Vec2::new(v[0] as f32, v[1] as f32)))
+        Ok(Vec2::new(v[0] as f32, v[1] as f32))
     }
 
-    /// A color: `{r, g, b}` or a single number for grey; components must be ≥ 0.
-    pub fn color_or(&mut self, key: &str, default: Rgb) -> Result<Rgb> {
-        let c = self.vec3_or_number(key)?.unwrap_or(default);
-        if c.min_element() < 0.0 {
+    /// A constant color (`{r, g, b}` or a grey number) with components in the declared range,
+    /// and the declared default.
+    pub fn color(&mut self, key: &str) -> Result<Rgb> {
+        let range = self.typed(key, |t| match t {
+            Type::Color(r) | Type::Texture(r) => Some(*r),
+            _ => None,
+        })?;
+        let c = match self.take(key) {
+            None => {
+                let v = self.numbers_default(key)?;
+                return Ok(Rgb::new(v[0] as f32, v[1] as f32, v[2] as f32));
+            }
+            Some(Value::Number(x)) => vec![x; 3],
+            Some(Value::List(items)) if items.len() == 3 => {
+                let xs: Vec<f64> = items
+                    .iter()
+                    .filter_map(|v| match v {
+                        Value::Number(x) => Some(*x),
+                        _ => None,
+                    })
+                    .collect();
+                if xs.len() != 3 {
+                    return Err(self.invalid(key, &Value::List(items).show()));
+                }
+                xs
+            }
+            Some(v) => return Err(self.invalid(key, &v.show())),
+        };
+        if !c.iter().all(|x| x.is_finite() && range.contains(*x)) {
+            let shown: Vec<String> = c.iter().map(|x| show_number(*x)).collect();
+            return Err(self.invalid(key, &format!("{{{}}}", shown.join(", "))));
+        }
+        Ok(Rgb::new(c[0] as f32, c[1] as f32, c[2] as f32))
+    }
+
+    /// The upper bound on `key`'s color components (from its declared range).
+    pub fn color_range(&self, key: &str) -> Result<Range> {
+        self.typed(key, |t| match t {
+            Type::Color(r) | Type::Texture(r) => Some(*r),
+            _ => None,
+        })
+    }
+
+    /// A color parameter that may also be a color map (see [`crate::texture`]).
+    pub fn texture(&mut self, key: &str) -> Result<Texture> {
+        crate::texture::read(self, key)
+    }
+
+    /// A Lua function, if present.
+    pub fn function_opt(&mut self, key: &str) -> Result<Option<mlua::Function>> {
+        self.typed(key, |t| matches!(t, Type::Function(_)).then_some(()))?;
+        match self.take(key) {
+            None => Ok(None),
+            Some(Value::Function(f)) => Ok(Some(f)),
+            Some(v) => Err(self.invalid(key, &v.show())),
+        }
+    }
+
+    /// A required Lua function.
+    pub fn function(&mut self, key: &str) -> Result<mlua::Function> {
+        self.function_opt(key)?.ok_or_else(|| self.missing(key))
+    }
+
+    /// A file parameter resolved against the scene's folder; it must exist.
+    pub fn file_path(&mut self, key: &str) -> Result<PathBuf> {
+        let name = self.string_opt(key)?.ok_or_else(|| self.missing(key))?;
+        let path = self.dir.join(&name);
+        if !path.is_file() {
             return Err(self.error_at(
                 key,
-                &format!("expected a color with components ≥ 0, got {c}"),
+                &format!("file {name:?} not found (looked in {})", self.dir.display()),
             ));
         }
-        Ok(c)
+        if let Some(lua) = &self.lua {
+            lua.record_file(&path);
+        }
+        Ok(path)
     }
 
-    /// Rejects keys that no getter asked for, listing the accepted keys.
+    /// Rejects keys that no getter asked for, listing the declared keys (or the ones read, for a
+    /// bag without declarations); reports reads of undeclared keys as internal errors.
     pub fn finish(&mut self) -> Result<()> {
+        let first = self
+            .undeclared
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .iter()
+            .next()
+            .cloned();
+        if let Some(k) = first {
+            return Err(self.bug(&k, "is read but not declared"));
+        }
         let unknown: Vec<&String> = self
             .map
             .keys()
             .filter(|k| !self.read.contains(*k))
             .collect();
-        if let Some(k) = unknown.first() {
-            let accepted: Vec<&str> = self.read.iter().map(String::as_str).collect();
-            return Err(self.error_at(k, &format!("unknown key{}", suggest(k, &accepted))));
+        let Some(k) = unknown.first() else {
+            return Ok(());
+        };
+        if let Some(d) = self.declaration(k) {
+            return Err(self.error_at(
+                k,
+                &format!("{} — not used with the other settings here", d.doc),
+            ));
         }
-        Ok(())
+        let accepted: Vec<&str> = if self.decls.is_empty() {
+            self.read.iter().map(String::as_str).collect()
+        } else {
+            let mut seen = BTreeSet::new();
+            self.declarations()
+                .map(|d| d.name)
+                .filter(|n| seen.insert(*n))
+                .collect()
+        };
+        Err(self.error_at(k, &format!("unknown key{}", suggest(k, &accepted))))
     }
 }
 
@@ -372,51 +594,108 @@ impl Params {
 mod tests {
     use super::*;
 
+    static DECL: &[Param] = &[
+        Param::number(
+            "alpha_u",
+            Range::closed(1e-4, 1.0),
+            0.1,
+            "roughness along the tangent",
+        ),
+        Param::number(
+            "alpha_v",
+            Range::closed(1e-4, 1.0),
+            0.1,
+            "roughness along the binormal",
+        ),
+        Param::required("radius", Type::Number(Range::POSITIVE), "the radius"),
+        Param::reflectance("a", &[0.0, 0.0, 0.0], "a color"),
+        Param::reflectance("b", &[0.0, 0.0, 0.0], "another color"),
+        Param::choice("distribution", &["ggx", "beckmann"], "the distribution"),
+        Param::integer("n", Range::closed(1.0, 8.0), 2, "a count"),
+    ];
+
     fn bag(pairs: &[(&str, Value)]) -> Params {
         let map = pairs
             .iter()
             .map(|(k, v)| (k.to_string(), v.clone()))
             .collect();
-        Params::new("scene.lua", "materials.gold", map)
+        Params::new("scene.lua", "materials.gold", map).declare(DECL)
     }
 
     #[test]
-    fn errors_name_the_file_and_key_path() {
+    fn errors_name_the_file_and_key_path_and_quote_the_meaning() {
         let mut p = bag(&[("alpha_u", Value::Number(-1.0))]);
-        let e = p.positive_or("alpha_u", 0.1).unwrap_err().to_string();
+        let e = p.number("alpha_u").unwrap_err().to_string();
         assert_eq!(
             e,
-            "scene.lua: materials.gold.alpha_u: expected a number > 0, got -1"
+            "scene.lua: materials.gold.alpha_u: roughness along the tangent, a number in [0.0001, 1]; got -1"
         );
-        let mut p = bag(&[("x", Value::Number(f64::NAN))]);
+        let mut p = bag(&[("alpha_u", Value::Number(f64::NAN))]);
         assert!(p
-            .number("x")
+            .number("alpha_u")
             .unwrap_err()
             .to_string()
-            .contains("materials.gold.x: expected a finite number, got nan"));
+            .ends_with("; got nan"));
+        let mut p = bag(&[]);
+        assert_eq!(
+            p.number("radius").unwrap_err().to_string(),
+            "scene.lua: materials.gold.radius: the radius, a number > 0; missing"
+        );
+        let mut p = bag(&[("n", Value::Number(2.5))]);
+        assert!(p
+            .integer("n")
+            .unwrap_err()
+            .to_string()
+            .contains("a count, an integer in [1, 8]; got 2.5"));
     }
 
     #[test]
-    fn unknown_keys_list_the_accepted_ones() {
+    fn defaults_and_choices_come_from_the_declaration() {
+        let mut p = bag(&[("distribution", Value::Str("becmann".into()))]);
+        assert_eq!(p.number("alpha_v").unwrap(), 0.1);
+        assert_eq!(p.integer("n").unwrap(), 2);
+        let e = p.choice("distribution").unwrap_err().to_string();
+        assert!(
+            e.contains("one of \"ggx\", \"beckmann\"; got \"becmann\"; did you mean \"beckmann\"?"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn unknown_keys_list_the_declared_ones() {
         let mut p = bag(&[("alpah_u", Value::Number(0.1))]);
-        p.number_or("alpha_u", 0.1).unwrap();
-        p.number_or("alpha_v", 0.1).unwrap();
+        p.number("alpha_u").unwrap();
         let e = p.finish().unwrap_err().to_string();
         assert!(
             e.contains("materials.gold.alpah_u: unknown key; did you mean \"alpha_u\""),
             "{e}"
         );
-        assert!(e.contains("known: alpha_u, alpha_v"), "{e}");
+        assert!(e.contains("known: alpha_u, alpha_v, radius"), "{e}");
     }
 
     #[test]
-    fn colors_accept_grey_and_triples() {
+    fn reading_an_undeclared_key_is_reported_as_a_bug() {
+        let mut p = bag(&[]);
+        assert!(p.number("alpha").is_err());
+        assert!(p.take("beta").is_none());
+        let e = p.finish().unwrap_err().to_string();
+        assert!(e.contains("internal error"), "{e}");
+    }
+
+    #[test]
+    fn colors_accept_grey_and_triples_within_range() {
         let mut p = bag(&[
             ("a", Value::Number(0.5)),
             ("b", Value::List(vec![Value::Number(1.0); 3])),
         ]);
-        assert_eq!(p.color_or("a", Rgb::ZERO).unwrap(), Rgb::splat(0.5));
-        assert_eq!(p.color_or("b", Rgb::ZERO).unwrap(), Rgb::ONE);
+        assert_eq!(p.color("a").unwrap(), Rgb::splat(0.5));
+        assert_eq!(p.color("b").unwrap(), Rgb::ONE);
         assert!(p.finish().is_ok());
+        let mut p = bag(&[("a", Value::Number(2.0))]);
+        let e = p.color("a").unwrap_err().to_string();
+        assert!(
+            e.contains("components in [0, 1]) or a color map; got {2, 2, 2}"),
+            "{e}"
+        );
     }
 }

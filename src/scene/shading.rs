@@ -139,18 +139,12 @@ impl ShadingContext<'_> {
                 (p, f, format!("{path}.fn"))
             }
         };
-        let mode = if p.has("mode") {
-            Some(p.choice("mode", &["bake", "exact"])?)
-        } else {
-            None
-        };
-        let res = p.integer_or("resolution", 512, 1, 16384)? as usize;
+        p.add_declarations(&crate::framemap::MAP_KEYS);
+        let mode = p.choice_opt("mode")?;
+        let res = p.integer("resolution")? as usize;
         match func {
             Some(f) => {
-                if p.has("type") {
-                    p.choice("type", &["lua"])?;
-                }
-                let with_point = p.bool_or("point", false)?;
+                let with_point = crate::framemap::lua::options(&mut p)?;
                 p.finish()?;
                 if mode.as_deref() == Some("exact") || with_point {
                     // Validate once now, so a broken map fails at load with its line.

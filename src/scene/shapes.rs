@@ -1,17 +1,24 @@
-//! Shape plugins: `sphere`, `rectangle` and `mesh` (OBJ through tobj).
+//! Shape plugins: `sphere`, `rectangle` and `mesh` (OBJ through tobj), and the keys every entry
+//! of the scene's `shapes` list takes.
 //!
-//! Parameters (every shape): `to_world` (list of steps, default identity) and `material`
-//! (a material name or an inline material table; read by the scene loader).
-//! - `sphere`: `center` ({x,y,z}, default {0,0,0}), `radius` (number > 0, default 1).
+//! Parameters (every shape):
+//! - `to_world` (list of steps, default `{}`, the identity): `scale`, `rotate`, `translate` or
+//!   `matrix` steps applied to points in the order written (see [`crate::geometry::transform`]).
+//! - `material` (a material name or an inline material table, default a grey `lambert`; read by
+//!   the scene loader; on an area light's shape the default is none: black).
+//! - `tangent` (degrees, a direction {x, y, z} or a frame map, default none) and `frame_map`
+//!   (a frame map, default none): the shading-frame settings (see [`crate::scene::shading`]).
+//!
+//! Per shape:
+//! - `sphere`: `center` ({x, y, z}, default {0, 0, 0}), `radius` (number > 0, default 1).
 //! - `rectangle`: no further parameters: the square [−1, 1]² in the xy plane, normal +z.
-//! - `mesh`: `file` (string, required: an OBJ file relative to the scene's folder).
+//! - `mesh`: `file` (file name, required: an OBJ file relative to the scene's folder).
 
 use crate::geometry::mesh::Mesh;
 use crate::geometry::rectangle::Rectangle;
 use crate::geometry::sphere::Sphere;
 use crate::geometry::transform::Transform;
-use crate::math::Vec3;
-use crate::plugin::{Entry, Registry};
+use crate::plugin::{Default, Entry, Kind, Param, Range, Registry, Schema, Type};
 use crate::scene::params::Params;
 use anyhow::Result;
 
@@ -25,31 +32,132 @@ pub enum ShapeDesc {
     Mesh(Mesh),
 }
 
+/// One `to_world` step.
+pub static TO_WORLD_STEP: Schema = Schema {
+    name: "to_world_step",
+    title: "`to_world` steps",
+    doc: "one step of a shape's placement: exactly one of scale, rotate, translate, matrix",
+    params: &[
+        Param::optional(
+            "scale",
+            Type::OneOf(&[Type::Number(Range::ANY), Type::Vec3]),
+            "scale by one factor or per axis",
+        ),
+        Param::optional(
+            "rotate",
+            Type::Numbers(4, "{ax, ay, az, degrees}"),
+            "rotate about an axis through the origin",
+        ),
+        Param::optional("translate", Type::Vec3, "move by a vector"),
+        Param::optional(
+            "matrix",
+            Type::Numbers(16, "{m11, m12, …, m44}"),
+            "an affine 4×4 matrix, row-major (last row 0 0 0 1)",
+        ),
+    ],
+    example: r#"{ {scale = 0.5}, {rotate = {1, 0, 0, -90}}, {translate = {0, 1, 0}} }"#,
+};
+
+static STEP: Type = Type::Table(&TO_WORLD_STEP);
+static TO_WORLD_TYPES: [Type; 2] = [Type::List(&STEP), Type::Table(&TO_WORLD_STEP)];
+static MATERIAL_TYPES: [Type; 2] = [Type::Str, Type::Plugin(Kind::Material)];
+static TANGENT_TYPES: [Type; 3] = [
+    Type::Number(Range::ANY),
+    Type::Vec3,
+    Type::OneOf(&crate::framemap::PARAM_TYPES),
+];
+
+const TO_WORLD: Param = Param::new(
+    "to_world",
+    Type::OneOf(&TO_WORLD_TYPES),
+    Default::Computed("{} (the identity)"),
+    "the shape's placement: steps applied to points in the order written",
+);
+
+/// What a `material` key accepts.
+pub const MATERIAL_TYPE: Type = Type::OneOf(&MATERIAL_TYPES);
+
+const MATERIAL: Param = Param::new(
+    "material",
+    MATERIAL_TYPE,
+    Default::Computed("a grey lambert"),
+    "the surface's material: a name from materials, or a material table",
+);
+const TANGENT: Param = Param::optional(
+    "tangent",
+    Type::OneOf(&TANGENT_TYPES),
+    "tangent override: degrees about the normal, a world direction, or a frame map",
+);
+const FRAME_MAP: Param = Param::optional(
+    "frame_map",
+    Type::OneOf(&crate::framemap::PARAM_TYPES),
+    "perturbs the shading frame (tangent and normal) over the surface",
+);
+
+/// The keys every shape takes (declared by the registry).
+pub static COMMON: [Param; 1] = [TO_WORLD];
+
+/// The keys an entry of the scene's `shapes` list takes besides its plugin's (read by the
+/// scene loader).
+pub static ENTRY_KEYS: [Param; 3] = [MATERIAL, TANGENT, FRAME_MAP];
+
+/// The keys of a shape in `shapes`, for the docs: [`ENTRY_KEYS`] and [`COMMON`].
+pub static SHAPE_KEYS: Schema = Schema {
+    name: "shape_keys",
+    title: "Keys of every shape",
+    doc: "what every entry of `shapes` takes besides its plugin's own parameters",
+    params: &[MATERIAL, TANGENT, FRAME_MAP, TO_WORLD],
+    example: r#"{ type = "sphere", material = "silk", tangent = 30,
+  to_world = { {rotate = {1, 0, 0, -90}}, {translate = {0, 1, 0}} } }"#,
+};
+
 /// Every shape plugin, by scene name.
 pub static SHAPES: Registry<ShapeDesc> = Registry {
-    kind: "shape",
+    kind: Kind::Shape,
+    common: &COMMON,
     entries: &[
         Entry {
             name: "sphere",
             doc: "analytic sphere (pole +z)",
+            params: &[
+                Param::new(
+                    "center",
+                    Type::Vec3,
+                    Default::Numbers(&[0.0, 0.0, 0.0]),
+                    "the centre, before to_world",
+                ),
+                Param::number("radius", Range::POSITIVE, 1.0, "the sphere's radius"),
+            ],
+            example: r#"{ type = "sphere", center = {0, 1, 0}, radius = 1 }"#,
+            source: file!(),
             build: sphere,
         },
         Entry {
             name: "rectangle",
             doc: "the square [-1,1]² in the xy plane, normal +z",
+            params: &[],
+            example: r#"{ type = "rectangle", to_world = { {scale = 2}, {rotate = {1, 0, 0, -90}} } }"#,
+            source: file!(),
             build: rectangle,
         },
         Entry {
             name: "mesh",
             doc: "triangle mesh from an OBJ file",
+            params: &[Param::required(
+                "file",
+                Type::File,
+                "the OBJ file (normals and uvs are taken from it)",
+            )],
+            example: r#"{ type = "mesh", file = "meshes/torus.obj" }"#,
+            source: file!(),
             build: mesh,
         },
     ],
 };
 
 fn sphere(p: &mut Params) -> Result<ShapeDesc> {
-    let center = p.vec3_or("center", Vec3::ZERO)?;
-    let radius = p.positive_or("radius", 1.0)? as f32;
+    let center = p.vec3("center")?;
+    let radius = p.number("radius")? as f32;
     let t = Transform::from_params(p, "to_world")?;
     Ok(ShapeDesc::Sphere(Sphere::new(center, radius, &t)))
 }

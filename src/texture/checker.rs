@@ -5,8 +5,9 @@
 //! - `a` (color, default `{0.8, 0.8, 0.8}`): the color of the square at the origin.
 //! - `b` (color, default `{0.2, 0.2, 0.2}`): the other color.
 
-use super::{two_colors, ColorMap, ColorMapRef};
+use super::{ColorMap, ColorMapRef};
 use crate::math::{Rgb, Vec2};
+use crate::plugin::{Default, Entry, Param, Range, Type};
 use crate::scene::params::Params;
 use anyhow::Result;
 use std::sync::Arc;
@@ -17,10 +18,42 @@ pub struct Checker {
     colors: [Rgb; 2],
 }
 
+/// The registered plugin and its parameters.
+pub const ENTRY: Entry<ColorMapRef> = Entry {
+    name: "checker",
+    doc: "a checkerboard of two colors over (u, v)",
+    params: &[
+        Param::new(
+            "count",
+            Type::OneOf(&[
+                Type::Number(Range::left_open(0.0, 1e9)),
+                Type::Numbers(2, "{nu, nv}"),
+            ]),
+            Default::Number(8.0),
+            "squares per unit of u and of v",
+        ),
+        Param::new(
+            "a",
+            Type::Color(Range::NON_NEGATIVE),
+            Default::Numbers(&[0.8, 0.8, 0.8]),
+            "the color of the square at the origin",
+        ),
+        Param::new(
+            "b",
+            Type::Color(Range::NON_NEGATIVE),
+            Default::Numbers(&[0.2, 0.2, 0.2]),
+            "the other color",
+        ),
+    ],
+    example: r#"{ type = "checker", count = 8, a = 0.8, b = {0.2, 0.2, 0.3} }"#,
+    source: file!(),
+    build,
+};
+
 /// Builds a [`Checker`] from its parameters.
 pub fn build(p: &mut Params) -> Result<ColorMapRef> {
-    let count = super::stripes::count_pair(p, "count", 8.0)?;
-    let colors = two_colors(p, Rgb::splat(0.8), Rgb::splat(0.2))?;
+    let count = p.pair("count")?;
+    let colors = [p.color("a")?, p.color("b")?];
     Ok(Arc::new(Checker { count, colors }))
 }
 

@@ -13,6 +13,7 @@ use super::texels::{Filter, Texels, Wrap};
 use super::{ColorMap, ColorMapRef};
 use crate::film::output::{self, srgb_encode};
 use crate::math::{Rgb, Vec2};
+use crate::plugin::{Default, Entry, Param, Range, Type};
 use crate::scene::params::Params;
 use anyhow::Result;
 use std::sync::Arc;
@@ -23,22 +24,55 @@ pub struct ImageTexture {
     scale: Vec2,
 }
 
+/// The registered plugin and its parameters.
+pub const ENTRY: Entry<ColorMapRef> = Entry {
+    name: "image",
+    doc: "a PNG or EXR image texture",
+    params: &[
+        Param::required("file", Type::File, "the image (PNG or EXR)"),
+        Param::new(
+            "srgb",
+            Type::Bool,
+            Default::Computed("true for PNG"),
+            "decode 8-bit values from sRGB to linear (false for PNGs that hold data)",
+        ),
+        Param::new(
+            "scale",
+            Type::OneOf(&[
+                Type::Number(Range::left_open(0.0, 1e9)),
+                Type::Numbers(2, "{su, sv}"),
+            ]),
+            Default::Number(1.0),
+            "repetitions per unit of u and v",
+        ),
+        Param::choice("wrap", &["repeat", "clamp"], "what lies outside [0, 1]²"),
+        Param::choice(
+            "filter",
+            &["bilinear", "nearest"],
+            "how texels are interpolated",
+        ),
+    ],
+    example: r#"{ type = "image", file = "texture.png", scale = {4, 1} }"#,
+    source: file!(),
+    build,
+};
+
 /// Builds an [`ImageTexture`] from its parameters.
 pub fn build(p: &mut Params) -> Result<ColorMapRef> {
     let path = p.file_path("file")?;
     let is_png = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("png"));
-    let srgb = p.bool_or("srgb", is_png)?;
+    let srgb = p.bool_opt("srgb")?.unwrap_or(is_png);
     if srgb && !is_png {
         return Err(p.error_at("srgb", "EXR images are linear; only PNGs can be sRGB"));
     }
-    let scale = super::stripes::count_pair(p, "scale", 1.0)?;
-    let wrap = match p.choice("wrap", &["repeat", "clamp"])?.as_str() {
+    let scale = p.pair("scale")?;
+    let wrap = match p.choice("wrap")?.as_str() {
         "clamp" => Wrap::Clamp,
         _ => Wrap::Repeat,
     };
-    let filter = match p.choice("filter", &["bilinear", "nearest"])?.as_str() {
+    let filter = match p.choice("filter")?.as_str() {
         "nearest" => Filter::Nearest,
         _ => Filter::Bilinear,
     };

@@ -9,6 +9,7 @@
 use super::texels::Texels;
 use super::{ColorMap, ColorMapRef};
 use crate::math::{Rgb, Vec2};
+use crate::plugin::{Param, Range, Schema, Signature, Type};
 use crate::scene::exact::ThreadFunction;
 use crate::scene::params::Params;
 use crate::script::Sandbox;
@@ -46,14 +47,46 @@ pub enum Mode {
     Exact,
 }
 
+/// A color map written in Lua.
+pub static COLOR_FN: Signature = Signature {
+    human: "function(u, v) → r, g, b",
+    alias: "lustre.ColorFunction",
+    luals: "fun(u: number, v: number): number|number[], number?, number?",
+};
+
+/// The table form `{ fn = function(u, v) … end, … }`.
+pub static TABLE: Schema = Schema {
+    name: "lua_color_map",
+    title: "Lua color maps: `{ fn = … }`",
+    doc: "a color map written in Lua, with its options (a bare function takes the defaults)",
+    params: &[
+        Param::required(
+            "fn",
+            Type::Function(&COLOR_FN),
+            "the color at (u, v): r, g, b, a table {r, g, b} or one grey number",
+        ),
+        Param::choice(
+            "mode",
+            &["bake", "exact"],
+            "sample once at load into a texture, or call Lua at every shading point",
+        ),
+        Param::integer(
+            "resolution",
+            Range::closed(1.0, 16384.0),
+            512,
+            "texels per side when baked",
+        ),
+        Param::optional("type", Type::Choice(&["lua"]), "may say \"lua\""),
+    ],
+    example: r#"{ fn = function(u, v) return 0.5 + 0.4 * math.sin(40 * u), 0.2, 0.3 end, resolution = 256 }"#,
+};
+
 /// Builds a Lua color map from a `{ fn = …, mode = …, resolution = … }` bag.
 pub fn from_table(p: &mut Params, hi: f32) -> Result<ColorMapRef> {
     let f = p.function("fn")?;
-    if p.has("type") {
-        p.choice("type", &["lua"])?;
-    }
-    let mode = p.choice("mode", &["bake", "exact"])?;
-    let res = p.integer_or("resolution", 512, 1, 16384)? as usize;
+    p.choice_opt("type")?;
+    let mode = p.choice("mode")?;
+    let res = p.integer("resolution")? as usize;
     let mode = if mode == "exact" {
         Mode::Exact
     } else {

@@ -18,7 +18,7 @@ pub mod stripes;
 pub mod texels;
 
 use crate::math::{Rgb, Vec2};
-use crate::plugin::{Entry, Registry};
+use crate::plugin::{Bound, Kind, Registry};
 use crate::scene::params::Params;
 use crate::scene::value::Value;
 use anyhow::Result;
@@ -87,43 +87,31 @@ impl std::fmt::Debug for Texture {
 
 /// Every built-in color map, by scene name.
 pub static COLOR_MAPS: Registry<ColorMapRef> = Registry {
-    kind: "color map",
-    entries: &[
-        Entry {
-            name: "checker",
-            doc: "a checkerboard of two colors over (u, v)",
-            build: checker::build,
-        },
-        Entry {
-            name: "stripes",
-            doc: "two colors on alternating stripes along u or v",
-            build: stripes::build,
-        },
-        Entry {
-            name: "image",
-            doc: "a PNG or EXR image texture",
-            build: image::build,
-        },
-    ],
+    kind: Kind::ColorMap,
+    common: &[],
+    entries: &[checker::ENTRY, stripes::ENTRY, image::ENTRY],
 };
 
-/// Reads the color parameter `key` (constant or map) with a default; every value must lie in
-/// [0, `hi`] (maps evaluated lazily are clamped to it instead).
-pub fn read(p: &mut Params, key: &str, default: Rgb, hi: f32) -> Result<Texture> {
+/// Reads the color parameter `key` (constant or map); its declaration gives the default and the
+/// component range (maps evaluated lazily are clamped to it instead).
+pub fn read(p: &mut Params, key: &str) -> Result<Texture> {
+    let range = p.color_range(key)?;
+    let hi = match range.hi {
+        Bound::Closed(h) | Bound::Open(h) => h as f32,
+        Bound::Unbounded => f32::MAX,
+    };
     let is_map = matches!(p.peek(key), Some(Value::Function(_) | Value::Table(_)));
     if !is_map {
-        let c = p.color_or(key, default)?;
-        if c.min_element() < 0.0 || c.max_element() > hi {
-            return Err(p.error_at(key, &format!("expected components in [0, {hi}], got {c}")));
-        }
-        return Ok(Texture::Constant(c));
+        return Ok(Texture::Constant(p.color(key)?));
     }
     let path = p.key_path(key);
     let v = p.take(key).expect("peeked");
     let map = match v {
         Value::Function(f) => lua::build(p, &path, f, None, hi)?,
         Value::Table(t) if t.contains_key("fn") => {
-            let mut child = Params::new(p.file(), &path, t).inherit(p);
+            let mut child = Params::new(p.file(), &path, t)
+                .inherit(p)
+                .declare(lua::TABLE.params);
             let m = lua::from_table(&mut child, hi)?;
             child.finish()?;
             m
@@ -137,21 +125,9 @@ pub fn read(p: &mut Params, key: &str, default: Rgb, hi: f32) -> Result<Texture>
         if m.max_element() > hi {
             return Err(p.error_at(
                 key,
-                &format!("the color map reaches {m}; components must lie in [0, {hi}]"),
+                &format!("the color map reaches {m}; {}", p.expects(key)),
             ));
         }
     }
     Ok(Texture::Map(map))
-}
-
-/// Reads a list of exactly two colors (`{a, b}`) used by the two-color maps.
-pub(crate) fn two_colors(p: &mut Params, a: Rgb, b: Rgb) -> Result<[Rgb; 2]> {
-    let a = p.color_or("a", a)?;
-    let b = p.color_or("b", b)?;
-    for (k, c) in [("a", a), ("b", b)] {
-        if c.min_element() < 0.0 || !c.is_finite() {
-            return Err(p.error_at(k, &format!("expected non-negative components, got {c}")));
-        }
-    }
-    Ok([a, b])
 }

@@ -7,10 +7,10 @@
 //! - `a` (color, default `{0.8, 0.8, 0.8}`): the color of even stripes.
 //! - `b` (color, default `{0.1, 0.1, 0.1}`): the color of odd stripes.
 
-use super::{two_colors, ColorMap, ColorMapRef};
+use super::{ColorMap, ColorMapRef};
 use crate::math::{Rgb, Vec2};
+use crate::plugin::{Default, Entry, Param, Range, Type};
 use crate::scene::params::Params;
-use crate::scene::value::Value;
 use anyhow::Result;
 use std::sync::Arc;
 
@@ -21,11 +21,45 @@ pub struct Stripes {
     colors: [Rgb; 2],
 }
 
+/// The registered plugin and its parameters.
+pub const ENTRY: Entry<ColorMapRef> = Entry {
+    name: "stripes",
+    doc: "two colors on alternating stripes along u or v",
+    params: &[
+        Param::number(
+            "count",
+            Range::POSITIVE,
+            8.0,
+            "stripes per unit of the parameter",
+        ),
+        Param::choice(
+            "direction",
+            &["u", "v"],
+            "the parameter the stripes alternate along",
+        ),
+        Param::new(
+            "a",
+            Type::Color(Range::NON_NEGATIVE),
+            Default::Numbers(&[0.8, 0.8, 0.8]),
+            "the color of even stripes",
+        ),
+        Param::new(
+            "b",
+            Type::Color(Range::NON_NEGATIVE),
+            Default::Numbers(&[0.1, 0.1, 0.1]),
+            "the color of odd stripes",
+        ),
+    ],
+    example: r#"{ type = "stripes", count = 12, direction = "v", a = {0.6, 0.1, 0.1}, b = 0.9 }"#,
+    source: file!(),
+    build,
+};
+
 /// Builds a [`Stripes`] from its parameters.
 pub fn build(p: &mut Params) -> Result<ColorMapRef> {
-    let count = p.positive_or("count", 8.0)? as f32;
-    let along_v = p.choice("direction", &["u", "v"])? == "v";
-    let colors = two_colors(p, Rgb::splat(0.8), Rgb::splat(0.1))?;
+    let count = p.number("count")? as f32;
+    let along_v = p.choice("direction")? == "v";
+    let colors = [p.color("a")?, p.color("b")?];
     Ok(Arc::new(Stripes {
         count,
         along_v,
@@ -45,19 +79,4 @@ impl ColorMap for Stripes {
     fn max_value(&self) -> Option<Rgb> {
         Some(self.colors[0].max(self.colors[1]))
     }
-}
-
-/// A positive number or a pair `{a, b}` of them (per-axis counts or scales).
-pub(crate) fn count_pair(p: &mut Params, key: &str, default: f64) -> Result<Vec2> {
-    let pair = match p.peek(key) {
-        Some(Value::List(_)) => p.numbers(key, 2)?.expect("present"),
-        _ => {
-            let x = p.positive_or(key, default)?;
-            vec![x, x]
-        }
-    };
-    if pair.iter().any(|&x| x <= 0.0 || x > 1e9) {
-        return Err(p.error_at(key, &format!("expected numbers in (0, 1e9], got {pair:?}")));
-    }
-    Ok(Vec2::new(pair[0] as f32, pair[1] as f32))
 }

@@ -1,2 +1,2 @@
--- expect: nan_param.lua: shapes[1].radius: expected a finite number, got nan
+-- expect: nan_param.lua: shapes[1].radius: the sphere's radius, a number > 0; got nan
 return { shapes = { { type = "sphere", radius = 0/0 } } }
