@@ -40,7 +40,7 @@ use crate::math::spectrum;
 use crate::microsurface::{self, HeightField};
 use crate::plugin::{Default, Entry, Param, Range, Type};
 use crate::scene::params::Params;
-use crate::scene::value::Value;
+use crate::scene::value::{show_number, Value};
 use anyhow::Result;
 use glam::DVec3;
 use num_complex::Complex64;
@@ -234,7 +234,7 @@ pub const ENTRY: Entry<BrdfRef> = Entry {
             "wavelengths",
             Type::OneOf(&[WAVELENGTH, Type::List(&WAVELENGTH)]),
             Default::Numbers(&[0.65, 0.55, 0.45]),
-            "wavelengths in µm: one → grey, three → R, G, B, other counts through CIE 1931",
+            "1 to 64 wavelengths in µm: one → grey, three → R, G, B, others through CIE 1931",
         ),
         Param::optional(
             "spectral",
@@ -335,8 +335,9 @@ fn read_wavelengths(p: &mut Params) -> Result<(Vec<f64>, Vec<[f64; 3]>)> {
         let w = spectrum::rgb_weights(&ls);
         return Ok((ls, w));
     }
+    let single = matches!(p.peek("wavelengths"), Some(Value::Number(_)));
     let ls = match p.take("wavelengths") {
-        None => vec![0.65, 0.55, 0.45],
+        None => p.numbers_default("wavelengths")?,
         Some(Value::Number(x)) => vec![x],
         Some(Value::List(l)) => l
             .iter()
@@ -348,10 +349,12 @@ fn read_wavelengths(p: &mut Params) -> Result<(Vec<f64>, Vec<[f64; 3]>)> {
         Some(other) => return Err(p.invalid("wavelengths", &other.show())),
     };
     if ls.is_empty() || ls.len() > 64 || ls.iter().any(|l| !(0.1..=20.0).contains(l)) {
-        return Err(p.error_at(
-            "wavelengths",
-            &format!("expected 1 to 64 wavelengths in [0.1, 20] µm, got {ls:?}"),
-        ));
+        let shown: Vec<String> = ls.iter().map(|x| show_number(*x)).collect();
+        let got = match shown.as_slice() {
+            [one] if single => one.clone(),
+            _ => format!("{{{}}}", shown.join(", ")),
+        };
+        return Err(p.invalid("wavelengths", &got));
     }
     let w = match ls.len() {
         1 => vec![[1.0; 3]],

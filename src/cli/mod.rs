@@ -2,6 +2,7 @@
 //! with their features).
 
 mod brdf;
+mod plugins;
 mod render;
 mod tabulate;
 
@@ -26,6 +27,8 @@ enum Command {
     Tabulate(tabulate::TabulateArgs),
     /// Render progressively and re-render whenever a file the scene depends on changes.
     Watch(crate::watch::WatchArgs),
+    /// List the plugins, or show one's parameters; generate the Lua API docs and editor types.
+    Plugins(plugins::PluginsArgs),
 }
 
 /// Options shared by every command that loads a scene.
@@ -139,6 +142,7 @@ pub fn main() -> i32 {
         Command::Brdf(a) => brdf::run(a),
         Command::Tabulate(a) => tabulate::run(a),
         Command::Watch(a) => crate::watch::run(a),
+        Command::Plugins(a) => plugins::run(a),
     };
     match result {
         Ok(()) => 0,

@@ -35,7 +35,7 @@ pub static OWN: [Param; 2] = [POINT, TYPE];
 /// The table form `{ fn = function(u, v) … end, … }`.
 pub static TABLE: Schema = Schema {
     name: "lua_frame_map",
-    title: "Lua frame maps: `{ fn = … }`",
+    title: "Lua frame map tables",
     doc: "a frame map written in Lua, with its options (a bare function takes the defaults)",
     params: &[super::FN, POINT, super::MODE, super::RESOLUTION, TYPE],
     example: r#"{ fn = function(u, v)

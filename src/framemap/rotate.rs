@@ -49,7 +49,7 @@ pub static ANGLE_FN: Signature = Signature {
 /// The `{ fn = … }` form of a Lua angle.
 pub static ANGLE_TABLE: Schema = Schema {
     name: "lua_angle",
-    title: "Lua angles: `{ fn = … }`",
+    title: "Lua angle tables",
     doc: "a rotation angle written in Lua, for `rotate`'s `angle`, with its options",
     params: &[
         Param::required(

@@ -51,7 +51,7 @@ pub static OWN: [Param; 3] = [FN, CHECK_PERIODIC, TYPE];
 /// The table form `{ fn = function(x, y) … end, … }`.
 pub static TABLE: Schema = Schema {
     name: "lua_microsurface",
-    title: "Lua microsurfaces: `{ fn = … }`",
+    title: "Lua microsurface tables",
     doc: "a height function written in Lua, with its options (a bare function takes the defaults)",
     params: &[
         FN,

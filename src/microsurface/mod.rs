@@ -17,7 +17,7 @@
 //! average over several.
 //!
 //! Common parameters (any type, including the `fn` table):
-//! - `size` (number > 0, µm, default [`DEFAULT_SIZE`]): the side of the periodic patch.
+//! - `size` (number > 0, µm, default 32, [`DEFAULT_SIZE`]): the side of the periodic patch.
 //! - `resolution` (integer in [4, 16384], default: [`default_resolution`] for the shortest
 //!   wavelength): samples per side.
 //! - `check_spacing` (boolean, default `true`): a grid spacing `size / resolution` coarser than

@@ -283,8 +283,17 @@ impl Type {
                 r.describe()
             ),
             Type::Function(s) => format!("a Lua {}", s.human),
-            Type::Table(s) => format!("a table ({})", s.title),
-            Type::Plugin(k) => format!("a {} table {{ type = \"…\", … }}", k.word()),
+            Type::Table(s) if s.name.starts_with("lua_") => "a { fn = … } table".into(),
+            Type::Table(s) if s.name == "to_world_step" => "a to_world step".into(),
+            Type::Table(s) => format!("a {} table", s.name),
+            Type::Plugin(k) => {
+                let article = if k.word().starts_with(['a', 'e', 'i', 'o', 'u']) {
+                    "an"
+                } else {
+                    "a"
+                };
+                format!("{article} {} table {{ type = \"…\", … }}", k.word())
+            }
             Type::Dict(t) => format!("a table of named entries, each {}", t.describe()),
             Type::OneOf(ts) => ts
                 .iter()

@@ -403,7 +403,7 @@ impl Params {
     }
 
     /// The declared list default of `key`.
-    fn numbers_default(&self, key: &str) -> Result<Vec<f64>> {
+    pub fn numbers_default(&self, key: &str) -> Result<Vec<f64>> {
         self.default_of(key, |d| match d {
             Default::Numbers(v) => Some(v.to_vec()),
             Default::Number(x) => Some(vec![*x; 3]),

@@ -57,7 +57,7 @@ pub static COLOR_FN: Signature = Signature {
 /// The table form `{ fn = function(u, v) … end, … }`.
 pub static TABLE: Schema = Schema {
     name: "lua_color_map",
-    title: "Lua color maps: `{ fn = … }`",
+    title: "Lua color map tables",
     doc: "a color map written in Lua, with its options (a bare function takes the defaults)",
     params: &[
         Param::required(

@@ -1,0 +1,351 @@
+---@meta lustre
+-- LuaLS annotations for Lustre scene tables, generated from the parameter declarations:
+--   cargo run --release -- plugins --luals > types/lustre.lua
+-- Do not edit (tests/docs.rs fails when this file is stale). Put this folder on the language
+-- server's `workspace.library` (the repository's .luarc.json does) and annotate a scene:
+--   ---@type lustre.Scene
+--   local scene = { … }
+--   return scene
+
+---A vector {x, y, z}.
+---@alias lustre.Vec3 number[]
+---A color {r, g, b} or one grey number.
+---@alias lustre.Color number|number[]
+---A color or a color map: a built-in map table, a Lua function of (u, v) or a `{ fn = … }` table.
+---@alias lustre.ColorParam lustre.Color|lustre.ColorMapPlugin|lustre.ColorFunction|lustre.LuaColorMap
+
+---A Lua function(u, v) → tx, ty, tz, nx, ny, nz.
+---@alias lustre.FrameFunction fun(u: number, v: number, x?: number, y?: number, z?: number): number|number[], number|number[]?, number?, number?, number?, number?
+---A Lua function(u, v) → degrees.
+---@alias lustre.AngleFunction fun(u: number, v: number): number
+---A Lua function(u, v) → r, g, b.
+---@alias lustre.ColorFunction fun(u: number, v: number): number|number[], number?, number?
+---A Lua function(x, y) → h (µm).
+---@alias lustre.HeightFunction fun(x: number, y: number): number
+---A Lua function(wix, wiy, wiz, wox, woy, woz) → r, g, b.
+---@alias lustre.ModelFunction fun(wix: number, wiy: number, wiz: number, wox: number, woy: number, woz: number): number, number?, number?
+
+---Any material plugin table.
+---@alias lustre.Material
+---| lustre.material.lambert
+---| lustre.material.mirror
+---| lustre.material.microfacet
+---| lustre.material.phong_aniso
+---| lustre.material.kirchhoff
+---| lustre.material.tabulated
+
+---Any shape plugin table.
+---@alias lustre.Shape
+---| lustre.shape.sphere
+---| lustre.shape.rectangle
+---| lustre.shape.mesh
+
+---Any light plugin table.
+---@alias lustre.Light
+---| lustre.light.point
+---| lustre.light.area
+---| lustre.light.constant
+
+---Any integrator plugin table.
+---@alias lustre.Integrator
+---| lustre.integrator.path
+---| lustre.integrator.direct
+
+---Any frame map plugin table.
+---@alias lustre.FrameMapPlugin
+---| lustre.frame_map.stripes
+---| lustre.frame_map.rotate
+---| lustre.frame_map.weave
+
+---Any color map plugin table.
+---@alias lustre.ColorMapPlugin
+---| lustre.color_map.checker
+---| lustre.color_map.stripes
+---| lustre.color_map.image
+
+---Any microsurface plugin table.
+---@alias lustre.MicrosurfacePlugin
+---| lustre.microsurface.flat
+---| lustre.microsurface.grating
+---| lustre.microsurface.gaussian
+---| lustre.microsurface.fractal
+---| lustre.microsurface.threads
+---| lustre.microsurface.image
+
+---What a scene file returns.
+---@class lustre.Scene
+---@field film? lustre.Film the image: size, samples per pixel, filter, output (default {} (512 × 384, 16 spp))
+---@field camera? lustre.Camera the camera (default {} (at the origin, looking down −z))
+---@field integrator? lustre.Integrator how light is transported (default { type = "path" })
+---@field lights? lustre.Light[] the emitters (none: only area lights' shapes would glow, and there are none)
+---@field materials? table<string, lustre.Material> named materials, referred to by the shapes' material keys
+---@field shapes? lustre.Shape[] the geometry
+
+---The image: size, samples per pixel, reconstruction filter, output file.
+---@class lustre.Film
+---@field width? integer image width in pixels; in [1, 32768] (default 512)
+---@field height? integer image height in pixels; in [1, 32768] (default 384)
+---@field spp? integer samples per pixel; in [1, 16777216] (default 16)
+---@field filter? "box"|"tent" the pixel reconstruction filter (default "box")
+---@field output? string the output image, .png (8-bit sRGB) or .exr (linear); default SCENE.png
+
+---A perspective pinhole camera looking from origin at target.
+---@class lustre.Camera
+---@field type? "perspective" the camera model (default "perspective")
+---@field origin? lustre.Vec3 the eye (default {0, 0, 0})
+---@field target? lustre.Vec3 the point looked at (default {0, 0, -1})
+---@field up? lustre.Vec3 the up direction (default {0, 1, 0})
+---@field fov? number the field of view in degrees along fov_axis; in (0, 180) (default 40)
+---@field fov_axis? "x"|"y"|"diagonal"|"smaller"|"larger" the image axis fov is measured along (default "x")
+
+---What every entry of `shapes` takes besides its plugin's own parameters.
+---@class lustre.ShapeKeys
+---@field material? string|lustre.Material the surface's material: a name from materials, or a material table (default a grey lambert)
+---@field tangent? number|lustre.Vec3|lustre.FrameMapPlugin|lustre.FrameFunction|lustre.LuaFrameMap tangent override: degrees about the normal, a world direction, or a frame map
+---@field frame_map? lustre.FrameMapPlugin|lustre.FrameFunction|lustre.LuaFrameMap perturbs the shading frame (tangent and normal) over the surface
+---@field to_world? lustre.ToWorldStep[]|lustre.ToWorldStep the shape's placement: steps applied to points in the order written (default {} (the identity))
+
+---One step of a shape's placement: exactly one of scale, rotate, translate, matrix.
+---@class lustre.ToWorldStep
+---@field scale? number|lustre.Vec3 scale by one factor or per axis
+---@field rotate? number[] rotate about an axis through the origin; {ax, ay, az, degrees}
+---@field translate? lustre.Vec3 move by a vector
+---@field matrix? number[] an affine 4×4 matrix, row-major (last row 0 0 0 1); {m11, m12, …, m44}
+
+---A frame map written in Lua, with its options (a bare function takes the defaults).
+---@class lustre.LuaFrameMap
+---@field fn lustre.FrameFunction the map: perturbed tangent and normal in the plain frame
+---@field point? boolean the function also receives the hit point (x, y, z); such maps are always exact (default false)
+---@field mode? "exact"|"bake" evaluate at every shading point, or sample once at load into a texture (default "exact" for built-in maps, "bake" for Lua maps)
+---@field resolution? integer texels per side when the map is baked; in [1, 16384] (default 512)
+---@field type? "lua" may say "lua"
+
+---A rotation angle written in Lua, for `rotate`'s `angle`, with its options.
+---@class lustre.LuaAngle
+---@field fn lustre.AngleFunction the tangent's rotation in degrees at (u, v)
+---@field mode? "bake"|"exact" sample once at load into a texture, or call Lua at every shading point (default "bake")
+---@field resolution? integer texels per side when baked; in [1, 16384] (default 512)
+
+---A color map written in Lua, with its options (a bare function takes the defaults).
+---@class lustre.LuaColorMap
+---@field fn lustre.ColorFunction the color at (u, v): r, g, b, a table {r, g, b} or one grey number
+---@field mode? "bake"|"exact" sample once at load into a texture, or call Lua at every shading point (default "bake")
+---@field resolution? integer texels per side when baked; in [1, 16384] (default 512)
+---@field type? "lua" may say "lua"
+
+---A height function written in Lua, with its options (a bare function takes the defaults).
+---@class lustre.LuaMicrosurface
+---@field fn lustre.HeightFunction the height h(x, y) in µm of a point (x, y) of the patch, in µm
+---@field check_periodic? boolean check that the function tiles the patch (equal heights on opposite seams) (default true)
+---@field type? "lua" may say "lua"
+---@field size? number the side of the periodic patch, in µm; > 0 (default 32)
+---@field resolution? integer samples per side of the patch; in [4, 16384] (default a spacing of λ/4 for the shortest wavelength)
+---@field check_spacing? boolean reject a grid spacing coarser than λ/4 for the shortest wavelength (default true)
+
+---Material `lambert`: ideal diffuse reflector.
+---@class lustre.material.lambert
+---@field type "lambert" which plugin
+---@field reflectance? lustre.ColorParam diffuse albedo; components in [0, 1] (default {0.5, 0.5, 0.5})
+
+---Material `mirror`: smooth perfect conductor (a delta BRDF).
+---@class lustre.material.mirror
+---@field type "mirror" which plugin
+---@field reflectance? lustre.ColorParam scale on the reflected radiance; components in [0, 1] (default {1, 1, 1})
+
+---Material `microfacet`: rough perfect conductor (GGX or Beckmann).
+---@class lustre.material.microfacet
+---@field type "microfacet" which plugin
+---@field reflectance? lustre.ColorParam scale on the reflected radiance; components in [0, 1] (default {1, 1, 1})
+---@field distribution? "ggx"|"beckmann" the distribution of microfacet normals (default "ggx")
+---@field alpha? number roughness along both axes (isotropic); in [0.0001, 1] (default 0.1)
+---@field alpha_u? number roughness along the tangent (give alpha_u and alpha_v together, instead of alpha); in [0.0001, 1]
+---@field alpha_v? number roughness along the binormal (give alpha_u and alpha_v together, instead of alpha); in [0.0001, 1]
+---@field shadowing? "separable"|"correlated" the Smith masking-shadowing form (default "separable")
+
+---Material `phong_aniso`: Ashikhmin–Shirley anisotropic Phong: Schlick-Fresnel specular lobe over a diffuse base.
+---@class lustre.material.phong_aniso
+---@field type "phong_aniso" which plugin
+---@field nu? number Phong exponent along the tangent (larger is sharper); in [0, 10000000] (default 100)
+---@field nv? number Phong exponent along the binormal; in [0, 10000000] (default 100)
+---@field rs? lustre.ColorParam specular reflectance at normal incidence (Schlick's R0); components in [0, 1] (default {0.05, 0.05, 0.05})
+---@field rd? lustre.ColorParam diffuse reflectance; components in [0, 1] (default {0.5, 0.5, 0.5})
+
+---Material `kirchhoff`: a lighting model computed from a microsurface (Kirchhoff integral), tabulated.
+---@class lustre.material.kirchhoff
+---@field type "kirchhoff" which plugin
+---@field microsurface lustre.MicrosurfacePlugin|lustre.HeightFunction|lustre.LuaMicrosurface|string the height field the model is computed from (µm)
+---@field conductor? boolean a perfect conductor (η → ∞, |R| = 1), the paper's model (default true unless ior is given)
+---@field ior? number|number[] relative index of refraction; {n, k} is a complex index (a metal); in (0, 10000]
+---@field fresnel? "unpolarized"|"kajiya" physical unpolarized reflectance or the paper's A1 (real ior only) (default "unpolarized")
+---@field wavelengths? number|number[] 1 to 64 wavelengths in µm: one → grey, three → R, G, B, others through CIE 1931; in [0.1, 20] (default {0.65, 0.55, 0.45})
+---@field spectral? integer this many wavelengths over 0.38–0.78 µm through CIE 1931 (instead of wavelengths); in [4, 64]
+---@field cells? number[] table cells per hemisphere: latitude bands × azimuth sectors; {theta, phi} (default {24, 96})
+---@field method? "auto"|"fft"|"geometric"|"quadrature" how the integral is computed: series, geometric optics or direct quadrature (default "auto")
+---@field realizations? integer surface realizations averaged (random surfaces: removes speckle); in [1, 256] (default 1; 4 for random surfaces)
+---@field samples? integer incident directions per cell side averaged; in [1, 8] (default 2)
+---@field diffuse? lustre.ColorParam a Lambertian base under the microsurface (dyed fibres, paint); components in [0, 1] (default 0)
+
+---Material `tabulated`: a custom lighting model: a Lua f(wi, wo) tabulated over hemisphere cells.
+---@class lustre.material.tabulated
+---@field type "tabulated" which plugin
+---@field fn lustre.ModelFunction the model f(wi, wo) without the cosine, directions in the surface frame
+---@field cells? number[] table cells per hemisphere: latitude bands × azimuth sectors; {theta, phi} (default {16, 64})
+---@field samples? integer directions per cell side averaged for each cell pair (samples⁴ calls per pair); in [1, 8] (default 1)
+
+---Shape `sphere`: analytic sphere (pole +z).
+---@class lustre.shape.sphere: lustre.ShapeKeys
+---@field type "sphere" which plugin
+---@field center? lustre.Vec3 the centre, before to_world (default {0, 0, 0})
+---@field radius? number the sphere's radius; > 0 (default 1)
+
+---Shape `rectangle`: the square [-1,1]² in the xy plane, normal +z.
+---@class lustre.shape.rectangle: lustre.ShapeKeys
+---@field type "rectangle" which plugin
+
+---Shape `mesh`: triangle mesh from an OBJ file.
+---@class lustre.shape.mesh: lustre.ShapeKeys
+---@field type "mesh" which plugin
+---@field file string the OBJ file (normals and uvs are taken from it)
+
+---Light `point`: isotropic point light (intensity in W/sr).
+---@class lustre.light.point
+---@field type "point" which plugin
+---@field position? lustre.Vec3 where the light is (default {0, 0, 0})
+---@field intensity? lustre.Color radiant intensity in W/sr (linear RGB); components ≥ 0 (default {1, 1, 1})
+
+---Light `area`: one-sided area light on a rectangle or sphere.
+---@class lustre.light.area
+---@field type "area" which plugin
+---@field shape lustre.Shape the emitting rectangle or sphere (it may carry a material)
+---@field radiance? lustre.Color emitted radiance (linear RGB); components ≥ 0 (default {1, 1, 1})
+
+---Light `constant`: uniform environment radiance.
+---@class lustre.light.constant
+---@field type "constant" which plugin
+---@field radiance? lustre.Color emitted radiance (linear RGB); components ≥ 0 (default {1, 1, 1})
+
+---Integrator `path`: unidirectional path tracing with next-event estimation and MIS.
+---@class lustre.integrator.path
+---@field type? "path" which plugin
+---@field max_depth? integer longest path as in Mitsuba 3: 1 = emitters only, 2 = direct light, -1 = unbounded (not 0); in [-1, 1048576] (default -1)
+---@field rr_depth? integer depth from which Russian roulette may end paths; in [1, 1048576] (default 5)
+---@field strategy? "mis"|"brdf"|"light" direct-light sampling: both strategies by MIS, BRDF sampling only, light sampling only (default "mis")
+
+---Integrator `direct`: Whitted-style direct lighting, recursing only through delta BRDFs.
+---@class lustre.integrator.direct
+---@field type? "direct" which plugin
+---@field max_depth? integer longest specular chain, counted as for path (-1 = unbounded, not 0); in [-1, 1048576] (default 16)
+---@field rr_depth? integer depth from which Russian roulette may end paths; in [1, 1048576] (default 5)
+---@field strategy? "mis"|"brdf"|"light" direct-light sampling: both strategies by MIS, BRDF sampling only, light sampling only (default "mis")
+
+---Frame map `stripes`: alternating tangent directions on stripes (the paper's Fig. 5).
+---@class lustre.frame_map.stripes
+---@field type "stripes" which plugin
+---@field mode? "exact"|"bake" evaluate at every shading point, or sample once at load into a texture (default "exact" for built-in maps, "bake" for Lua maps)
+---@field resolution? integer texels per side when the map is baked; in [1, 16384] (default 512)
+---@field count? number stripes per unit of the parameter; > 0 (default 8)
+---@field direction? "u"|"v" the parameter the stripes alternate along (default "u")
+---@field angles? number[] tangent angle in degrees on even and odd stripes; {a, b} (default {0, 90})
+
+---Frame map `rotate`: rotates the tangent by a constant or a mapped angle (an anisotropy-rotation map).
+---@class lustre.frame_map.rotate
+---@field type "rotate" which plugin
+---@field mode? "exact"|"bake" evaluate at every shading point, or sample once at load into a texture (default "exact" for built-in maps, "bake" for Lua maps)
+---@field resolution? integer texels per side when the map is baked; in [1, 16384] (default 512)
+---@field angle? number|lustre.AngleFunction|lustre.LuaAngle|lustre.ColorParam rotation of the tangent towards the binormal, in degrees (a color map: red × scale); components ≥ 0 (default 0)
+---@field scale? number degrees per unit of a color map's red channel (default 360)
+
+---Frame map `weave`: woven threads: warp/weft pattern with bulging threads that cross over and under.
+---@class lustre.frame_map.weave
+---@field type "weave" which plugin
+---@field mode? "exact"|"bake" evaluate at every shading point, or sample once at load into a texture (default "exact" for built-in maps, "bake" for Lua maps)
+---@field resolution? integer texels per side when the map is baked; in [1, 16384] (default 512)
+---@field pattern? "plain"|"twill"|"satin"|integer[][] which thread lies on top, cell by cell: a named pattern or rows of 0/1 (1 = warp) (default "plain")
+---@field tiles? number|number[] pattern repeats per unit of u and v; > 0 (default {8, 8})
+---@field width? number thread width as a fraction of a cell; in [0.001, 1] (default 0.85)
+---@field bulge? number normal tilt in degrees at a thread's edge (its roundness); in [0, 89] (default 35)
+---@field crossing? number tilt in degrees of a thread where it dives under; in [0, 60] (default 12)
+
+---Color map `checker`: a checkerboard of two colors over (u, v).
+---@class lustre.color_map.checker
+---@field type "checker" which plugin
+---@field count? number|number[] squares per unit of u and of v; in (0, 1000000000] (default 8)
+---@field a? lustre.Color the color of the square at the origin; components ≥ 0 (default {0.8, 0.8, 0.8})
+---@field b? lustre.Color the other color; components ≥ 0 (default {0.2, 0.2, 0.2})
+
+---Color map `stripes`: two colors on alternating stripes along u or v.
+---@class lustre.color_map.stripes
+---@field type "stripes" which plugin
+---@field count? number stripes per unit of the parameter; > 0 (default 8)
+---@field direction? "u"|"v" the parameter the stripes alternate along (default "u")
+---@field a? lustre.Color the color of even stripes; components ≥ 0 (default {0.8, 0.8, 0.8})
+---@field b? lustre.Color the color of odd stripes; components ≥ 0 (default {0.1, 0.1, 0.1})
+
+---Color map `image`: a PNG or EXR image texture.
+---@class lustre.color_map.image
+---@field type "image" which plugin
+---@field file string the image (PNG or EXR)
+---@field srgb? boolean decode 8-bit values from sRGB to linear (false for PNGs that hold data) (default true for PNG)
+---@field scale? number|number[] repetitions per unit of u and v; in (0, 1000000000] (default 1)
+---@field wrap? "repeat"|"clamp" what lies outside [0, 1]² (default "repeat")
+---@field filter? "bilinear"|"nearest" how texels are interpolated (default "bilinear")
+
+---Microsurface `flat`: a perfectly flat patch.
+---@class lustre.microsurface.flat
+---@field type "flat" which plugin
+---@field size? number the side of the periodic patch, in µm; > 0 (default 32)
+---@field resolution? integer samples per side of the patch; in [4, 16384] (default a spacing of λ/4 for the shortest wavelength)
+---@field check_spacing? boolean reject a grid spacing coarser than λ/4 for the shortest wavelength (default true)
+
+---Microsurface `grating`: a sinusoidal grating h = a·cos(2π x′/period), optionally crossed.
+---@class lustre.microsurface.grating
+---@field type "grating" which plugin
+---@field size? number the side of the periodic patch, in µm; > 0 (default 32)
+---@field resolution? integer samples per side of the patch; in [4, 16384] (default a spacing of λ/4 for the shortest wavelength)
+---@field check_spacing? boolean reject a grid spacing coarser than λ/4 for the shortest wavelength (default true)
+---@field amplitude number a, the height amplitude in µm; > 0
+---@field period number the grating period in µm; > 0
+---@field angle? number direction of the wave vector from the tangent, in degrees (0: grooves across the tangent) (default 0)
+---@field crossed? boolean add the same grating turned by 90° (default false)
+
+---Microsurface `gaussian`: a Gaussian random surface with correlation σ² exp(−τ²/T²).
+---@class lustre.microsurface.gaussian
+---@field type "gaussian" which plugin
+---@field size? number the side of the periodic patch, in µm; > 0 (default 32)
+---@field resolution? integer samples per side of the patch; in [4, 16384] (default a spacing of λ/4 for the shortest wavelength)
+---@field check_spacing? boolean reject a grid spacing coarser than λ/4 for the shortest wavelength (default true)
+---@field sigma number σ, the rms height in µm; > 0
+---@field correlation number T, the correlation length in µm; > 0
+---@field seed? integer which realization (the surface is a deterministic function of the seed); in [0, 9007199254740992] (default 1)
+
+---Microsurface `fractal`: a random surface with a 1/f^α power spectrum.
+---@class lustre.microsurface.fractal
+---@field type "fractal" which plugin
+---@field size? number the side of the periodic patch, in µm; > 0 (default 32)
+---@field resolution? integer samples per side of the patch; in [4, 16384] (default a spacing of λ/4 for the shortest wavelength)
+---@field check_spacing? boolean reject a grid spacing coarser than λ/4 for the shortest wavelength (default true)
+---@field rms number the rms height in µm; > 0
+---@field alpha? number α, the exponent of the power spectrum S(f) ∝ |f|^−α; in (0, 6) (default 2)
+---@field seed? integer which realization; in [0, 9007199254740992] (default 1)
+---@field cutoff? number the shortest wavelength in the spectrum, µm (without it: the grid's Nyquist limit); > 0
+
+---Microsurface `threads`: parallel cylindrical threads, or a plain weave of them (the paper's Fig. 6).
+---@class lustre.microsurface.threads
+---@field type "threads" which plugin
+---@field size? number the side of the periodic patch, in µm; > 0 (default 32)
+---@field resolution? integer samples per side of the patch; in [4, 16384] (default a spacing of λ/4 for the shortest wavelength)
+---@field check_spacing? boolean reject a grid spacing coarser than λ/4 for the shortest wavelength (default true)
+---@field radius number r, the thread radius in µm; > 0
+---@field spacing number distance between neighbouring thread axes in µm (at least the radius); > 0
+---@field woven? boolean a plain weave of warp and weft instead of parallel threads (default false)
+---@field crimp? number rise of a woven thread over a crossing, in radii (woven = true only); in [0, 4] (default 1)
+
+---Microsurface `image`: a PNG or EXR height map.
+---@class lustre.microsurface.image
+---@field type "image" which plugin
+---@field size? number the side of the periodic patch, in µm; > 0 (default 32)
+---@field resolution? integer samples per side of the patch; in [4, 16384] (default a spacing of λ/4 for the shortest wavelength)
+---@field check_spacing? boolean reject a grid spacing coarser than λ/4 for the shortest wavelength (default true)
+---@field file string the height map image (its red channel)
+---@field height? number the height in µm of one unit of the red channel (default 1)
+
