@@ -1,6 +1,6 @@
 //! The docs come from the declarations and their examples run: `docs/lua-api.md` and
-//! `types/lustre.lua` equal what the registry generates, and every ```lua block of the README and
-//! of `docs/` renders at a tiny size.
+//! `types/lustre.lua` equal what the registry generates, every ```lua block of the README and
+//! of `docs/` renders at a tiny size, and the tutorial's commands make its images.
 
 mod common;
 use common::write;
@@ -162,6 +162,13 @@ fn every_lua_example_in_the_docs_runs() {
             if ex.context == "none" {
                 continue;
             }
+            if let Some(module) = ex.context.strip_prefix("module ") {
+                // A module the scenes require: shown as it is on disk (the scenes run it).
+                let on_disk = std::fs::read_to_string(module)
+                    .unwrap_or_else(|e| panic!("{what}: {module}: {e}"));
+                assert_eq!(on_disk.trim_end(), ex.code.trim_end(), "{what}: differs");
+                continue;
+            }
             if let Some(scene) = ex.context.strip_prefix("file ") {
                 let on_disk = std::fs::read_to_string(scene)
                     .unwrap_or_else(|e| panic!("{what}: {scene}: {e}"));
@@ -195,6 +202,50 @@ fn every_lua_example_in_the_docs_runs() {
             contexts.contains(kind.slug()),
             "no {} example ran",
             kind.word()
+        );
+    }
+}
+/// `(scene, output, width, height)` of every `lustre render` command in the tutorial.
+fn tutorial_commands(text: &str) -> Vec<(String, String, u32, u32)> {
+    let mut out = Vec::new();
+    for line in text.lines() {
+        let Some(rest) = line.trim().strip_prefix("lustre render ") else {
+            continue;
+        };
+        let args: Vec<&str> = rest.split_whitespace().collect();
+        let after = |flag: &str| {
+            args.iter()
+                .position(|a| *a == flag)
+                .and_then(|i| args.get(i + 1))
+                .map(|s| s.to_string())
+        };
+        out.push((
+            args[0].to_string(),
+            after("-o").expect("the tutorial's commands name their output"),
+            after("--width").expect("--width").parse().unwrap(),
+            after("--height").expect("--height").parse().unwrap(),
+        ));
+    }
+    out
+}
+
+#[test]
+fn the_tutorial_shows_each_step_with_the_image_its_command_makes() {
+    let text = std::fs::read_to_string("docs/tutorial.md").unwrap();
+    let commands = tutorial_commands(&text);
+    assert!(commands.len() >= 5, "{commands:?}");
+    for (scene, image, w, h) in &commands {
+        assert!(Path::new(scene).is_file(), "{scene}");
+        let shown = image.strip_prefix("docs/").unwrap_or(image);
+        assert!(
+            text.contains(&format!("]({shown})")),
+            "the tutorial does not show {image}"
+        );
+        let img = output::read(Path::new(image)).unwrap_or_else(|e| panic!("{image}: {e:#}"));
+        assert_eq!((img.width, img.height), (*w, *h), "{image}");
+        assert!(
+            text.contains(&format!("<!-- example: file {scene} -->")),
+            "the tutorial does not show {scene}"
         );
     }
 }
