@@ -1,6 +1,7 @@
 //! The `lustre` command line: `render`, `brdf`, `tabulate` and `watch` (more subcommands arrive
 //! with their features).
 
+mod bench;
 mod brdf;
 mod plugins;
 mod render;
@@ -27,6 +28,9 @@ enum Command {
     Tabulate(tabulate::TabulateArgs),
     /// Render progressively and re-render whenever a file the scene depends on changes.
     Watch(crate::watch::WatchArgs),
+    /// Measure error against time: RMSE to a high-spp reference over a ladder of sample counts,
+    /// for each variant (sampling strategy, table or bake resolution, …), as CSV.
+    Bench(bench::BenchArgs),
     /// List the plugins, or show one's parameters; generate the Lua API docs and editor types.
     Plugins(plugins::PluginsArgs),
 }
@@ -142,6 +146,7 @@ pub fn main() -> i32 {
         Command::Brdf(a) => brdf::run(a),
         Command::Tabulate(a) => tabulate::run(a),
         Command::Watch(a) => crate::watch::run(a),
+        Command::Bench(a) => bench::run(a),
         Command::Plugins(a) => plugins::run(a),
     };
     match result {
