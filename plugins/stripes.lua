@@ -14,6 +14,8 @@
 --- frame (x = plain tangent, y = binormal, z = normal), here as six numbers.
 local M = {}
 
+---@param opts? { count?: number, direction?: "u"|"v", angles?: number[], mode?: "bake"|"exact", resolution?: integer }
+---@return lustre.LuaFrameMap
 function M.alternating(opts)
   opts = opts or {}
   local count = opts.count or 8
@@ -33,6 +35,8 @@ end
 
 --- stripes.colors(opts) returns a color map: `a` and `b` (colors) on alternating stripes, with
 --- the same `count` and `direction` as above.
+---@param opts? { count?: number, direction?: "u"|"v", a?: number[], b?: number[] }
+---@return lustre.ColorFunction
 function M.colors(opts)
   opts = opts or {}
   local count = opts.count or 8

@@ -18,6 +18,9 @@
 --- floats of length k, weave.satin(n, step) an n-harness satin.
 local M = {}
 
+---@param n integer harnesses
+---@param k integer float length
+---@return integer[][]
 function M.twill(n, k)
   local rows = {}
   for r = 0, n - 1 do
@@ -28,6 +31,9 @@ function M.twill(n, k)
   return rows
 end
 
+---@param n integer harnesses
+---@param step integer
+---@return integer[][]
 function M.satin(n, step)
   local rows = {}
   for r = 0, n - 1 do
@@ -56,6 +62,8 @@ local function thread(ax, ay, cx, cy, x, s, over, sin_bulge, crossing)
   return tx, ty, tz, cx * sa + ux * ca, cy * sa + uy * ca, uz * ca
 end
 
+---@param opts? { pattern?: "plain"|"twill"|"satin"|integer[][], tiles?: number|number[], width?: number, bulge?: number, crossing?: number, mode?: "bake"|"exact", resolution?: integer }
+---@return lustre.LuaFrameMap
 function M.map(opts)
   opts = opts or {}
   local pattern = opts.pattern or "plain"
