@@ -1,6 +1,7 @@
-//! The `lustre` command line: `render`, `brdf`, `tabulate` and `watch` (more subcommands arrive
-//! with their features).
+//! The `lustre` command line: `render`, `brdf`, `tabulate`, `watch`, `batch` and `bench` (more
+//! subcommands arrive with their features).
 
+mod batch;
 mod bench;
 mod brdf;
 mod plugins;
@@ -28,6 +29,8 @@ enum Command {
     Tabulate(tabulate::TabulateArgs),
     /// Render progressively and re-render whenever a file the scene depends on changes.
     Watch(crate::watch::WatchArgs),
+    /// Run a Lua batch script: sweeps, galleries and contact sheets, optionally one shard of it.
+    Batch(batch::BatchArgs),
     /// Measure error against time: RMSE to a high-spp reference over a ladder of sample counts,
     /// for each variant (sampling strategy, table or bake resolution, …), as CSV.
     Bench(bench::BenchArgs),
@@ -146,6 +149,7 @@ pub fn main() -> i32 {
         Command::Brdf(a) => brdf::run(a),
         Command::Tabulate(a) => tabulate::run(a),
         Command::Watch(a) => crate::watch::run(a),
+        Command::Batch(a) => batch::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Plugins(a) => plugins::run(a),
     };
