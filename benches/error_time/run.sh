@@ -2,7 +2,7 @@
 # Error against time for the shipped scenes: RMSE to a high-spp reference over a ladder of
 # sample counts, per sampling strategy (MIS, BRDF sampling only, light sampling only), per
 # Kirchhoff table resolution and per bake resolution of Lua frame maps. Writes
-# benches/error_time/out/errors.csv; then `python3 benches/error_time/plot.py` draws the plots.
+# benches/error_time/out/errors.csv (a copy of one run is committed as benches/error_time/errors.csv); then `python3 benches/error_time/plot.py` draws the plots.
 #
 #   bash benches/error_time/run.sh            # 256×192, ladder 1…256 spp, references at 4096 spp
 #   SIZE="--width 128 --height 96" LADDER=1,4,16 REF=256 bash benches/error_time/run.sh   # quick
