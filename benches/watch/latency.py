@@ -55,7 +55,7 @@ def main():
         wait("done:", 900)
     cur = open(scene).read()
     print(f"fig6_weave.lua at 512², lustre watch, median of {a.repeats}")
-    print("| edit | to preview (ms) | to first full pass (ms) | reload line | rebuilt |")
+    print("| edit | to preview (ms) | to first full pass (ms) | reload line | rebuilt (first repeat) |")
     print("| --- | ---: | ---: | --- | --- |")
     for name, (orig, alts) in edits.items():
         pre, full, line, rebuilt = [], [], "", ""
@@ -73,7 +73,9 @@ def main():
             open(scene, "w").write(new)
             cur = new
             _, line = wait("loaded")
-            _, rebuilt = wait("rebuilt:")
+            _, r_line = wait("rebuilt:")
+            if r == 0:
+                rebuilt = r_line  # the first edit to a new value: what a real edit rebuilds
             t1, _ = wait("preview")
             t2, _ = wait("pass 1:")
             wait("done:", 900)
