@@ -4,6 +4,7 @@
 mod batch;
 mod bench;
 mod brdf;
+mod plugins;
 mod render;
 mod tabulate;
 
@@ -33,6 +34,8 @@ enum Command {
     /// Measure error against time: RMSE to a high-spp reference over a ladder of sample counts,
     /// for each variant (sampling strategy, table or bake resolution, …), as CSV.
     Bench(bench::BenchArgs),
+    /// List the plugins, or show one's parameters; generate the Lua API docs and editor types.
+    Plugins(plugins::PluginsArgs),
 }
 
 /// Options shared by every command that loads a scene.
@@ -148,6 +151,7 @@ pub fn main() -> i32 {
         Command::Watch(a) => crate::watch::run(a),
         Command::Batch(a) => batch::run(a),
         Command::Bench(a) => bench::run(a),
+        Command::Plugins(a) => plugins::run(a),
     };
     match result {
         Ok(()) => 0,
