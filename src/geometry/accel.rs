@@ -32,23 +32,47 @@ pub enum Accel {
     Two(Bvh2),
 }
 
-/// An axis-aligned box from corners.
+/// An axis-aligned box from corners, padded by a few ulps of its coordinates: the compressed
+/// BVH's ray–box test misses rays that touch a box exactly on its boundary (through a mesh's
+/// extreme vertex or along its outermost edge), which would leak light through closed meshes.
 pub fn aabb((lo, hi): (Vec3, Vec3)) -> Aabb {
+    let pad = lo.abs().max(hi.abs()) * (8.0 * f32::EPSILON) + f32::MIN_POSITIVE;
     Aabb {
-        min: lo.into(),
-        max: hi.into(),
+        min: (lo - pad).into(),
+        max: (hi + pad).into(),
     }
 }
 
+/// The traversal parameter is the world distance divided by this (a power of two, so exact).
+///
+/// obvhs's compressed BVH culls every box that the ray leaves before t = 1e-4 (a fixed
+/// `EPSILON` in its box test), so geometry closer than that to a ray origin was invisible: at
+/// small scene scales bounce and shadow rays went through nearby surfaces (contact shadows,
+/// corners, closed meshes). Traversing with the direction scaled by this factor moves the cull
+/// down to world distances of 1e-4 · 2⁻²⁴ ≈ 6e-12.
+const T_SCALE: f32 = 1.0 / (1u32 << 24) as f32;
+
+/// The obvhs ray for `ray`: direction scaled by [`T_SCALE`] (so the traversal's t is the world
+/// distance / `T_SCALE`), with exact reciprocals (obvhs's own clamp components below 1.2e-7,
+/// which bends nearly axis-aligned rays in its box test).
 #[inline]
 fn to_bvh_ray(ray: &Ray) -> obvhs::ray::Ray {
     // `+ 0.0` turns −0.0 into +0.0: CwBvh traversal misses hits for −0.0 direction components.
-    obvhs::ray::Ray::new(
-        Vec3A::from(ray.o),
-        Vec3A::from(ray.d) + Vec3A::ZERO,
-        0.0,
-        ray.tmax,
-    )
+    let d = Vec3A::from(ray.d) * T_SCALE + Vec3A::ZERO;
+    let inv = |x: f32| {
+        if x.abs() < 1e-30 {
+            1e30f32.copysign(x)
+        } else {
+            1.0 / x
+        }
+    };
+    obvhs::ray::Ray {
+        origin: Vec3A::from(ray.o),
+        direction: d,
+        inv_direction: Vec3A::new(inv(d.x), inv(d.y), inv(d.z)),
+        tmin: 0.0,
+        tmax: ray.tmax / T_SCALE,
+    }
 }
 
 impl Accel {
@@ -80,7 +104,7 @@ impl Accel {
     #[inline]
     pub fn traverse(&self, ray: &Ray, mut hit: impl FnMut(usize, f32) -> f32) {
         let mut rh = obvhs::ray::RayHit::none();
-        let cb = |bray: &obvhs::ray::Ray, id: usize| hit(id, bray.tmax);
+        let cb = |bray: &obvhs::ray::Ray, id: usize| hit(id, bray.tmax * T_SCALE) / T_SCALE;
         match self {
             Accel::Cw(b) => b.ray_traverse(to_bvh_ray(ray), &mut rh, cb),
             Accel::Two(b) => b.ray_traverse(to_bvh_ray(ray), &mut rh, cb),
@@ -89,7 +113,8 @@ impl Accel {
 
     /// Any-hit traversal: whether some primitive's distance (from `hit(id)`) is below tmax.
     #[inline]
-    pub fn any(&self, ray: &Ray, hit: impl FnMut(&obvhs::ray::Ray, usize) -> f32) -> bool {
+    pub fn any(&self, ray: &Ray, mut hit: impl FnMut(&obvhs::ray::Ray, usize) -> f32) -> bool {
+        let hit = |bray: &obvhs::ray::Ray, id: usize| hit(bray, id) / T_SCALE;
         !match self {
             Accel::Cw(b) => b.ray_traverse_miss(to_bvh_ray(ray), hit),
             Accel::Two(b) => b.ray_traverse_miss(to_bvh_ray(ray), hit),

@@ -10,9 +10,26 @@ use crate::math::Vec3;
 #[derive(Clone, Copy, Debug)]
 struct Tri {
     p0: Vec3,
-    e1: Vec3,
-    e2: Vec3,
+    p1: Vec3,
+    p2: Vec3,
     index: u32,
+}
+
+/// Height over longest edge below which a triangle counts as a sliver.
+const SLIVER: f64 = 1e-5;
+
+/// Whether a triangle is (numerically) a segment or a point: zero-area triangles, duplicate
+/// vertices, and collinear corners that f32 rounding made a hair apart. Such a triangle has no
+/// well-defined plane, and ray tests return wrong distances near it (false occluders), so it is
+/// left out of the BVH; it covers no area.
+fn is_sliver(a: Vec3, b: Vec3, c: Vec3) -> bool {
+    let (a, b, c) = (a.as_dvec3(), b.as_dvec3(), c.as_dvec3());
+    let twice_area = (b - a).cross(c - a).length();
+    let longest = (b - a)
+        .length_squared()
+        .max((c - a).length_squared())
+        .max((c - b).length_squared());
+    !(twice_area > SLIVER * longest)
 }
 
 /// A mesh ready for ray queries.
@@ -38,10 +55,13 @@ impl MeshBvh {
             let (l, h) = (a.min(b).min(c), a.max(b).max(c));
             lo = lo.min(l);
             hi = hi.max(h);
+            if is_sliver(a, b, c) {
+                continue;
+            }
             tris.push(Tri {
                 p0: a,
-                e1: b - a,
-                e2: c - a,
+                p1: b,
+                p2: c,
                 index,
             });
             boxes.push(aabb((l, h)));
@@ -73,7 +93,7 @@ impl MeshBvh {
     #[inline]
     fn tri_t(&self, id: usize, ray: &Ray) -> (f32, f32, f32) {
         let t = &self.tris[id];
-        intersect_triangle(ray, t.p0, t.e1, t.e2).unwrap_or((f32::INFINITY, 0.0, 0.0))
+        intersect_triangle(ray, t.p0, t.p1, t.p2).unwrap_or((f32::INFINITY, 0.0, 0.0))
     }
 
     /// The closest triangle hit before `ray.tmax`.
