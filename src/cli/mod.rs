@@ -1,5 +1,5 @@
-//! The `lustre` command line: `render`, `brdf`, `tabulate`, `watch`, `batch` and `bench` (more
-//! subcommands arrive with their features).
+//! The `lustre` command line: `render`, `brdf`, `tabulate`, `watch`, `batch`, `bench` and
+//! `plugins`.
 
 mod batch;
 mod bench;
