@@ -118,16 +118,32 @@ pub fn errors(img: &Image, reference: &Image) -> Result<(f64, f64)> {
     Ok(((se / n).sqrt(), rel / n))
 }
 
-/// CPU time of this process so far (all threads, from `/proc/self/task/*/schedstat`, in
-/// nanoseconds), or `None` off Linux. Unlike wall time it does not grow when other processes
-/// share the cores, so error-against-time curves measured on a busy machine stay comparable.
-fn cpu_seconds() -> Option<f64> {
-    let mut ns = 0u64;
+/// CPU time of each thread of this process (from `/proc/self/task/*/schedstat`, in
+/// nanoseconds, by thread id), or `None` off Linux. Unlike wall time it does not grow when other
+/// processes share the cores, so error-against-time curves measured on a busy machine stay
+/// comparable.
+fn thread_cpu() -> Option<std::collections::HashMap<String, u64>> {
+    let mut out = std::collections::HashMap::new();
     for t in std::fs::read_dir("/proc/self/task").ok()? {
-        let stat = std::fs::read_to_string(t.ok()?.path().join("schedstat")).ok()?;
-        ns += stat.split_whitespace().next()?.parse::<u64>().ok()?;
+        let t = t.ok()?;
+        let stat = std::fs::read_to_string(t.path().join("schedstat")).ok()?;
+        let ns = stat.split_whitespace().next()?.parse::<u64>().ok()?;
+        out.insert(t.file_name().to_string_lossy().into_owned(), ns);
     }
-    Some(ns as f64 * 1e-9)
+    Some(out)
+}
+
+/// Seconds of CPU the threads spent between two [`thread_cpu`] readings (threads that exited in
+/// between are not counted; new ones count from zero), never negative.
+fn cpu_between(
+    before: &std::collections::HashMap<String, u64>,
+    after: &std::collections::HashMap<String, u64>,
+) -> f64 {
+    after
+        .iter()
+        .map(|(tid, ns)| ns.saturating_sub(before.get(tid).copied().unwrap_or(0)))
+        .sum::<u64>() as f64
+        * 1e-9
 }
 
 fn render_once(
@@ -146,7 +162,7 @@ fn render_once(
         progress: false,
     };
     let t1 = Instant::now();
-    let c1 = cpu_seconds();
+    let c1 = thread_cpu();
     let (img, stats) = render(
         &l.scene,
         &l.camera,
@@ -156,8 +172,8 @@ fn render_once(
         &ropts,
     );
     let wall = t1.elapsed().as_secs_f64();
-    let cpu = match (c1, cpu_seconds()) {
-        (Some(a), Some(b)) => b - a,
+    let cpu = match (c1, thread_cpu()) {
+        (Some(a), Some(b)) => cpu_between(&a, &b),
         _ => f64::NAN,
     };
     Ok((img, load_s, wall, cpu, stats.nan_samples))
