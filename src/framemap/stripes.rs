@@ -15,9 +15,52 @@ use std::sync::Arc;
 
 /// Alternating stripes of two tangent directions.
 pub struct Stripes {
+    pattern: Pattern,
+    tangents: [Vec3; 2],
+}
+
+/// `count`, shared with the `stripes` color map so color and frame patterns line up.
+pub const COUNT: Param = Param::number(
+    "count",
+    Range::POSITIVE,
+    8.0,
+    "stripes per unit of the parameter",
+);
+
+/// `direction`, shared with the `stripes` color map.
+pub const DIRECTION: Param = Param::choice(
+    "direction",
+    &["u", "v"],
+    "the parameter the stripes alternate along",
+);
+
+/// Where a uv falls in a stripe pattern: the `count` and `direction` parameters.
+#[derive(Clone, Copy, Debug)]
+pub struct Pattern {
     count: f32,
     along_v: bool,
-    tangents: [Vec3; 2],
+}
+
+impl Pattern {
+    /// Reads `count` and `direction`.
+    pub fn read(p: &mut Params) -> Result<Pattern> {
+        Ok(Pattern {
+            count: p.number("count")? as f32,
+            along_v: p.choice("direction")? == "v",
+        })
+    }
+
+    /// The position across the stripes, in stripe widths.
+    #[inline]
+    pub fn position(&self, uv: Vec2) -> f32 {
+        (if self.along_v { uv.y } else { uv.x }) * self.count
+    }
+
+    /// Which stripe (0 or 1) the position `x` falls in.
+    #[inline]
+    pub fn stripe_at(x: f32) -> usize {
+        (x.floor() as i64).rem_euclid(2) as usize
+    }
 }
 
 /// The registered plugin and its parameters.
@@ -25,17 +68,8 @@ pub const ENTRY: Entry<FrameMapRef> = Entry {
     name: "stripes",
     doc: "alternating tangent directions on stripes (the paper's Fig. 5)",
     params: &[
-        Param::number(
-            "count",
-            Range::POSITIVE,
-            8.0,
-            "stripes per unit of the parameter",
-        ),
-        Param::choice(
-            "direction",
-            &["u", "v"],
-            "the parameter the stripes alternate along",
-        ),
+        COUNT,
+        DIRECTION,
         Param::new(
             "angles",
             Type::Numbers(2, "{a, b}"),
@@ -50,23 +84,17 @@ pub const ENTRY: Entry<FrameMapRef> = Entry {
 
 /// Builds a [`Stripes`] from its parameters.
 pub fn build(p: &mut Params) -> Result<FrameMapRef> {
-    let count = p.number("count")? as f32;
-    let along_v = p.choice("direction")? == "v";
+    let pattern = Pattern::read(p)?;
     let angles = p.numbers_or_default("angles")?;
     let tangents = [0, 1].map(|i| rotated_tangent((angles[i] as f32).to_radians()));
-    Ok(Arc::new(Stripes {
-        count,
-        along_v,
-        tangents,
-    }))
+    Ok(Arc::new(Stripes { pattern, tangents }))
 }
 
 impl Stripes {
     /// Which stripe (0 or 1) the parameter value falls in.
     #[inline]
     pub fn stripe(&self, uv: Vec2) -> usize {
-        let x = if self.along_v { uv.y } else { uv.x };
-        ((x * self.count).floor() as i64).rem_euclid(2) as usize
+        Pattern::stripe_at(self.pattern.position(uv))
     }
 }
 

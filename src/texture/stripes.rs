@@ -8,6 +8,7 @@
 //! - `b` (color, default `{0.1, 0.1, 0.1}`): the color of odd stripes.
 
 use super::{ColorMap, ColorMapRef};
+use crate::framemap::stripes::{Pattern, COUNT, DIRECTION};
 use crate::math::{Rgb, Vec2};
 use crate::plugin::{Default, Entry, Param, Range, Type};
 use crate::scene::params::Params;
@@ -16,8 +17,7 @@ use std::sync::Arc;
 
 /// Two colors on alternating stripes.
 pub struct Stripes {
-    count: f32,
-    along_v: bool,
+    pattern: Pattern,
     colors: [Rgb; 2],
 }
 
@@ -26,17 +26,8 @@ pub const ENTRY: Entry<ColorMapRef> = Entry {
     name: "stripes",
     doc: "two colors on alternating stripes along u or v",
     params: &[
-        Param::number(
-            "count",
-            Range::POSITIVE,
-            8.0,
-            "stripes per unit of the parameter",
-        ),
-        Param::choice(
-            "direction",
-            &["u", "v"],
-            "the parameter the stripes alternate along",
-        ),
+        COUNT,
+        DIRECTION,
         Param::new(
             "a",
             Type::Color(Range::NON_NEGATIVE),
@@ -57,23 +48,18 @@ pub const ENTRY: Entry<ColorMapRef> = Entry {
 
 /// Builds a [`Stripes`] from its parameters.
 pub fn build(p: &mut Params) -> Result<ColorMapRef> {
-    let count = p.number("count")? as f32;
-    let along_v = p.choice("direction")? == "v";
+    let pattern = Pattern::read(p)?;
     let colors = [p.color("a")?, p.color("b")?];
-    Ok(Arc::new(Stripes {
-        count,
-        along_v,
-        colors,
-    }))
+    Ok(Arc::new(Stripes { pattern, colors }))
 }
 
 impl ColorMap for Stripes {
     fn eval(&self, uv: Vec2) -> Rgb {
-        let x = if self.along_v { uv.y } else { uv.x } * self.count;
+        let x = self.pattern.position(uv);
         if !x.is_finite() {
             return self.colors[0];
         }
-        self.colors[(x.floor() as i64).rem_euclid(2) as usize]
+        self.colors[Pattern::stripe_at(x)]
     }
 
     fn max_value(&self) -> Option<Rgb> {
