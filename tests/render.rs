@@ -262,3 +262,87 @@ fn sixteen_samples_fill_a_four_by_four_grid_in_every_pixel() {
         }
     }
 }
+
+const SELECTION: &str = r#"
+return {
+  film = { width = 32, height = 24 },
+  camera = { origin = {0, 2, 6}, target = {0, 0.6, 0}, fov = 50 },
+  integrator = { type = "path", max_depth = 4, light_selection = "SELECTION" },
+  lights = {
+    { type = "point", position = {-2.5, 3, 1}, intensity = {20, 18, 16} },
+    { type = "area", radiance = {40, 40, 40}, shape = { type = "rectangle",
+      to_world = { {scale = 0.5}, {rotate = {1, 0, 0, 90}}, {translate = {1.5, 3, 0}} } } },
+    { type = "area", radiance = {6, 3, 1}, shape = { type = "sphere", center = {2.2, 0.4, 1.2}, radius = 0.2 } },
+    { type = "constant", radiance = {0.05, 0.06, 0.08} },
+  },
+  materials = {
+    floor = { type = "lambert", reflectance = {0.5, 0.5, 0.5} },
+    steel = { type = "microfacet", alpha_u = 0.08, alpha_v = 0.3, reflectance = {0.9, 0.9, 0.9} },
+    red = { type = "lambert", reflectance = {0.7, 0.2, 0.1} },
+  },
+  shapes = {
+    { type = "rectangle", to_world = { {scale = 5}, {rotate = {1, 0, 0, -90}} }, material = "floor" },
+    { type = "sphere", center = {-0.8, 0.7, 0}, radius = 0.7, material = "steel",
+      to_world = { {rotate = {1, 0, 0, -90}} } },
+    { type = "sphere", center = {0.9, 0.5, 0.3}, radius = 0.5, material = "red" },
+  },
+}
+"#;
+
+/// Root-mean-square difference of two images.
+fn rmse(a: &lustre::film::Image, b: &lustre::film::Image) -> f32 {
+    let sum: f32 = a
+        .pixels
+        .iter()
+        .zip(&b.pixels)
+        .map(|(x, y)| (*x - *y).length_squared())
+        .sum();
+    (sum / (3 * a.pixels.len()) as f32).sqrt()
+}
+
+#[test]
+fn importance_light_selection_is_unbiased_and_less_noisy_than_uniform() {
+    // Point, rectangle, sphere and environment lights over Lambert and anisotropic GGX: the
+    // per-point light choice must converge to the uniform choice's image, with less error.
+    let dir = tempfile::tempdir().unwrap();
+    let scene =
+        |sel: &str, name: &str| write(dir.path(), name, &SELECTION.replace("SELECTION", sel));
+    let (uniform, importance) = (scene("uniform", "u.lua"), scene("importance", "i.lua"));
+    let (reference, st) = render_file(&uniform, 4096, 99, 2);
+    assert_eq!(st.nan_samples, 0);
+    let (conv, st) = render_file(&importance, 1024, 5, 2);
+    assert_eq!(st.nan_samples, 0);
+    let (m_ref, m_imp) = (reference.mean(), conv.mean());
+    let rel = ((m_imp - m_ref).abs() / m_ref).max_element();
+    assert!(
+        rel < 0.01,
+        "image means: importance {m_imp} vs uniform {m_ref} ({rel})"
+    );
+    // Block means (8 × 8 pixels) agree too: no region is biased.
+    for by in 0..3 {
+        for bx in 0..4 {
+            let block = |img: &lustre::film::Image| {
+                let mut s = lustre::math::Rgb::ZERO;
+                for y in by * 8..by * 8 + 8 {
+                    for x in bx * 8..bx * 8 + 8 {
+                        s += img.get(x, y);
+                    }
+                }
+                s / 64.0
+            };
+            let (a, b) = (block(&conv), block(&reference));
+            let rel = ((a - b).abs() / b.max(lustre::math::Rgb::splat(0.02))).max_element();
+            assert!(rel < 0.05, "block ({bx}, {by}): {a} vs {b} ({rel})");
+        }
+    }
+    // At equal spp the importance choice is closer to the reference, for two seeds.
+    for seed in [1, 2] {
+        let (u, _) = render_file(&uniform, 64, seed, 2);
+        let (i, _) = render_file(&importance, 64, seed, 2);
+        let (eu, ei) = (rmse(&u, &reference), rmse(&i, &reference));
+        assert!(
+            ei < 0.9 * eu,
+            "seed {seed}: RMSE importance {ei} vs uniform {eu}"
+        );
+    }
+}

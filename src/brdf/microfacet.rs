@@ -473,7 +473,7 @@ impl Brdf for Microfacet {
     }
 
     fn needs_uv(&self) -> bool {
-        self.needs_frame() || !self.reflectance.is_constant()
+        !self.reflectance.is_constant()
     }
 
     fn albedo(&self, uv: Vec2) -> Rgb {

@@ -40,9 +40,15 @@ pub trait Brdf: Send + Sync {
     fn needs_frame(&self) -> bool {
         false
     }
-    /// Whether the BRDF reads `uv` (color maps) or the tangent: only then do hits compute them.
+    /// Whether the BRDF reads `uv` (color maps): only then do hits compute it (the tangent
+    /// alone, for [`Brdf::needs_frame`], is cheaper).
     fn needs_uv(&self) -> bool {
-        self.needs_frame()
+        false
+    }
+    /// Whether the BRDF is constant over directions (Lambertian): light choice then needs no
+    /// BRDF evaluations.
+    fn is_diffuse(&self) -> bool {
+        false
     }
     /// Whether the BRDF is a Dirac delta (eval and pdf are zero; only sampling works).
     fn is_delta(&self) -> bool {

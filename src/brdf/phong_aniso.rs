@@ -356,7 +356,7 @@ impl Brdf for PhongAniso {
     }
 
     fn needs_uv(&self) -> bool {
-        self.needs_frame() || self.constant.is_none()
+        self.constant.is_none()
     }
 
     fn albedo(&self, uv: Vec2) -> Rgb {

@@ -95,6 +95,16 @@ impl GeometryBuilder {
             boxes.push(aabb(b));
         }
         let bvh = Accel::build(kind, &boxes, &mut top, FLAT_MAX);
+        let mut flat = Flat::default();
+        if bvh.is_none() {
+            for &shape in &top {
+                match self.shapes[shape as usize] {
+                    ShapeRef::Sphere(i) => flat.spheres.push((shape, i)),
+                    ShapeRef::Rect(i) => flat.rects.push((shape, i)),
+                    ShapeRef::Mesh(i) => flat.meshes.push((shape, i)),
+                }
+            }
+        }
         Geometry {
             spheres: self.spheres,
             rects: self.rects,
@@ -102,8 +112,18 @@ impl GeometryBuilder {
             shapes: self.shapes,
             top,
             bvh,
+            flat,
         }
     }
+}
+
+/// The top-level shapes by kind, for scenes small enough to skip the top BVH: one tight loop
+/// per kind instead of a dispatch per shape. Entries are (shape index, index within its kind).
+#[derive(Default)]
+struct Flat {
+    spheres: Vec<(u32, u32)>,
+    rects: Vec<(u32, u32)>,
+    meshes: Vec<(u32, u32)>,
 }
 
 /// The scene's geometry, ready for ray queries.
@@ -119,6 +139,7 @@ pub struct Geometry {
     /// Shape indices of the top level, in BVH order.
     top: Vec<u32>,
     bvh: Option<Accel>,
+    flat: Flat,
 }
 
 /// A top-level hit: distance, shape, and (for meshes) triangle and barycentrics.
@@ -170,10 +191,24 @@ impl Geometry {
         let mut r = *ray;
         match &self.bvh {
             None => {
-                for &shape in &self.top {
-                    if let Some(h) = self.shape_hit(shape, &r, false) {
-                        r.tmax = h.0;
-                        best = Some(h);
+                for &(shape, i) in &self.flat.spheres {
+                    let t = self.spheres[i as usize].intersect_t(&r);
+                    if t < r.tmax {
+                        r.tmax = t;
+                        best = Some((t, shape, 0, 0.0, 0.0));
+                    }
+                }
+                for &(shape, i) in &self.flat.rects {
+                    let t = self.rects[i as usize].intersect_t(&r);
+                    if t < r.tmax {
+                        r.tmax = t;
+                        best = Some((t, shape, 0, 0.0, 0.0));
+                    }
+                }
+                for &(shape, i) in &self.flat.meshes {
+                    if let Some((t, tri, b1, b2)) = self.meshes[i as usize].intersect(&r) {
+                        r.tmax = t;
+                        best = Some((t, shape, tri, b1, b2));
                     }
                 }
             }
@@ -223,10 +258,32 @@ impl Geometry {
         }
     }
 
+    /// Computes ∂p/∂u of a hit whose uvs are pending, leaving them pending (cheaper than
+    /// [`Geometry::fill_uv`]: no inverse trigonometry).
+    #[inline]
+    pub fn fill_tangent(&self, hit: &mut Hit) {
+        if let Some(po) = hit.uv_pending {
+            if let ShapeRef::Sphere(i) = self.shapes[hit.shape as usize] {
+                hit.dpdu = self.spheres[i as usize].dpdu(po);
+            }
+        }
+    }
+
     /// Whether anything blocks `ray` before `ray.tmax`.
     pub fn occluded(&self, ray: &Ray) -> bool {
         match &self.bvh {
-            None => self.top.iter().any(|&s| self.shape_blocks(s, ray)),
+            None => {
+                let f = &self.flat;
+                f.spheres
+                    .iter()
+                    .any(|&(_, i)| self.spheres[i as usize].intersect_t(ray) < ray.tmax)
+                    || f.rects
+                        .iter()
+                        .any(|&(_, i)| self.rects[i as usize].intersect_t(ray) < ray.tmax)
+                    || f.meshes
+                        .iter()
+                        .any(|&(_, i)| self.meshes[i as usize].occluded(ray))
+            }
             Some(bvh) => bvh.any(ray, |_, id| {
                 if self.shape_blocks(self.top[id], ray) {
                     0.0

@@ -19,6 +19,8 @@ pub struct Rectangle {
     /// Dual basis: a = (p − c)·dx, b = (p − c)·dy.
     dx: Vec3,
     dy: Vec3,
+    /// Area of the parallelogram.
+    pub area: f32,
 }
 
 impl Rectangle {
@@ -40,6 +42,7 @@ impl Rectangle {
             n,
             dx,
             dy,
+            area: 4.0 * cr.length(),
         }
     }
 
@@ -51,7 +54,7 @@ impl Rectangle {
 
     /// World-space area.
     pub fn area(&self) -> f32 {
-        4.0 * self.ex.cross(self.ey).length()
+        self.area
     }
 
     /// Nearest hit distance in (0, ray.tmax), or ∞.

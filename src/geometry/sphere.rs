@@ -19,6 +19,9 @@ pub struct Sphere {
     pub center: Vec3,
     /// World-space radius when the transform is a similarity.
     pub radius: Option<f32>,
+    /// The squared radius when the transform is a similarity to within a few ulps, so rays can
+    /// be intersected in world space (no transform per test); 0 otherwise.
+    world_r2: f32,
 }
 
 impl Sphere {
@@ -28,10 +31,23 @@ impl Sphere {
             * Affine3A::from_translation(center)
             * Affine3A::from_scale(Vec3::splat(radius));
         let t = Transform::new(m);
+        let radius = t.uniform_scale();
+        let axes = [m.matrix3.x_axis, m.matrix3.y_axis, m.matrix3.z_axis];
+        let exact = radius.is_some_and(|r| {
+            let tol = 8.0 * f32::EPSILON * r;
+            axes.iter().all(|a| (a.length() - r).abs() <= tol)
+                && axes[0].dot(axes[1]).abs() <= tol * r
+                && axes[0].dot(axes[2]).abs() <= tol * r
+                && axes[1].dot(axes[2]).abs() <= tol * r
+        });
         Sphere {
             to_object: m.inverse(),
             center: t.point(Vec3::ZERO),
-            radius: t.uniform_scale(),
+            radius,
+            world_r2: match radius {
+                Some(r) if exact && (r * r).is_normal() => r * r,
+                _ => 0.0,
+            },
             to_world: t,
         }
     }
@@ -51,14 +67,22 @@ impl Sphere {
     /// Nearest hit distance in (0, ray.tmax), or ∞.
     #[inline]
     pub fn intersect_t(&self, ray: &Ray) -> f32 {
-        let o = self.to_object.transform_point3(ray.o);
-        let d = self.to_object.transform_vector3(ray.d);
+        // In world space when the transform is a similarity, else in object space (unit sphere).
+        let (o, d, r2) = if self.world_r2 > 0.0 {
+            (ray.o - self.center, ray.d, self.world_r2)
+        } else {
+            (
+                self.to_object.transform_point3(ray.o),
+                self.to_object.transform_vector3(ray.d),
+                1.0,
+            )
+        };
         // Numerically robust quadratic (Haines et al., Ray Tracing Gems ch. 7): the discriminant
         // from the distance of the center to the ray's line instead of b² − 4ac.
         let a = d.length_squared();
         let b = -o.dot(d);
         let l = o + (b / a) * d;
-        let disc = a * (1.0 - l.length_squared());
+        let disc = a * (r2 - l.length_squared());
         if disc < 0.0 {
             return f32::INFINITY;
         }
@@ -66,7 +90,7 @@ impl Sphere {
         let (t0, t1) = if q == 0.0 {
             (0.0, 0.0)
         } else {
-            ((o.length_squared() - 1.0) / q, q / a)
+            ((o.length_squared() - r2) / q, q / a)
         };
         let (t0, t1) = if t0 <= t1 { (t0, t1) } else { (t1, t0) };
         if t0 > 0.0 && t0 < ray.tmax {
@@ -78,6 +102,16 @@ impl Sphere {
         }
     }
 
+    /// World-space ∂p/∂u at the unit-sphere point `po` (the tangent alone, without trig).
+    pub fn dpdu(&self, po: Vec3) -> Vec3 {
+        self.to_world.vector(Self::dpdu_object(po))
+    }
+
+    #[inline]
+    fn dpdu_object(po: Vec3) -> Vec3 {
+        Vec3::new(-2.0 * PI * po.y, 2.0 * PI * po.x, 0.0)
+    }
+
     /// Parameterization at the unit-sphere point `po`: (uv, ∂p/∂u, ∂p/∂v) in world space.
     /// Only hits on materials that use uvs or a tangent pay for it (see [`Hit::uv_pending`]).
     pub fn uv_frame(&self, po: Vec3) -> (Vec2, Vec3, Vec3) {
@@ -86,7 +120,7 @@ impl Sphere {
         let cos_t = po.z.clamp(-1.0, 1.0);
         let uv = Vec2::new(phi / (2.0 * PI), cos_t.acos() / PI);
         let r = (po.x * po.x + po.y * po.y).sqrt();
-        let dpdu_o = Vec3::new(-2.0 * PI * po.y, 2.0 * PI * po.x, 0.0);
+        let dpdu_o = Self::dpdu_object(po);
         // ∂p/∂v = π (cos θ cos φ, cos θ sin φ, −sin θ), from the point itself (no trig).
         let dpdv_o = if r > 0.0 {
             PI * Vec3::new(cos_t * po.x / r, cos_t * po.y / r, -r)

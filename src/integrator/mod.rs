@@ -9,15 +9,19 @@
 //!   paths.
 //! - `strategy` (`"mis"` | `"brdf"` | `"light"`, default `"mis"`): which direct-light sampling
 //!   strategies are used (for benchmarks).
+//! - `light_selection` (`"importance"` | `"uniform"`, default `"importance"`): how next-event
+//!   estimation picks a light: by its estimated irradiance at the shading point (with a uniform
+//!   share), or uniformly as Mitsuba 3 does.
 
 pub mod aov;
 
 use crate::brdf::Brdf;
 use crate::framemap::perturb;
 use crate::geometry::{spawn_ray, Hit, Ray};
+use crate::light::select::{LightChoice, Selection};
 use crate::math::sampler::Sampler;
 use crate::math::sampling::power_heuristic;
-use crate::math::{max_channel, Frame, Rgb, Vec3};
+use crate::math::{luminance, max_channel, Frame, Rgb, Vec3};
 use crate::plugin::{Entry, Param, Range, Registry};
 use crate::scene::params::Params;
 use crate::scene::shading::{ShapeShading, Tangent};
@@ -96,8 +100,10 @@ pub(crate) fn surface_frame(
 ) -> (Vec3, Frame) {
     let shading = &scene.shape_shading[hit.shape as usize];
     let needs_frame = full || brdf.needs_frame() || shading.maps_frame();
-    if needs_frame || brdf.needs_uv() {
+    if full || brdf.needs_uv() || shading.maps_frame() {
         scene.geometry.fill_uv(hit);
+    } else if needs_frame {
+        scene.geometry.fill_tangent(hit);
     }
     let (mut ng, mut ns) = (hit.ng, hit.ns);
     if wi_world.dot(ng) < 0.0 {
@@ -135,6 +141,8 @@ pub struct Integrator {
     pub rr_depth: i32,
     /// Which sampling strategies next-event/BRDF sampling use (for benchmarks).
     pub strategy: Strategy,
+    /// How next-event estimation picks a light.
+    pub light_selection: Selection,
 }
 
 /// Sampling strategy for direct light.
@@ -160,6 +168,11 @@ const STRATEGY: Param = Param::choice(
     &["mis", "brdf", "light"],
     "direct-light sampling: both strategies by MIS, BRDF sampling only, light sampling only",
 );
+const LIGHT_SELECTION: Param = Param::choice(
+    "light_selection",
+    &["importance", "uniform"],
+    "how next-event estimation picks a light: by its estimated irradiance at the point (with a uniform share), or uniformly",
+);
 
 /// Every integrator, by scene name (the scene's `integrator` table; the default is `path`).
 pub static INTEGRATORS: Registry<Integrator> = Registry {
@@ -178,6 +191,7 @@ pub static INTEGRATORS: Registry<Integrator> = Registry {
                 ),
                 RR_DEPTH,
                 STRATEGY,
+                LIGHT_SELECTION,
             ],
             example: r#"{ type = "path", max_depth = 6 }"#,
             source: file!(),
@@ -195,6 +209,7 @@ pub static INTEGRATORS: Registry<Integrator> = Registry {
                 ),
                 RR_DEPTH,
                 STRATEGY,
+                LIGHT_SELECTION,
             ],
             example: r#"{ type = "direct" }"#,
             source: file!(),
@@ -220,11 +235,16 @@ impl Integrator {
             "brdf" => Strategy::Brdf,
             _ => Strategy::Light,
         };
+        let light_selection = match p.choice("light_selection")?.as_str() {
+            "uniform" => Selection::Uniform,
+            _ => Selection::Importance,
+        };
         Ok(Integrator {
             kind,
             max_depth,
             rr_depth,
             strategy,
+            light_selection,
         })
     }
 
@@ -238,11 +258,6 @@ impl Integrator {
     ) -> Rgb {
         let geo = &scene.geometry;
         let n_lights = scene.lights.len();
-        let select_pdf = if n_lights > 0 {
-            1.0 / n_lights as f32
-        } else {
-            0.0
-        };
         let max_depth = if self.max_depth < 0 {
             i32::MAX
         } else {
@@ -257,6 +272,8 @@ impl Integrator {
         let mut prev_delta = true;
         let mut prev_p = ray.o;
         let mut prev_ng = Vec3::Z;
+        // The light-choice probabilities at the previous vertex (for the light pdf in MIS).
+        let mut prev_choice = LightChoice::EMPTY;
         let direct_only = self.kind == Kind::Direct;
         let use_brdf_hits = self.strategy != Strategy::Light;
         let use_nee = self.strategy != Strategy::Brdf;
@@ -275,7 +292,7 @@ impl Integrator {
                             1.0
                         } else {
                             let lp = light.pdf(geo, prev_p, prev_ng, ray.d, Vec3::ZERO, Vec3::ZERO);
-                            power_heuristic(prev_pdf, lp * select_pdf)
+                            power_heuristic(prev_pdf, lp * prev_choice.prob(env as usize))
                         };
                         l += beta * *radiance * w;
                     }
@@ -297,7 +314,7 @@ impl Integrator {
                         1.0
                     } else {
                         let lp = light.pdf(geo, prev_p, prev_ng, ray.d, hit.p, hit.ng);
-                        power_heuristic(prev_pdf, lp * select_pdf)
+                        power_heuristic(prev_pdf, lp * prev_choice.prob(light_id as usize))
                     };
                     l += beta * le * w;
                 }
@@ -320,12 +337,34 @@ impl Integrator {
             // stratification of the pair carries over to every light.
             let u_nee = sampler.next_2d();
             if !is_delta && n_lights > 0 && use_nee {
-                let scaled = u_nee.x * n_lights as f32;
-                let idx = (scaled as usize).min(n_lights - 1);
-                let u_pos = crate::math::Vec2::new(
-                    (scaled - idx as f32).clamp(0.0, 1.0 - f32::EPSILON / 2.0),
-                    u_nee.y,
+                // Non-diffuse BRDFs weight point lights by their reflectance towards them.
+                let albedo = if brdf.is_diffuse() {
+                    0.0
+                } else {
+                    luminance(brdf.albedo(hit.uv))
+                };
+                let response = |w: Vec3| {
+                    let f = luminance(brdf.eval(wi, frame.to_local(w), hit.uv));
+                    (f * std::f32::consts::PI / albedo).min(1e6)
+                };
+                let response: Option<&dyn Fn(Vec3) -> f32> =
+                    (albedo > 0.0).then_some(&response as &dyn Fn(Vec3) -> f32);
+                prev_choice = LightChoice::at(
+                    &scene.lights,
+                    geo,
+                    hit.p,
+                    ng,
+                    self.light_selection,
+                    response,
                 );
+            }
+            let chosen = if !is_delta && use_nee {
+                prev_choice.choose(u_nee.x)
+            } else {
+                None
+            };
+            if let Some((idx, select_pdf, ux)) = chosen {
+                let u_pos = crate::math::Vec2::new(ux, u_nee.y);
                 let light = &scene.lights[idx];
                 if let Some(ls) = light.sample(geo, hit.p, ng, u_pos) {
                     let wo = frame.to_local(ls.wi);

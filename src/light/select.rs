@@ -1,0 +1,321 @@
+//! Choosing the light for next-event estimation: by a cheap estimate of each light's unshadowed
+//! irradiance at the shading point, mixed with a uniform share (defensive sampling), or uniformly.
+//!
+//! A light gets probability zero only where it provably adds nothing through next-event
+//! estimation or MIS: a point light or an area light entirely below the shading point's tangent
+//! plane, or the shading point behind a one-sided emitter. Every other light keeps at least the
+//! uniform share, so no estimate, however poor, can make the estimator biased.
+
+use super::Light;
+use crate::geometry::bvh::{Geometry, ShapeRef};
+use crate::math::{luminance, Vec3, PI};
+
+/// Lights beyond which the per-point estimate is skipped and lights are chosen uniformly (the
+/// estimate costs one pass over the lights per vertex).
+pub const MAX_ESTIMATED: usize = 16;
+
+/// Share of the probability spread uniformly over the lights that can contribute.
+const DEFENSIVE: f32 = 0.1;
+
+/// How next-event estimation picks a light.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Selection {
+    /// Proportional to the estimated irradiance at the shading point (plus a uniform share).
+    Importance,
+    /// Uniformly (as Mitsuba 3).
+    Uniform,
+}
+
+/// The light-choice probabilities at one shading point.
+#[derive(Clone, Copy, Debug)]
+pub struct LightChoice {
+    /// Probability per light (only the first `n` entries are used when `estimated`).
+    probs: [f32; MAX_ESTIMATED],
+    /// Number of lights.
+    n: usize,
+    /// Whether `probs` holds per-point estimates (else the choice is uniform).
+    estimated: bool,
+}
+
+impl LightChoice {
+    /// No lights, or nothing chosen yet.
+    pub const EMPTY: LightChoice = LightChoice {
+        probs: [0.0; MAX_ESTIMATED],
+        n: 0,
+        estimated: false,
+    };
+
+    /// The probabilities at `p`, whose oriented geometric normal `ng` faces the lit side.
+    /// `response`, for non-diffuse BRDFs, gives the BRDF's reflectance towards a world
+    /// direction relative to its albedo (π f / albedo): point lights, whose direction is exact,
+    /// are weighted by it.
+    pub fn at(
+        lights: &[Light],
+        geo: &Geometry,
+        p: Vec3,
+        ng: Vec3,
+        selection: Selection,
+        response: Option<&dyn Fn(Vec3) -> f32>,
+    ) -> LightChoice {
+        let n = lights.len();
+        if selection == Selection::Uniform || n <= 1 || n > MAX_ESTIMATED {
+            return LightChoice {
+                probs: [0.0; MAX_ESTIMATED],
+                n,
+                estimated: false,
+            };
+        }
+        let mut probs = [0.0f32; MAX_ESTIMATED];
+        let (mut total, mut live) = (0.0f32, 0usize);
+        for (w, light) in probs.iter_mut().zip(lights) {
+            *w = estimate(light, geo, p, ng);
+            if let (Some(f), Light::Point { position, .. }) = (response, light) {
+                if *w > 0.0 {
+                    *w *= f((*position - p).normalize());
+                }
+            }
+            if *w > 0.0 {
+                total += *w;
+                live += 1;
+            }
+        }
+        if live == 0 {
+            return LightChoice {
+                probs,
+                n,
+                estimated: true,
+            };
+        }
+        let share = DEFENSIVE / live as f32;
+        let scale = (1.0 - DEFENSIVE) / total;
+        for w in probs.iter_mut().take(n) {
+            if *w > 0.0 {
+                *w = *w * scale + share;
+            }
+        }
+        LightChoice {
+            probs,
+            n,
+            estimated: true,
+        }
+    }
+
+    /// The probability of choosing light `i`.
+    #[inline]
+    pub fn prob(&self, i: usize) -> f32 {
+        if self.estimated {
+            self.probs[i]
+        } else if self.n > 0 {
+            1.0 / self.n as f32
+        } else {
+            0.0
+        }
+    }
+
+    /// Chooses a light from `u` ∈ [0, 1): (index, probability, `u` rescaled to [0, 1) within
+    /// the chosen light's interval, so the sample's stratification carries over). `None` when
+    /// no light can contribute.
+    #[inline]
+    pub fn choose(&self, u: f32) -> Option<(usize, f32, f32)> {
+        let below_one = |x: f32| x.clamp(0.0, 1.0 - f32::EPSILON / 2.0);
+        if self.n == 0 {
+            return None;
+        }
+        if !self.estimated {
+            let scaled = u * self.n as f32;
+            let i = (scaled as usize).min(self.n - 1);
+            return Some((i, 1.0 / self.n as f32, below_one(scaled - i as f32)));
+        }
+        let mut lo = 0.0f32;
+        let mut last = None;
+        for (i, &p) in self.probs.iter().enumerate().take(self.n) {
+            if p <= 0.0 {
+                continue;
+            }
+            if u < lo + p {
+                return Some((i, p, below_one((u - lo) / p)));
+            }
+            lo += p;
+            last = Some((i, p));
+        }
+        // Rounding left `u` past the last interval: it belongs to the last live light.
+        last.map(|(i, p)| (i, p, below_one((u - (lo - p)) / p)))
+    }
+}
+
+/// A cheap estimate of the unshadowed irradiance (luminance) light `light` sends to `p` with
+/// normal `ng`; zero only where the light cannot contribute at all.
+fn estimate(light: &Light, geo: &Geometry, p: Vec3, ng: Vec3) -> f32 {
+    match light {
+        Light::Point {
+            position,
+            intensity,
+        } => {
+            let d = *position - p;
+            let d2 = d.length_squared();
+            let cos = ng.dot(d);
+            if cos <= 0.0 || d2 == 0.0 {
+                return 0.0;
+            }
+            luminance(*intensity) * cos / (d2 * d2.sqrt())
+        }
+        Light::Constant { radiance } => luminance(*radiance) * PI,
+        Light::Area { shape, radiance } => {
+            let l = luminance(*radiance);
+            match geo.shapes[*shape as usize] {
+                ShapeRef::Rect(i) => {
+                    let r = &geo.rects[i as usize];
+                    let to_p = p - r.c;
+                    let h = to_p.dot(r.n);
+                    if h <= 0.0 {
+                        return 0.0; // behind (or in) the one-sided emitter's plane
+                    }
+                    // The rectangle is convex, so it rises above the tangent plane iff a corner
+                    // does; the highest corner is at ng·(c − p) + |ng·ex| + |ng·ey|.
+                    let up = -ng.dot(to_p) + ng.dot(r.ex).abs() + ng.dot(r.ey).abs();
+                    if up <= 0.0 {
+                        return 0.0;
+                    }
+                    let d2 = to_p.length_squared();
+                    let inv_d = d2.sqrt().recip();
+                    let cos_s = (up * inv_d).min(1.0);
+                    // Solid angle ≈ A cos_l / d², capped at the hemisphere's projected π.
+                    let solid = (r.area * h * inv_d / d2).min(PI);
+                    l * solid * cos_s
+                }
+                ShapeRef::Sphere(i) => {
+                    let s = &geo.spheres[i as usize];
+                    let Some(rad) = s.radius else {
+                        return 0.0; // not sampled (an ellipsoid): BRDF sampling finds it
+                    };
+                    let to_c = s.center - p;
+                    let d2 = to_c.length_squared();
+                    if d2 <= rad * rad {
+                        return 0.0;
+                    }
+                    let d = d2.sqrt();
+                    let above = ng.dot(to_c) + rad;
+                    if above <= 0.0 {
+                        return 0.0;
+                    }
+                    let cos_s = (above / d).min(1.0);
+                    l * PI * (rad * rad / d2) * cos_s
+                }
+                ShapeRef::Mesh(_) => 0.0, // not sampled: BRDF sampling finds it
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::bvh::GeometryBuilder;
+    use crate::geometry::rectangle::Rectangle;
+    use crate::geometry::transform::Transform;
+    use crate::math::Rgb;
+    use glam::Affine3A;
+
+    fn scene() -> (Vec<Light>, Geometry) {
+        let mut b = GeometryBuilder::default();
+        // A downward-facing unit-half-size rectangle at height 4.
+        let m = Affine3A::from_translation(Vec3::new(0.0, 4.0, 0.0))
+            * Affine3A::from_rotation_x(std::f32::consts::FRAC_PI_2);
+        let rect = b.add_rect(Rectangle::new(&Transform::new(m)));
+        let lights = vec![
+            Light::Point {
+                position: Vec3::new(3.0, 3.0, 0.0),
+                intensity: Rgb::splat(10.0),
+            },
+            Light::Area {
+                shape: rect,
+                radiance: Rgb::splat(5.0),
+            },
+            Light::Constant {
+                radiance: Rgb::splat(0.1),
+            },
+        ];
+        (lights, b.build())
+    }
+
+    #[test]
+    fn probabilities_sum_to_one_and_keep_a_uniform_share() {
+        let (lights, geo) = scene();
+        let c = LightChoice::at(
+            &lights,
+            &geo,
+            Vec3::ZERO,
+            Vec3::Y,
+            Selection::Importance,
+            None,
+        );
+        let sum: f32 = (0..3).map(|i| c.prob(i)).sum();
+        assert!((sum - 1.0).abs() < 1e-5, "{sum}");
+        for i in 0..3 {
+            assert!(
+                c.prob(i) >= DEFENSIVE / 3.0 - 1e-6,
+                "light {i}: {}",
+                c.prob(i)
+            );
+        }
+        // The bright area light overhead outweighs the dim sky.
+        assert!(c.prob(1) > c.prob(2));
+    }
+
+    #[test]
+    fn lights_that_cannot_contribute_get_zero() {
+        let (lights, geo) = scene();
+        // Facing down, below both the point light and the rectangle: only the sky... which
+        // also counts (it surrounds the point), so the two others must be exactly zero.
+        let c = LightChoice::at(
+            &lights,
+            &geo,
+            Vec3::ZERO,
+            -Vec3::Y,
+            Selection::Importance,
+            None,
+        );
+        assert_eq!(c.prob(0), 0.0);
+        assert_eq!(c.prob(1), 0.0);
+        assert!((c.prob(2) - 1.0).abs() < 1e-6);
+        // Above the one-sided rectangle (behind it): zero for the rectangle.
+        let c = LightChoice::at(
+            &lights,
+            &geo,
+            Vec3::new(0.0, 6.0, 0.0),
+            Vec3::Y,
+            Selection::Importance,
+            None,
+        );
+        assert_eq!(c.prob(1), 0.0);
+    }
+
+    #[test]
+    fn choose_inverts_the_distribution_and_rescales_u() {
+        let (lights, geo) = scene();
+        let c = LightChoice::at(
+            &lights,
+            &geo,
+            Vec3::ZERO,
+            Vec3::Y,
+            Selection::Importance,
+            None,
+        );
+        let n = 100_000;
+        let mut counts = [0usize; 3];
+        for k in 0..n {
+            let u = (k as f32 + 0.5) / n as f32;
+            let (i, p, v) = c.choose(u).unwrap();
+            assert_eq!(p, c.prob(i));
+            assert!((0.0..1.0).contains(&v));
+            counts[i] += 1;
+        }
+        for (i, &k) in counts.iter().enumerate() {
+            assert!((k as f32 / n as f32 - c.prob(i)).abs() < 1e-3, "light {i}");
+        }
+        let u = LightChoice::at(&lights, &geo, Vec3::ZERO, Vec3::Y, Selection::Uniform, None);
+        assert_eq!(u.choose(0.5).unwrap().0, 1);
+        assert!((u.prob(2) - 1.0 / 3.0).abs() < 1e-7);
+        assert!(LightChoice::EMPTY.choose(0.3).is_none());
+    }
+}
