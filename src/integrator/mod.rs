@@ -350,8 +350,7 @@ impl Integrator {
                 let response: Option<&dyn Fn(Vec3) -> f32> =
                     (albedo > 0.0).then_some(&response as &dyn Fn(Vec3) -> f32);
                 prev_choice = LightChoice::at(
-                    &scene.lights,
-                    geo,
+                    &scene.light_estimators,
                     hit.p,
                     ng,
                     self.light_selection,

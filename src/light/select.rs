@@ -50,14 +50,13 @@ impl LightChoice {
     /// direction relative to its albedo (π f / albedo): point lights, whose direction is exact,
     /// are weighted by it.
     pub fn at(
-        lights: &[Light],
-        geo: &Geometry,
+        estimators: &[Estimator],
         p: Vec3,
         ng: Vec3,
         selection: Selection,
         response: Option<&dyn Fn(Vec3) -> f32>,
     ) -> LightChoice {
-        let n = lights.len();
+        let n = estimators.len();
         if selection == Selection::Uniform || n <= 1 || n > MAX_ESTIMATED {
             return LightChoice {
                 probs: [0.0; MAX_ESTIMATED],
@@ -67,11 +66,11 @@ impl LightChoice {
         }
         let mut probs = [0.0f32; MAX_ESTIMATED];
         let (mut total, mut live) = (0.0f32, 0usize);
-        for (w, light) in probs.iter_mut().zip(lights) {
-            *w = estimate(light, geo, p, ng);
-            if let (Some(f), Light::Point { position, .. }) = (response, light) {
+        for (w, e) in probs.iter_mut().zip(estimators) {
+            *w = e.estimate(p, ng);
+            if let (Some(f), Estimator::Point { p: q, .. }) = (response, e) {
                 if *w > 0.0 {
-                    *w *= f((*position - p).normalize());
+                    *w *= f((*q - p).normalize());
                 }
             }
             if *w > 0.0 {
@@ -143,66 +142,147 @@ impl LightChoice {
     }
 }
 
-/// A cheap estimate of the unshadowed irradiance (luminance) light `light` sends to `p` with
-/// normal `ng`; zero only where the light cannot contribute at all.
-fn estimate(light: &Light, geo: &Geometry, p: Vec3, ng: Vec3) -> f32 {
-    match light {
-        Light::Point {
-            position,
-            intensity,
-        } => {
-            let d = *position - p;
-            let d2 = d.length_squared();
-            let cos = ng.dot(d);
-            if cos <= 0.0 || d2 == 0.0 {
-                return 0.0;
-            }
-            luminance(*intensity) * cos / (d2 * d2.sqrt())
-        }
-        Light::Constant { radiance } => luminance(*radiance) * PI,
-        Light::Area { shape, radiance } => {
-            let l = luminance(*radiance);
-            match geo.shapes[*shape as usize] {
+/// What the per-point estimate needs of one light, precomputed once per scene (no lookups
+/// through the geometry per vertex).
+#[derive(Clone, Copy, Debug)]
+pub enum Estimator {
+    /// A point light: position and luminous intensity.
+    Point {
+        /// Position.
+        p: Vec3,
+        /// Luminance of the intensity.
+        lum: f32,
+    },
+    /// A one-sided rectangle: centre, front normal, half edges, luminance × area.
+    Rect {
+        /// Centre.
+        c: Vec3,
+        /// Front (emitting) normal.
+        n: Vec3,
+        /// Half edge along x.
+        ex: Vec3,
+        /// Half edge along y.
+        ey: Vec3,
+        /// Luminance of the radiance times the area.
+        lum_area: f32,
+        /// Luminance of the radiance times π (the irradiance cap).
+        lum_pi: f32,
+    },
+    /// A sphere emitting outwards: centre, radius², luminance × π.
+    Sphere {
+        /// Centre.
+        c: Vec3,
+        /// Squared radius.
+        r2: f32,
+        /// Luminance of the radiance times π.
+        lum_pi: f32,
+    },
+    /// An environment: luminance × π (its unoccluded irradiance).
+    Constant {
+        /// Luminance of the radiance times π.
+        lum_pi: f32,
+    },
+    /// Never chosen (not sampled by next-event estimation: BRDF sampling finds it).
+    Never,
+}
+
+impl Estimator {
+    /// The estimators of `lights`, in order.
+    pub fn for_lights(lights: &[Light], geo: &Geometry) -> Vec<Estimator> {
+        lights.iter().map(|l| Estimator::new(l, geo)).collect()
+    }
+
+    fn new(light: &Light, geo: &Geometry) -> Estimator {
+        match light {
+            Light::Point {
+                position,
+                intensity,
+            } => Estimator::Point {
+                p: *position,
+                lum: luminance(*intensity),
+            },
+            Light::Constant { radiance } => Estimator::Constant {
+                lum_pi: luminance(*radiance) * PI,
+            },
+            Light::Area { shape, radiance } => match geo.shapes[*shape as usize] {
                 ShapeRef::Rect(i) => {
                     let r = &geo.rects[i as usize];
-                    let to_p = p - r.c;
-                    let h = to_p.dot(r.n);
-                    if h <= 0.0 {
-                        return 0.0; // behind (or in) the one-sided emitter's plane
+                    Estimator::Rect {
+                        c: r.c,
+                        n: r.n,
+                        ex: r.ex,
+                        ey: r.ey,
+                        lum_area: luminance(*radiance) * r.area,
+                        lum_pi: luminance(*radiance) * PI,
                     }
-                    // The rectangle is convex, so it rises above the tangent plane iff a corner
-                    // does; the highest corner is at ng·(c − p) + |ng·ex| + |ng·ey|.
-                    let up = -ng.dot(to_p) + ng.dot(r.ex).abs() + ng.dot(r.ey).abs();
-                    if up <= 0.0 {
-                        return 0.0;
-                    }
-                    let d2 = to_p.length_squared();
-                    let inv_d = d2.sqrt().recip();
-                    let cos_s = (up * inv_d).min(1.0);
-                    // Solid angle ≈ A cos_l / d², capped at the hemisphere's projected π.
-                    let solid = (r.area * h * inv_d / d2).min(PI);
-                    l * solid * cos_s
                 }
-                ShapeRef::Sphere(i) => {
-                    let s = &geo.spheres[i as usize];
-                    let Some(rad) = s.radius else {
-                        return 0.0; // not sampled (an ellipsoid): BRDF sampling finds it
-                    };
-                    let to_c = s.center - p;
-                    let d2 = to_c.length_squared();
-                    if d2 <= rad * rad {
-                        return 0.0;
-                    }
-                    let d = d2.sqrt();
-                    let above = ng.dot(to_c) + rad;
-                    if above <= 0.0 {
-                        return 0.0;
-                    }
-                    let cos_s = (above / d).min(1.0);
-                    l * PI * (rad * rad / d2) * cos_s
+                ShapeRef::Sphere(i) => match geo.spheres[i as usize].radius {
+                    Some(rad) => Estimator::Sphere {
+                        c: geo.spheres[i as usize].center,
+                        r2: rad * rad,
+                        lum_pi: luminance(*radiance) * PI,
+                    },
+                    None => Estimator::Never, // an ellipsoid is not sampled
+                },
+                ShapeRef::Mesh(_) => Estimator::Never,
+            },
+        }
+    }
+
+    /// A cheap estimate of the unshadowed irradiance (luminance) at `p` with normal `ng`;
+    /// zero only where the light cannot contribute at all.
+    #[inline]
+    fn estimate(&self, p: Vec3, ng: Vec3) -> f32 {
+        match *self {
+            Estimator::Point { p: q, lum } => {
+                let d = q - p;
+                let d2 = d.length_squared();
+                let cos = ng.dot(d);
+                if cos <= 0.0 || d2 == 0.0 {
+                    return 0.0;
                 }
-                ShapeRef::Mesh(_) => 0.0, // not sampled: BRDF sampling finds it
+                lum * cos / (d2 * d2.sqrt())
             }
+            Estimator::Constant { lum_pi } => lum_pi,
+            Estimator::Rect {
+                c,
+                n,
+                ex,
+                ey,
+                lum_area,
+                lum_pi,
+            } => {
+                let to_p = p - c;
+                let h = to_p.dot(n);
+                if h <= 0.0 {
+                    return 0.0; // behind (or in) the one-sided emitter's plane
+                }
+                // The rectangle is convex, so it rises above the tangent plane iff a corner
+                // does; the highest corner is at ng·(c − p) + |ng·ex| + |ng·ey|.
+                let up = -ng.dot(to_p) + ng.dot(ex).abs() + ng.dot(ey).abs();
+                if up <= 0.0 {
+                    return 0.0;
+                }
+                // L A cos_l cos_s / d², with cos_l = h / d and cos_s ≈ up / d; the projected
+                // solid angle cannot exceed π (a light close to the point).
+                let d2 = to_p.length_squared();
+                (lum_area * h * up / (d2 * d2)).min(lum_pi)
+            }
+            Estimator::Sphere { c, r2, lum_pi } => {
+                let to_c = c - p;
+                let d2 = to_c.length_squared();
+                if d2 <= r2 {
+                    return 0.0;
+                }
+                // Some of the sphere is above the tangent plane iff ng·(c − p) > −r.
+                let above = ng.dot(to_c);
+                if above <= 0.0 && above * above >= r2 {
+                    return 0.0;
+                }
+                let cos_s = ((above + r2.sqrt()) * d2.sqrt().recip()).min(1.0);
+                lum_pi * (r2 / d2) * cos_s
+            }
+            Estimator::Never => 0.0,
         }
     }
 }
@@ -242,8 +322,7 @@ mod tests {
     fn probabilities_sum_to_one_and_keep_a_uniform_share() {
         let (lights, geo) = scene();
         let c = LightChoice::at(
-            &lights,
-            &geo,
+            &Estimator::for_lights(&lights, &geo),
             Vec3::ZERO,
             Vec3::Y,
             Selection::Importance,
@@ -268,8 +347,7 @@ mod tests {
         // Facing down, below both the point light and the rectangle: only the sky... which
         // also counts (it surrounds the point), so the two others must be exactly zero.
         let c = LightChoice::at(
-            &lights,
-            &geo,
+            &Estimator::for_lights(&lights, &geo),
             Vec3::ZERO,
             -Vec3::Y,
             Selection::Importance,
@@ -280,8 +358,7 @@ mod tests {
         assert!((c.prob(2) - 1.0).abs() < 1e-6);
         // Above the one-sided rectangle (behind it): zero for the rectangle.
         let c = LightChoice::at(
-            &lights,
-            &geo,
+            &Estimator::for_lights(&lights, &geo),
             Vec3::new(0.0, 6.0, 0.0),
             Vec3::Y,
             Selection::Importance,
@@ -294,8 +371,7 @@ mod tests {
     fn choose_inverts_the_distribution_and_rescales_u() {
         let (lights, geo) = scene();
         let c = LightChoice::at(
-            &lights,
-            &geo,
+            &Estimator::for_lights(&lights, &geo),
             Vec3::ZERO,
             Vec3::Y,
             Selection::Importance,
@@ -313,7 +389,13 @@ mod tests {
         for (i, &k) in counts.iter().enumerate() {
             assert!((k as f32 / n as f32 - c.prob(i)).abs() < 1e-3, "light {i}");
         }
-        let u = LightChoice::at(&lights, &geo, Vec3::ZERO, Vec3::Y, Selection::Uniform, None);
+        let u = LightChoice::at(
+            &Estimator::for_lights(&lights, &geo),
+            Vec3::ZERO,
+            Vec3::Y,
+            Selection::Uniform,
+            None,
+        );
         assert_eq!(u.choose(0.5).unwrap().0, 1);
         assert!((u.prob(2) - 1.0 / 3.0).abs() < 1e-7);
         assert!(LightChoice::EMPTY.choose(0.3).is_none());

@@ -52,6 +52,8 @@ pub struct Scene {
     pub lights: Vec<Light>,
     /// Index of the constant environment light, if any.
     pub environment: Option<u32>,
+    /// Per light, what choosing lights by estimated irradiance needs (precomputed).
+    pub light_estimators: Vec<crate::light::select::Estimator>,
 }
 
 /// Film settings from the scene's `film` table.
@@ -478,7 +480,9 @@ fn build(
             *report.reused.entry(k).or_default() += n;
         }
     }
+    let light_estimators = crate::light::select::Estimator::for_lights(&lights, &geometry);
     let scene = Scene {
+        light_estimators,
         geometry,
         shape_material,
         shape_light,
