@@ -3,7 +3,8 @@
 //!
 //! A light gets probability zero only where it provably adds nothing through next-event
 //! estimation or MIS: a point light or an area light entirely below the shading point's tangent
-//! plane, or the shading point behind a one-sided emitter. Every other light keeps at least the
+//! plane, a point light the BRDF reflects nothing towards, or the shading point behind a
+//! one-sided emitter. Every other light keeps at least the
 //! uniform share, so no estimate, however poor, can make the estimator biased.
 
 use super::Light;
@@ -73,6 +74,8 @@ impl LightChoice {
                     *w *= f((*q - p).normalize());
                 }
             }
+            // Keep the sum finite (a point light almost at `p`); NaN (a NaN `p`) counts as zero.
+            *w = if *w > 0.0 { w.min(1e30) } else { 0.0 };
             if *w > 0.0 {
                 total += *w;
                 live += 1;
@@ -339,6 +342,34 @@ mod tests {
         }
         // The bright area light overhead outweighs the dim sky.
         assert!(c.prob(1) > c.prob(2));
+    }
+
+    #[test]
+    fn extreme_estimates_stay_finite_and_a_zero_response_excludes_a_point_light() {
+        let (mut lights, geo) = scene();
+        lights[0] = Light::Point {
+            position: Vec3::new(0.0, 1e-19, 0.0),
+            intensity: Rgb::splat(1e30),
+        };
+        let est = Estimator::for_lights(&lights, &geo);
+        let c = LightChoice::at(&est, Vec3::ZERO, Vec3::Y, Selection::Importance, None);
+        let sum: f32 = (0..3).map(|i| c.prob(i)).sum();
+        assert!(sum.is_finite() && (sum - 1.0).abs() < 1e-5, "{sum}");
+        assert!((0..3).all(|i| c.prob(i) > 0.0));
+        // A BRDF that reflects nothing towards the point light never picks it.
+        let black = |_: Vec3| 0.0;
+        let c = LightChoice::at(
+            &est,
+            Vec3::ZERO,
+            Vec3::Y,
+            Selection::Importance,
+            Some(&black),
+        );
+        assert_eq!(c.prob(0), 0.0);
+        assert!((c.prob(1) + c.prob(2) - 1.0).abs() < 1e-6);
+        let nan = Vec3::splat(f32::NAN);
+        let c = LightChoice::at(&est, nan, Vec3::Y, Selection::Importance, None);
+        assert!((0..3).all(|i| c.prob(i).is_finite()));
     }
 
     #[test]
