@@ -273,7 +273,7 @@ return {
     { type = "area", radiance = {40, 40, 40}, shape = { type = "rectangle",
       to_world = { {scale = 0.5}, {rotate = {1, 0, 0, 90}}, {translate = {1.5, 3, 0}} } } },
     { type = "area", radiance = {6, 3, 1}, shape = { type = "sphere", center = {2.2, 0.4, 1.2}, radius = 0.2 } },
-    { type = "constant", radiance = {0.05, 0.06, 0.08} },
+    { type = "constant", radiance = {0.3, 0.35, 0.4} },
   },
   materials = {
     floor = { type = "lambert", reflectance = {0.5, 0.5, 0.5} },
@@ -303,7 +303,8 @@ fn rmse(a: &lustre::film::Image, b: &lustre::film::Image) -> f32 {
 #[test]
 fn importance_light_selection_is_unbiased_and_less_noisy_than_uniform() {
     // Point, rectangle, sphere and environment lights over Lambert and anisotropic GGX: the
-    // per-point light choice must converge to the uniform choice's image, with less error.
+    // per-point light choice (which leaves the environment to BRDF sampling) must converge to
+    // the uniform choice's image, with less error.
     let dir = tempfile::tempdir().unwrap();
     let scene =
         |sel: &str, name: &str| write(dir.path(), name, &SELECTION.replace("SELECTION", sel));
@@ -314,8 +315,10 @@ fn importance_light_selection_is_unbiased_and_less_noisy_than_uniform() {
     assert_eq!(st.nan_samples, 0);
     let (m_ref, m_imp) = (reference.mean(), conv.mean());
     let rel = ((m_imp - m_ref).abs() / m_ref).max_element();
+    // The two means differ by about 2e-4 from noise; a 4% error in the environment's MIS
+    // weight (a light-choice bug) moves them apart by 8e-3.
     assert!(
-        rel < 0.01,
+        rel < 3e-3,
         "image means: importance {m_imp} vs uniform {m_ref} ({rel})"
     );
     // Block means (8 × 8 pixels) agree too: no region is biased.

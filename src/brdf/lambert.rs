@@ -43,6 +43,9 @@ impl Brdf for Lambert {
     fn is_diffuse(&self) -> bool {
         true
     }
+    fn samples_whole_lobe(&self) -> bool {
+        true
+    }
     fn eval(&self, wi: Vec3, wo: Vec3, uv: Vec2) -> Rgb {
         if same_hemisphere_up(wi, wo) {
             self.reflectance.at(uv) * INV_PI

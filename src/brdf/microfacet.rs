@@ -472,6 +472,10 @@ impl Brdf for Microfacet {
         self.alpha_u != self.alpha_v
     }
 
+    fn samples_whole_lobe(&self) -> bool {
+        true // GGX and Beckmann have full support, and VNDF sampling follows D·G1
+    }
+
     fn needs_uv(&self) -> bool {
         !self.reflectance.is_constant()
     }

@@ -50,6 +50,12 @@ pub trait Brdf: Send + Sync {
     fn is_diffuse(&self) -> bool {
         false
     }
+    /// Whether [`Brdf::sample`] reaches every `wo` where f(wi, wo) > 0 with a density close to
+    /// f·cos (Lambert's cosine, microfacet VNDF sampling): a constant environment is then left
+    /// to BRDF sampling alone, which estimates it at least as well as next-event estimation.
+    fn samples_whole_lobe(&self) -> bool {
+        false
+    }
     /// Whether the BRDF is a Dirac delta (eval and pdf are zero; only sampling works).
     fn is_delta(&self) -> bool {
         false

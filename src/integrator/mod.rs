@@ -355,6 +355,7 @@ impl Integrator {
                     ng,
                     self.light_selection,
                     response,
+                    use_brdf_hits && brdf.samples_whole_lobe(),
                 );
             }
             let chosen = if !is_delta && use_nee {

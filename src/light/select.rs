@@ -49,13 +49,15 @@ impl LightChoice {
     /// The probabilities at `p`, whose oriented geometric normal `ng` faces the lit side.
     /// `response`, for non-diffuse BRDFs, gives the BRDF's reflectance towards a world
     /// direction relative to its albedo (π f / albedo): point lights, whose direction is exact,
-    /// are weighted by it.
+    /// are weighted by it. `skip_environment` leaves a constant environment to BRDF sampling
+    /// (when that samples the whole lobe and its hits count with MIS).
     pub fn at(
         estimators: &[Estimator],
         p: Vec3,
         ng: Vec3,
         selection: Selection,
         response: Option<&dyn Fn(Vec3) -> f32>,
+        skip_environment: bool,
     ) -> LightChoice {
         let n = estimators.len();
         if selection == Selection::Uniform || n <= 1 || n > MAX_ESTIMATED {
@@ -68,7 +70,10 @@ impl LightChoice {
         let mut probs = [0.0f32; MAX_ESTIMATED];
         let (mut total, mut live) = (0.0f32, 0usize);
         for (w, e) in probs.iter_mut().zip(estimators) {
-            *w = e.estimate(p, ng);
+            *w = match e {
+                Estimator::Constant { .. } if skip_environment => 0.0,
+                _ => e.estimate(p, ng),
+            };
             if let (Some(f), Estimator::Point { p: q, .. }) = (response, e) {
                 if *w > 0.0 {
                     *w *= f((*q - p).normalize());
@@ -330,6 +335,7 @@ mod tests {
             Vec3::Y,
             Selection::Importance,
             None,
+            false,
         );
         let sum: f32 = (0..3).map(|i| c.prob(i)).sum();
         assert!((sum - 1.0).abs() < 1e-5, "{sum}");
@@ -352,7 +358,14 @@ mod tests {
             intensity: Rgb::splat(1e30),
         };
         let est = Estimator::for_lights(&lights, &geo);
-        let c = LightChoice::at(&est, Vec3::ZERO, Vec3::Y, Selection::Importance, None);
+        let c = LightChoice::at(
+            &est,
+            Vec3::ZERO,
+            Vec3::Y,
+            Selection::Importance,
+            None,
+            false,
+        );
         let sum: f32 = (0..3).map(|i| c.prob(i)).sum();
         assert!(sum.is_finite() && (sum - 1.0).abs() < 1e-5, "{sum}");
         assert!((0..3).all(|i| c.prob(i) > 0.0));
@@ -364,12 +377,32 @@ mod tests {
             Vec3::Y,
             Selection::Importance,
             Some(&black),
+            false,
         );
         assert_eq!(c.prob(0), 0.0);
         assert!((c.prob(1) + c.prob(2) - 1.0).abs() < 1e-6);
         let nan = Vec3::splat(f32::NAN);
-        let c = LightChoice::at(&est, nan, Vec3::Y, Selection::Importance, None);
+        let c = LightChoice::at(&est, nan, Vec3::Y, Selection::Importance, None, false);
         assert!((0..3).all(|i| c.prob(i).is_finite()));
+    }
+
+    #[test]
+    fn a_skipped_environment_gets_zero_and_the_rest_sum_to_one() {
+        let (lights, geo) = scene();
+        let est = Estimator::for_lights(&lights, &geo);
+        let c = LightChoice::at(&est, Vec3::ZERO, Vec3::Y, Selection::Importance, None, true);
+        assert_eq!(c.prob(2), 0.0);
+        assert!((c.prob(0) + c.prob(1) - 1.0).abs() < 1e-6);
+        // Facing down only the environment could contribute: skipped, nothing is chosen.
+        let c = LightChoice::at(
+            &est,
+            Vec3::ZERO,
+            -Vec3::Y,
+            Selection::Importance,
+            None,
+            true,
+        );
+        assert!(c.choose(0.5).is_none());
     }
 
     #[test]
@@ -383,6 +416,7 @@ mod tests {
             -Vec3::Y,
             Selection::Importance,
             None,
+            false,
         );
         assert_eq!(c.prob(0), 0.0);
         assert_eq!(c.prob(1), 0.0);
@@ -394,6 +428,7 @@ mod tests {
             Vec3::Y,
             Selection::Importance,
             None,
+            false,
         );
         assert_eq!(c.prob(1), 0.0);
     }
@@ -407,6 +442,7 @@ mod tests {
             Vec3::Y,
             Selection::Importance,
             None,
+            false,
         );
         let n = 100_000;
         let mut counts = [0usize; 3];
@@ -426,6 +462,7 @@ mod tests {
             Vec3::Y,
             Selection::Uniform,
             None,
+            false,
         );
         assert_eq!(u.choose(0.5).unwrap().0, 1);
         assert!((u.prob(2) - 1.0 / 3.0).abs() < 1e-7);
