@@ -19,8 +19,7 @@ pub struct Rectangle {
     /// Dual basis: a = (p − c)·dx, b = (p − c)·dy.
     dx: Vec3,
     dy: Vec3,
-    /// Area of the parallelogram.
-    pub area: f32,
+    area: f32,
 }
 
 impl Rectangle {

@@ -32,14 +32,8 @@ impl Sphere {
             * Affine3A::from_scale(Vec3::splat(radius));
         let t = Transform::new(m);
         let radius = t.uniform_scale();
-        let axes = [m.matrix3.x_axis, m.matrix3.y_axis, m.matrix3.z_axis];
-        let exact = radius.is_some_and(|r| {
-            let tol = 8.0 * f32::EPSILON * r;
-            axes.iter().all(|a| (a.length() - r).abs() <= tol)
-                && axes[0].dot(axes[1]).abs() <= tol * r
-                && axes[0].dot(axes[2]).abs() <= tol * r
-                && axes[1].dot(axes[2]).abs() <= tol * r
-        });
+        // World-space intersection only when the similarity holds to a few ulps.
+        let exact = t.similarity_scale(8.0 * f32::EPSILON).is_some();
         Sphere {
             to_object: m.inverse(),
             center: t.point(Vec3::ZERO),

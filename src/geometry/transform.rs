@@ -48,6 +48,12 @@ impl Transform {
 
     /// Whether the linear part is a rotation times a uniform scale (within rounding).
     pub fn uniform_scale(&self) -> Option<f32> {
+        self.similarity_scale(1e-4)
+    }
+
+    /// The scale of the linear part if it is a rotation times a uniform scale, to within a
+    /// relative tolerance `tol` on the axis lengths and their dot products.
+    pub fn similarity_scale(&self, tol: f32) -> Option<f32> {
         let c = [
             self.m.matrix3.x_axis,
             self.m.matrix3.y_axis,
@@ -56,10 +62,10 @@ impl Transform {
         let s = Vec3::from(c[0]).length();
         let ok = c
             .iter()
-            .all(|a| (Vec3::from(*a).length() - s).abs() <= 1e-4 * s)
-            && c[0].dot(c[1]).abs() <= 1e-4 * s * s
-            && c[0].dot(c[2]).abs() <= 1e-4 * s * s
-            && c[1].dot(c[2]).abs() <= 1e-4 * s * s;
+            .all(|a| (Vec3::from(*a).length() - s).abs() <= tol * s)
+            && c[0].dot(c[1]).abs() <= tol * s * s
+            && c[0].dot(c[2]).abs() <= tol * s * s
+            && c[1].dot(c[2]).abs() <= tol * s * s;
         ok.then_some(s)
     }
 

@@ -336,12 +336,14 @@ impl Integrator {
             // One 2D sample picks the light (from x, rescaled) and the point on it, so the
             // stratification of the pair carries over to every light.
             let u_nee = sampler.next_2d();
-            if !is_delta && n_lights > 0 && use_nee {
+            let chosen = if !is_delta && n_lights > 0 && use_nee {
                 // Non-diffuse BRDFs weight point lights by their reflectance towards them.
-                let albedo = if brdf.is_diffuse() {
-                    0.0
-                } else {
+                let weighs_by_brdf =
+                    self.light_selection == Selection::Importance && !brdf.is_diffuse();
+                let albedo = if weighs_by_brdf {
                     luminance(brdf.albedo(hit.uv))
+                } else {
+                    0.0
                 };
                 let response = |w: Vec3| {
                     let f = luminance(brdf.eval(wi, frame.to_local(w), hit.uv));
@@ -357,8 +359,6 @@ impl Integrator {
                     response,
                     use_brdf_hits && brdf.samples_whole_lobe(),
                 );
-            }
-            let chosen = if !is_delta && use_nee {
                 prev_choice.choose(u_nee.x)
             } else {
                 None

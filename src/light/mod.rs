@@ -131,7 +131,7 @@ impl Light {
                 match geo.shapes[*shape as usize] {
                     ShapeRef::Rect(i) => {
                         let dist2 = (q - p).length_squared();
-                        dist2 / (cos_l * geo.rects[i as usize].area)
+                        dist2 / (cos_l * geo.rects[i as usize].area())
                     }
                     ShapeRef::Sphere(i) => {
                         let s = &geo.spheres[i as usize];
@@ -165,7 +165,7 @@ fn sample_shape(geo: &Geometry, shape: u32, p: Vec3, u: Vec2) -> Option<(Vec3, V
         ShapeRef::Rect(i) => {
             let r = &geo.rects[i as usize];
             let q = r.point(2.0 * u.x - 1.0, 2.0 * u.y - 1.0);
-            Some((q, r.n, 1.0 / r.area, false))
+            Some((q, r.n, 1.0 / r.area(), false))
         }
         ShapeRef::Sphere(i) => {
             // Uniform sampling of the cone the sphere subtends (its visible cap).

@@ -220,7 +220,7 @@ impl Estimator {
                         n: r.n,
                         ex: r.ex,
                         ey: r.ey,
-                        lum_area: luminance(*radiance) * r.area,
+                        lum_area: luminance(*radiance) * r.area(),
                         lum_pi: luminance(*radiance) * PI,
                     }
                 }
@@ -326,17 +326,15 @@ mod tests {
         (lights, b.build())
     }
 
+    /// The importance choice at `p` with normal `n`: no BRDF weighting, the sky sampled.
+    fn importance(est: &[Estimator], p: Vec3, n: Vec3) -> LightChoice {
+        LightChoice::at(est, p, n, Selection::Importance, None, false)
+    }
+
     #[test]
     fn probabilities_sum_to_one_and_keep_a_uniform_share() {
         let (lights, geo) = scene();
-        let c = LightChoice::at(
-            &Estimator::for_lights(&lights, &geo),
-            Vec3::ZERO,
-            Vec3::Y,
-            Selection::Importance,
-            None,
-            false,
-        );
+        let c = importance(&Estimator::for_lights(&lights, &geo), Vec3::ZERO, Vec3::Y);
         let sum: f32 = (0..3).map(|i| c.prob(i)).sum();
         assert!((sum - 1.0).abs() < 1e-5, "{sum}");
         for i in 0..3 {
@@ -358,14 +356,7 @@ mod tests {
             intensity: Rgb::splat(1e30),
         };
         let est = Estimator::for_lights(&lights, &geo);
-        let c = LightChoice::at(
-            &est,
-            Vec3::ZERO,
-            Vec3::Y,
-            Selection::Importance,
-            None,
-            false,
-        );
+        let c = importance(&est, Vec3::ZERO, Vec3::Y);
         let sum: f32 = (0..3).map(|i| c.prob(i)).sum();
         assert!(sum.is_finite() && (sum - 1.0).abs() < 1e-5, "{sum}");
         assert!((0..3).all(|i| c.prob(i) > 0.0));
@@ -382,7 +373,7 @@ mod tests {
         assert_eq!(c.prob(0), 0.0);
         assert!((c.prob(1) + c.prob(2) - 1.0).abs() < 1e-6);
         let nan = Vec3::splat(f32::NAN);
-        let c = LightChoice::at(&est, nan, Vec3::Y, Selection::Importance, None, false);
+        let c = importance(&est, nan, Vec3::Y);
         assert!((0..3).all(|i| c.prob(i).is_finite()));
     }
 
@@ -390,18 +381,12 @@ mod tests {
     fn a_skipped_environment_gets_zero_and_the_rest_sum_to_one() {
         let (lights, geo) = scene();
         let est = Estimator::for_lights(&lights, &geo);
-        let c = LightChoice::at(&est, Vec3::ZERO, Vec3::Y, Selection::Importance, None, true);
+        let skipped = |n| LightChoice::at(&est, Vec3::ZERO, n, Selection::Importance, None, true);
+        let c = skipped(Vec3::Y);
         assert_eq!(c.prob(2), 0.0);
         assert!((c.prob(0) + c.prob(1) - 1.0).abs() < 1e-6);
         // Facing down only the environment could contribute: skipped, nothing is chosen.
-        let c = LightChoice::at(
-            &est,
-            Vec3::ZERO,
-            -Vec3::Y,
-            Selection::Importance,
-            None,
-            true,
-        );
+        let c = skipped(-Vec3::Y);
         assert!(c.choose(0.5).is_none());
     }
 
@@ -410,25 +395,15 @@ mod tests {
         let (lights, geo) = scene();
         // Facing down, below both the point light and the rectangle: only the sky... which
         // also counts (it surrounds the point), so the two others must be exactly zero.
-        let c = LightChoice::at(
-            &Estimator::for_lights(&lights, &geo),
-            Vec3::ZERO,
-            -Vec3::Y,
-            Selection::Importance,
-            None,
-            false,
-        );
+        let c = importance(&Estimator::for_lights(&lights, &geo), Vec3::ZERO, -Vec3::Y);
         assert_eq!(c.prob(0), 0.0);
         assert_eq!(c.prob(1), 0.0);
         assert!((c.prob(2) - 1.0).abs() < 1e-6);
         // Above the one-sided rectangle (behind it): zero for the rectangle.
-        let c = LightChoice::at(
+        let c = importance(
             &Estimator::for_lights(&lights, &geo),
             Vec3::new(0.0, 6.0, 0.0),
             Vec3::Y,
-            Selection::Importance,
-            None,
-            false,
         );
         assert_eq!(c.prob(1), 0.0);
     }
@@ -436,14 +411,7 @@ mod tests {
     #[test]
     fn choose_inverts_the_distribution_and_rescales_u() {
         let (lights, geo) = scene();
-        let c = LightChoice::at(
-            &Estimator::for_lights(&lights, &geo),
-            Vec3::ZERO,
-            Vec3::Y,
-            Selection::Importance,
-            None,
-            false,
-        );
+        let c = importance(&Estimator::for_lights(&lights, &geo), Vec3::ZERO, Vec3::Y);
         let n = 100_000;
         let mut counts = [0usize; 3];
         for k in 0..n {
