@@ -11,7 +11,7 @@ pub mod catalog;
 pub mod doc;
 pub mod param;
 
-pub use param::{Bound, Default, Kind, Param, Range, Schema, Signature, Type};
+pub use param::{Api, Bound, Default, Function, Kind, Param, Range, Schema, Signature, Type};
 
 use crate::scene::params::Params;
 use crate::scene::value::Value;

@@ -2,7 +2,7 @@
 //!
 //! A Lua batch script, run once in the scene sandbox, declares jobs (a scene, overrides at any
 //! key path, film settings, an output name from a template), contact sheets and reports
-//! ([`script`]). Then, in order:
+//! ([`api`]). Then, in order:
 //!
 //! 1. the jobs of this shard are chosen ([`shard`]: job `id` goes to shard `id mod N`);
 //! 2. jobs whose output is up to date are skipped ([`stamp`]: the description hash, the input
@@ -18,6 +18,7 @@
 //! Renders use deterministic per-pixel sample streams, so a job's output is bit-identical
 //! whichever shard, machine or thread count renders it. See `docs/batch.md`.
 
+pub mod api;
 pub mod atomic;
 pub mod compare;
 pub mod font;
@@ -26,7 +27,6 @@ pub mod literal;
 pub mod loader;
 pub mod manifest;
 pub mod report;
-pub mod script;
 pub mod shard;
 pub mod sheet;
 pub mod stamp;
@@ -114,7 +114,7 @@ struct Entry<'a> {
 /// manifest and composes what can be composed. Failed jobs are in the summary, not an `Err`.
 pub fn run(opts: &Options) -> Result<Summary> {
     let t0 = Instant::now();
-    let plan = script::declare(&opts.script, &opts.args, opts.time_limit)?;
+    let plan = api::declare(&opts.script, &opts.args, opts.time_limit)?;
     let hasher = stamp::Hasher::default();
     let mut entries: Vec<Entry> = plan
         .jobs
@@ -243,7 +243,7 @@ pub fn run(opts: &Options) -> Result<Summary> {
     let mut reports_json = Vec::new();
     let all_done = done.iter().all(|d| *d == Some(true));
     if !plan.reports.is_empty() {
-        script::install_compare(
+        api::install_compare(
             plan.sandbox.lua(),
             plan.jobs.iter().map(|j| j.output.clone()).collect(),
         )
@@ -459,7 +459,7 @@ fn results_json(jobs: &[Job], entries: &[Entry], hasher: &stamp::Hasher) -> serd
 }
 
 fn manifest_json(
-    plan: &script::Plan,
+    plan: &api::Plan,
     opts: &Options,
     entries: &[Entry],
     t0: Instant,

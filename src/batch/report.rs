@@ -2,7 +2,7 @@
 //! file (and printed). Rows are Lua tables of numbers, strings and booleans; the columns are the
 //! declared ones, else every key used, sorted.
 
-use super::script::Report;
+use super::api::Report;
 use crate::script::Sandbox;
 use anyhow::{anyhow, Result};
 use mlua::{Lua, Table};

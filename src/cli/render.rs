@@ -52,7 +52,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
     );
     if let (None, Some(film)) = (&a.output, &loaded.film.output) {
         // The scene script chose this file: it may not pick one elsewhere to overwrite.
-        if !crate::batch::script::inside_current_folder(film) {
+        if !crate::batch::api::inside_current_folder(film) {
             anyhow::bail!(
                 "{}: film.output: {:?} is outside the current folder (a scene's output is a relative path inside it; give -o to write elsewhere)",
                 a.scene.scene.display(),

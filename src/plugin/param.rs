@@ -242,6 +242,8 @@ pub enum Type {
     Dict(&'static Type),
     /// Any of these types.
     OneOf(&'static [Type]),
+    /// Plain data: a number, string, boolean or a table of them (no functions).
+    Data,
 }
 
 fn quoted(choices: &[&str], sep: &str) -> String {
@@ -300,6 +302,7 @@ impl Type {
                 .map(Type::describe)
                 .collect::<Vec<_>>()
                 .join(", or "),
+            Type::Data => "a number, string, boolean or a table of them".into(),
         }
     }
 
@@ -322,6 +325,7 @@ impl Type {
             Type::Plugin(k) => format!("{} table", k.word()),
             Type::Dict(t) => format!("{{name = {}, …}}", t.short()),
             Type::OneOf(ts) => ts.iter().map(Type::short).collect::<Vec<_>>().join(" or "),
+            Type::Data => "number, string, boolean or table".into(),
         }
     }
 
@@ -350,6 +354,7 @@ impl Type {
             Type::Plugin(k) => k.alias().into(),
             Type::Dict(t) => format!("table<string, {}>", t.luals()),
             Type::OneOf(ts) => ts.iter().map(Type::luals).collect::<Vec<_>>().join("|"),
+            Type::Data => "lustre.Data".into(),
         }
     }
 
@@ -526,6 +531,56 @@ impl Schema {
         }
         out
     }
+}
+
+/// A function of a Lua API table (`batch.sweep`): its positional arguments and what it returns,
+/// declared as parameters (a function taking one table has one argument of [`Type::Table`]).
+#[derive(Debug)]
+pub struct Function {
+    /// The full name (`batch.sweep`).
+    pub name: &'static str,
+    /// One-line description.
+    pub doc: &'static str,
+    /// The arguments, in order.
+    pub args: &'static [Param],
+    /// What it returns (empty: nothing).
+    pub returns: &'static [Param],
+    /// A Lua example of a call.
+    pub example: &'static str,
+}
+
+impl Function {
+    /// The call as written in the docs: `batch.sweep(base, key, values [, param])`.
+    pub fn synopsis(&self) -> String {
+        let mut out = format!("{}(", self.name);
+        for (i, a) in self.args.iter().enumerate() {
+            let sep = if i == 0 { "" } else { ", " };
+            if a.default.is_optional() {
+                out.push_str(&format!("{}[{sep}{}]", if i == 0 { "" } else { " " }, a.name));
+            } else {
+                out.push_str(&format!("{sep}{}", a.name));
+            }
+        }
+        out + ")"
+    }
+}
+
+/// A global table of Lua functions (`batch`) with its plain fields and the tables its functions
+/// take and return, for `lustre plugins` and the generated docs.
+#[derive(Debug)]
+pub struct Api {
+    /// The global's name (`batch`).
+    pub name: &'static str,
+    /// Heading ("The batch API").
+    pub title: &'static str,
+    /// One-line description.
+    pub doc: &'static str,
+    /// Plain fields (`batch.args`).
+    pub fields: &'static [Param],
+    /// The functions, in documentation order.
+    pub functions: &'static [&'static Function],
+    /// The tables the functions take and return.
+    pub tables: &'static [&'static Schema],
 }
 
 /// The declaration of `name` in `params`, if any.

@@ -10,12 +10,17 @@ use crate::script::Sandbox;
 use anyhow::{anyhow, bail, Result};
 use std::collections::BTreeMap;
 
-enum Step {
+/// One step of a key path.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Step {
+    /// A named key (`camera`).
     Key(String),
+    /// A list entry, 0-based (`[1]` in the path).
     Index(usize),
 }
 
-fn parse_path(path: &str) -> Result<Vec<Step>> {
+/// Splits a key path (`shapes[2].frame_map.count`) into its steps.
+pub fn parse_path(path: &str) -> Result<Vec<Step>> {
     let mut steps = Vec::new();
     for part in path.split('.') {
         let (name, mut rest) = match part.find('[') {
