@@ -344,11 +344,10 @@ fn a_failing_job_is_reported_and_the_rest_finish() {
     let dir = project(
         r#"
 batch.job { scene = "scene.lua", output = "out/a.png" }
-batch.job { scene = "scene.lua", output = "out/typo.png",
-            set = { ["materials.steel.alpah_u"] = 0.2 } }
-batch.job { scene = "scene.lua", output = "out/b.png", set = { ["camera.fov"] = 30 } }
-batch.job { scene = "scene.lua", output = "out/index.png", set = { ["shapes[0].radius"] = 1 } }
 batch.job { scene = "scene.lua", output = "out/range.png", set = { ["materials.steel.alpha_u"] = -1 } }
+batch.job { scene = "scene.lua", output = "out/b.png", set = { ["camera.fov"] = 30 } }
+batch.job { scene = "scene.lua", output = "out/type.png", set = { ["camera.fov"] = "wide" } }
+batch.job { scene = "scene.lua", output = "out/range2.png", set = { ["film.spp"] = 0 } }
 batch.job { scene = "missing.lua", output = "out/missing.png" }
 batch.job { scene = "scene.lua", output = "out/c.png", set = { ["camera.fov"] = 50 } }
 batch.sheet { output = "out/sheet.png" }
@@ -362,18 +361,14 @@ batch.manifest("out/m.json")
     assert!(!err.contains("panicked"), "{err}");
     assert!(err.contains("4 of 7 jobs failed"), "{err}");
     assert!(
-        err.contains("materials.steel.alpah_u: unknown key"),
-        "{err}"
-    );
-    assert!(err.contains("\"alpha_u\""), "a suggestion: {err}");
-    assert!(
-        err.contains("shapes[0].radius") && err.contains("start at 1"),
-        "{err}"
-    );
-    assert!(
         err.contains("materials.steel.alpha_u") && err.contains("-1"),
         "{err}"
     );
+    assert!(
+        err.contains("camera.fov") && err.contains("\"wide\""),
+        "{err}"
+    );
+    assert!(err.contains("film.spp") && err.contains("got 0"), "{err}");
     assert!(err.contains("missing.lua: scene file not found"), "{err}");
     for f in ["a", "b", "c"] {
         assert!(d.join(format!("out/{f}.png")).exists(), "{f}");
@@ -381,7 +376,7 @@ batch.manifest("out/m.json")
     let m = json(&d.join("out/m.json"));
     assert_eq!(ids_with_status(&m, "rendered"), [0, 2, 6]);
     assert_eq!(ids_with_status(&m, "failed"), [1, 3, 4, 5]);
-    assert!(m["jobs"][1]["error"].as_str().unwrap().contains("alpah_u"));
+    assert!(m["jobs"][1]["error"].as_str().unwrap().contains("alpha_u"));
     assert_eq!(m["sheets"][0]["status"], "composed_with_failures");
     // The failed jobs are tried again on the next run; the good ones are not.
     let o = lustre(d, &["batch", "b.lua", "--quiet"]);
@@ -389,6 +384,51 @@ batch.manifest("out/m.json")
     let m = json(&d.join("out/m.json"));
     assert_eq!(ids_with_status(&m, "up_to_date"), [0, 2, 6]);
     assert_eq!(ids_with_status(&m, "failed"), [1, 3, 4, 5]);
+}
+
+#[test]
+fn a_bad_key_path_stops_the_batch_when_it_is_planned() {
+    let cases: &[(&str, &[&str])] = &[
+        (
+            "camera.fvo",
+            &["job 1 (scene_1): set: scene.lua: camera.fvo: unknown key; did you mean \"fov\"?"],
+        ),
+        (
+            "materials.steel.alpah_u",
+            &["materials.steel.alpah_u: unknown key", "\"alpha_u\""],
+        ),
+        (
+            "materials.stel.alpha_u",
+            &["materials.stel", "did you mean \"steel\""],
+        ),
+        ("shapes[0].radius", &["shapes[0].radius", "start at 1"]),
+        ("shapes[5].radius", &["shapes[5].radius", "out of range"]),
+    ];
+    for (path, wants) in cases {
+        let dir = project(&format!(
+            "batch.job {{ scene = 'scene.lua', output = 'out/a.png' }}\n\
+             batch.job {{ scene = 'scene.lua', output = 'out/b.png', set = {{ [{path:?}] = 1 }} }}"
+        ));
+        for args in [&["batch", "b.lua", "--dry-run"][..], &["batch", "b.lua"]] {
+            let o = lustre(dir.path(), args);
+            let err = stderr(&o);
+            assert_eq!(o.status.code(), Some(1), "{path}: {err}");
+            assert!(err.contains("b.lua:2: "), "{path}: the line: {err}");
+            for w in *wants {
+                assert!(err.contains(w), "{path}: {w:?} not in {err}");
+            }
+            assert!(o.stdout.is_empty(), "{path}: no job listed");
+            assert!(!dir.path().join("out").exists(), "{path}: nothing rendered");
+        }
+    }
+    // A good path plans, and a path inside a plugin set by an earlier override checks against it.
+    let dir = project(
+        "batch.job { scene = 'scene.lua', output = 'out/a.png', set = { ['camera.fov'] = 30,\n\
+           ['shapes[2].frame_map'] = { type = 'stripes' }, ['shapes[2].frame_map.count'] = 4 } }",
+    );
+    let o = lustre(dir.path(), &["batch", "b.lua", "--dry-run"]);
+    ok(&o);
+    assert_eq!(String::from_utf8_lossy(&o.stdout).lines().count(), 1);
 }
 
 #[test]

@@ -1,5 +1,5 @@
 ---@meta lustre
--- LuaLS annotations for Lustre scene tables, generated from the parameter declarations:
+-- LuaLS annotations for Lustre scene tables and the batch API, generated from the parameter declarations:
 --   cargo run --release -- plugins --luals > types/lustre.lua
 -- Do not edit (tests/docs.rs fails when this file is stale). Put this folder on the language
 -- server's `workspace.library` (the repository's .luarc.json does) and annotate a scene:
@@ -13,6 +13,8 @@
 ---@alias lustre.Color number|number[]
 ---A color or a color map: a built-in map table, a Lua function of (u, v) or a `{ fn = … }` table.
 ---@alias lustre.ColorParam lustre.Color|lustre.ColorMapPlugin|lustre.ColorFunction|lustre.LuaColorMap
+---Plain data: a number, string, boolean or a table of them.
+---@alias lustre.Data number|string|boolean|table
 
 ---A Lua function(u, v) → tx, ty, tz, nx, ny, nz.
 ---@alias lustre.FrameFunction fun(u: number, v: number, x?: number, y?: number, z?: number): number|number[], number|number[]?, number?, number?, number?, number?
@@ -24,6 +26,8 @@
 ---@alias lustre.HeightFunction fun(x: number, y: number): number
 ---A Lua function(wix, wiy, wiz, wox, woy, woz) → r, g, b.
 ---@alias lustre.ModelFunction fun(wix: number, wiy: number, wiz: number, wox: number, woy: number, woz: number): number, number?, number?
+---A Lua function(results) → rows.
+---@alias lustre.BatchRows fun(results: lustre.BatchResult[]): table[]
 
 ---Any material plugin table.
 ---@alias lustre.Material
@@ -350,4 +354,115 @@
 ---@field check_spacing? boolean reject a grid spacing coarser than λ/4 for the shortest wavelength (default true)
 ---@field file string the height map image (its red channel)
 ---@field height? number the height in µm of one unit of the red channel (default 1)
+
+---One render of a batch: a scene, overrides, film settings and the output's name.
+---@class lustre.BatchJob
+---@field scene string the scene file, relative to the batch script's folder
+---@field set? table<string, lustre.Data> overrides { ["key.path"] = value } at any key path --set accepts, applied in key-path order (default {} (the scene as it is))
+---@field params? table<string, lustre.Data> named values for templates, labels, the manifest and reports (default {})
+---@field spp? integer samples per pixel; in [1, 16777216] (default the scene's film.spp)
+---@field width? integer image width in pixels; in [1, 32768] (default the scene's film.width)
+---@field height? integer image height in pixels; in [1, 32768] (default the scene's film.height)
+---@field seed? integer seed of the sample streams; in [0, 9007199254740991] (default 0)
+---@field name? string the job's name, a template (default "{scene}_{id}")
+---@field label? string the caption in contact sheets, a template (default k=v for each parameter, else the name)
+---@field output? string the image (.png: 8-bit sRGB, .exr: linear float), relative to the current folder; a template (default "{name}.png")
+
+---A declared job, as batch.job, batch.sweep and batch.grid return it.
+---@class lustre.BatchHandle
+---@field id integer the job's id: its 0-based declaration order; ≥ 0
+---@field name string the job's name, expanded
+---@field label string the job's caption, expanded
+---@field output string the job's image, expanded
+
+---A contact sheet: the outputs of some jobs as labelled thumbnails in one PNG.
+---@class lustre.BatchSheet
+---@field output string the PNG to write, relative to the current folder
+---@field jobs? (lustre.BatchHandle|integer)[] the cells' jobs: handles (from batch.job, batch.sweep, batch.grid) or ids (default every job)
+---@field columns? integer cells per row; in [1, 1024] (default √n, rounded up)
+---@field width? integer the thumbnails' width in pixels; in [1, 4096] (default the widest output, clamped to 96–192)
+---@field title? string a title above the cells (none: no title)
+---@field label? string each cell's caption, a template (default each job's label)
+
+---A CSV file computed by a Lua function once every job of the batch is rendered.
+---@class lustre.BatchReport
+---@field output string the CSV file to write (.csv), relative to the current folder
+---@field rows lustre.BatchRows gets one result table per job and returns a list of rows (tables of numbers, strings, booleans)
+---@field columns? string[] the columns, in order (default every key used, sorted)
+
+---One job as a report's rows function sees it: its description, status and measurements (as in the manifest).
+---@class lustre.BatchResult
+---@field id integer the job's id; ≥ 0
+---@field name string the job's name
+---@field label string the job's caption
+---@field scene string the scene file
+---@field set table<string, lustre.Data> the overrides by key path
+---@field params table<string, lustre.Data> the job's named values
+---@field output string the job's image
+---@field status "rendered"|"up_to_date"|"failed"|"pending" what happened to the job
+---@field seconds? table<string, number> timings by phase (load, build, render, total, …), once rendered
+---@field samples? number camera samples taken, once rendered; ≥ 0
+
+---The error of one output against another, in linear light.
+---@class lustre.BatchErrors
+---@field rmse number root-mean-square error; ≥ 0
+---@field rel_rmse number RMSE relative to the reference's root mean square; ≥ 0
+---@field mean_abs number mean absolute error; ≥ 0
+---@field max_abs number largest absolute error; ≥ 0
+
+---The global `batch` of batch scripts (`lustre batch SCRIPT.lua`, see docs/batch.md).
+---@class lustre.Batch
+---@field args table<string, number|boolean|string> the --arg KEY=VALUE values, read-only: numbers and true/false converted, else strings; an --arg the script never reads is an error
+batch = {}
+
+---Declares one job.
+---@param job lustre.BatchJob the job's fields
+---@return lustre.BatchHandle handle # the job's handle
+function batch.job(job) end
+
+---One job per value: the base job with the value set at the key path and recorded as a parameter.
+---@param base lustre.BatchJob the job every value starts from
+---@param key string the key path to set, as in a job's set (materials.steel.alpha_u)
+---@param values lustre.Data[] the values, one job each (a non-empty list)
+---@param param? string the parameter the value is recorded as (templates, labels, reports)
+---@return lustre.BatchHandle[] handles # the jobs' handles, in order
+function batch.sweep(base, key, values, param) end
+
+---One job per combination of values, the first axis slowest.
+---@param base lustre.BatchJob the job every combination starts from
+---@param axes lustre.Data[][]|table<string, lustre.Data[]> the axes: { {"key.path", values [, param]}, … }, or { ["key.path"] = values } taken in key order
+---@return lustre.BatchHandle[] handles # the jobs' handles, in order
+function batch.grid(base, axes) end
+
+---Declares a contact sheet, composed once all its cells are rendered.
+---@param sheet lustre.BatchSheet the sheet's fields
+function batch.sheet(sheet) end
+
+---Declares a CSV report, run once every job is rendered (and printed).
+---@param report lustre.BatchReport the report's fields
+function batch.report(report) end
+
+---Inside a report's rows: the error of job a's output against job b's (compare .exr outputs; PNGs are 8-bit).
+---@param a lustre.BatchHandle|integer the job compared: a handle, a result or an id
+---@param b lustre.BatchHandle|integer the reference job: a handle, a result or an id
+---@return lustre.BatchErrors errors # the errors
+function batch.compare(a, b) end
+
+---Where the manifest goes (default SCRIPT.manifest.json in the current folder).
+---@param path string the manifest file (.json), relative to the current folder
+function batch.manifest(path) end
+
+---N evenly spaced values from a to b, ends included.
+---@param a number the first value
+---@param b number the last value
+---@param n integer how many values
+---@return number[] values # the values
+function batch.range(a, b, n) end
+
+---N geometrically spaced values from a to b, ends included.
+---@param a number the first value
+---@param b number the last value
+---@param n integer how many values
+---@return number[] values # the values
+function batch.logrange(a, b, n) end
 

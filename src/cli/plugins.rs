@@ -7,8 +7,8 @@ use std::io::Write;
 /// Arguments of `lustre plugins`.
 #[derive(clap::Args, Debug)]
 pub struct PluginsArgs {
-    /// A plugin or table (`microfacet`, `color_map.stripes`, `film`): print its parameters
-    /// (type, default, meaning) and an example.
+    /// A plugin, table or batch API function (`microfacet`, `color_map.stripes`, `film`,
+    /// `batch.job`): print its parameters (type, default, meaning) and an example.
     pub name: Option<String>,
     /// Print the Markdown reference (docs/lua-api.md).
     #[arg(long, conflicts_with_all = ["luals", "name"])]

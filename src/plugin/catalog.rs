@@ -1,7 +1,7 @@
 //! Everything a scene table can hold, for the docs: the scene root, the plain tables and every
 //! plugin registry, in documentation order.
 
-use super::{Info, Kind, Param, Schema, Type};
+use super::{Api, Info, Kind, Param, Schema, Type};
 use crate::brdf::BRDFS;
 use crate::framemap::FRAME_MAPS;
 use crate::integrator::INTEGRATORS;
@@ -109,4 +109,9 @@ pub fn sections() -> Vec<Section> {
 /// Every registered plugin.
 pub fn plugins() -> Vec<Info> {
     sections().into_iter().flat_map(|s| s.plugins).collect()
+}
+
+/// The global Lua API tables besides the scene language (the batch API), in documentation order.
+pub fn apis() -> Vec<&'static Api> {
+    vec![&crate::batch::api::BATCH]
 }

@@ -2,6 +2,8 @@
 //! annotations `types/lustre.lua` ([`luals`]), the `lustre plugins` listing ([`listing`],
 //! [`describe`]), and the scenes that run each documented example ([`example_scene`]).
 
+mod api;
+
 use super::catalog::{self, Section};
 use super::{Default, Info, Kind, Param, Schema, Type};
 use anyhow::{bail, Result};
@@ -209,6 +211,7 @@ pub fn markdown() -> String {
             links.join(", ")
         );
     }
+    api::md_contents(&mut out);
     out.push_str("- [The Lua side](#the-lua-side)\n\n## Tables\n\n");
     for t in &tables {
         let _ = writeln!(out, "### {}\n\n{}.\n", t.title, capitalize(t.doc));
@@ -220,6 +223,7 @@ pub fn markdown() -> String {
     for s in catalog::sections() {
         md_section(&mut out, &s);
     }
+    api::markdown(&mut out);
     out.push_str(LUA_SIDE);
     out
 }
@@ -296,7 +300,7 @@ pub fn luals() -> String {
     let _ = write!(
         out,
         "---@meta lustre
--- LuaLS annotations for Lustre scene tables, generated from the parameter declarations:
+-- LuaLS annotations for Lustre scene tables and the batch API, generated from the parameter declarations:
 --   {LUALS_COMMAND}
 -- Do not edit (tests/docs.rs fails when this file is stale). Put this folder on the language
 -- server's `workspace.library` (the repository's .luarc.json does) and annotate a scene:
@@ -310,6 +314,8 @@ pub fn luals() -> String {
 ---@alias lustre.Color number|number[]
 ---A color or a color map: a built-in map table, a Lua function of (u, v) or a `{{ fn = … }}` table.
 ---@alias lustre.ColorParam lustre.Color|lustre.ColorMapPlugin|lustre.ColorFunction|lustre.LuaColorMap
+---Plain data: a number, string, boolean or a table of them.
+---@alias lustre.Data number|string|boolean|table
 
 "
     );
@@ -327,6 +333,7 @@ pub fn luals() -> String {
         }
     }
     sigs.push(&crate::texture::lua::COLOR_FN);
+    api::signatures(&mut sigs);
     let mut seen = std::collections::BTreeSet::new();
     for s in sigs {
         if seen.insert(s.alias) {
@@ -377,6 +384,7 @@ pub fn luals() -> String {
             );
         }
     }
+    api::luals(&mut out);
     out
 }
 
@@ -387,6 +395,7 @@ fn names() -> Vec<String> {
         .flat_map(|p| [p.name.to_string(), format!("{}.{}", p.kind.slug(), p.name)])
         .collect();
     v.extend(catalog::tables().iter().map(|t| t.name.to_string()));
+    v.extend(api::names());
     v.sort();
     v.dedup();
     v
@@ -413,6 +422,7 @@ pub fn listing() -> String {
     for t in catalog::tables() {
         let _ = writeln!(out, "  {:<18}{}", t.name, t.doc);
     }
+    api::listing(&mut out);
     out
 }
 
@@ -465,6 +475,9 @@ fn indent(code: &str) -> String {
 /// `lustre plugins NAME`: the parameters (type, default, meaning) and an example of every plugin
 /// or table called `NAME` (or `KIND.NAME`, e.g. `color_map.stripes`).
 pub fn describe(name: &str) -> Result<String> {
+    if let Some(text) = api::describe(name) {
+        return Ok(text);
+    }
     let (kind, bare) = match name.split_once('.') {
         Some((k, n)) => (Some(k), n),
         None => (None, name),

@@ -556,7 +556,11 @@ impl Function {
         for (i, a) in self.args.iter().enumerate() {
             let sep = if i == 0 { "" } else { ", " };
             if a.default.is_optional() {
-                out.push_str(&format!("{}[{sep}{}]", if i == 0 { "" } else { " " }, a.name));
+                out.push_str(&format!(
+                    "{}[{sep}{}]",
+                    if i == 0 { "" } else { " " },
+                    a.name
+                ));
             } else {
                 out.push_str(&format!("{sep}{}", a.name));
             }

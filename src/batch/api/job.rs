@@ -162,8 +162,10 @@ pub fn spec(mut p: Params) -> Result<Spec, String> {
     let scene = p.string("scene").map_err(s)?;
     let set = dict(&mut p, "set")?;
     for (k, v) in &set {
-        literal::lua(v)
-            .map_err(|e| p.error_at(&format!("set[{k:?}]"), &e.to_string()).to_string())?;
+        literal::lua(v).map_err(|e| {
+            p.error_at(&format!("set[{k:?}]"), &e.to_string())
+                .to_string()
+        })?;
     }
     let params = dict(&mut p, "params")?;
     let mut int = |key: &str| p.integer_opt(key).map(|x| x.map(|x| x as u32)).map_err(s);

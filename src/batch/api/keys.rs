@@ -235,8 +235,11 @@ pub fn check_path(root: &Value, steps: &[Step], sections: &[Section]) -> Result<
                     Keys::Declared(lists) => {
                         let Some(p) = lists.iter().flat_map(|l| l.iter()).find(|p| p.name == *k)
                         else {
-                            let mut names: Vec<&str> =
-                                lists.iter().flat_map(|l| l.iter()).map(|p| p.name).collect();
+                            let mut names: Vec<&str> = lists
+                                .iter()
+                                .flat_map(|l| l.iter())
+                                .map(|p| p.name)
+                                .collect();
                             names.dedup();
                             return Err(format!("{here}: unknown key{}", suggest(k, &names)));
                         };
@@ -250,7 +253,10 @@ pub fn check_path(root: &Value, steps: &[Step], sections: &[Section]) -> Result<
                                 Some(Value::Table(t)) => t.keys().map(String::as_str).collect(),
                                 _ => vec![],
                             };
-                            return Err(format!("{here}: no entry {k:?} in {at}{}", suggest(k, &names)));
+                            return Err(format!(
+                                "{here}: no entry {k:?} in {at}{}",
+                                suggest(k, &names)
+                            ));
                         }
                         ty = inner;
                         value = entry;

@@ -100,14 +100,26 @@ pub static ERRORS: Schema = Schema {
     title: "Image errors",
     doc: "the error of one output against another, in linear light",
     params: &[
-        Param::required("rmse", Type::Number(Range::NON_NEGATIVE), "root-mean-square error"),
+        Param::required(
+            "rmse",
+            Type::Number(Range::NON_NEGATIVE),
+            "root-mean-square error",
+        ),
         Param::required(
             "rel_rmse",
             Type::Number(Range::NON_NEGATIVE),
             "RMSE relative to the reference's root mean square",
         ),
-        Param::required("mean_abs", Type::Number(Range::NON_NEGATIVE), "mean absolute error"),
-        Param::required("max_abs", Type::Number(Range::NON_NEGATIVE), "largest absolute error"),
+        Param::required(
+            "mean_abs",
+            Type::Number(Range::NON_NEGATIVE),
+            "mean absolute error",
+        ),
+        Param::required(
+            "max_abs",
+            Type::Number(Range::NON_NEGATIVE),
+            "largest absolute error",
+        ),
     ],
     example: r#"{ rmse = 0.01, rel_rmse = 0.02, mean_abs = 0.005, max_abs = 0.2 }"#,
 };
@@ -129,10 +141,7 @@ pub static REPORT_FN: Function = Function {
 end }"#,
 };
 
-static JOB_REFS: [Type; 2] = [
-    Type::Table(&HANDLE),
-    Type::Integer(Range::NON_NEGATIVE),
-];
+static JOB_REFS: [Type; 2] = [Type::Table(&HANDLE), Type::Integer(Range::NON_NEGATIVE)];
 
 /// `batch.compare(a, b)`.
 pub static COMPARE: Function = Function {

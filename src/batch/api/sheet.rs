@@ -15,10 +15,7 @@ use anyhow::{anyhow, Result};
 use mlua::{Lua, Table};
 use std::path::{Path, PathBuf};
 
-static JOB_REFS: [Type; 2] = [
-    Type::Table(&HANDLE),
-    Type::Integer(Range::NON_NEGATIVE),
-];
+static JOB_REFS: [Type; 2] = [Type::Table(&HANDLE), Type::Integer(Range::NON_NEGATIVE)];
 
 /// The fields of `batch.sheet`.
 pub static SHEET: Schema = Schema {
@@ -49,7 +46,11 @@ pub static SHEET: Schema = Schema {
             Default::Computed("the widest output, clamped to 96–192"),
             "the thumbnails' width in pixels",
         ),
-        Param::optional("title", Type::Str, "a title above the cells (none: no title)"),
+        Param::optional(
+            "title",
+            Type::Str,
+            "a title above the cells (none: no title)",
+        ),
         Param::new(
             "label",
             Type::Str,
@@ -158,7 +159,10 @@ fn read(mut p: Params, count: usize, at: String) -> Result<SheetDecl, String> {
     let output = p.string("output").map_err(s)?;
     if Format::of(Path::new(&output)).ok() != Some(Format::Png) {
         return Err(p
-            .error_at("output", &format!("{output:?}: contact sheets are PNG (.png)"))
+            .error_at(
+                "output",
+                &format!("{output:?}: contact sheets are PNG (.png)"),
+            )
             .to_string());
     }
     let decl = SheetDecl {

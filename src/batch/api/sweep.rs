@@ -100,7 +100,10 @@ fn axis(p: &Params, i: usize, a: Value) -> Result<Axis, String> {
     let bad = |v: &Value| {
         p.error_at(
             &at,
-            &format!("expected {{\"key.path\", values [, param]}}; got {}", v.show()),
+            &format!(
+                "expected {{\"key.path\", values [, param]}}; got {}",
+                v.show()
+            ),
         )
         .to_string()
     };

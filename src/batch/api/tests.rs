@@ -92,7 +92,11 @@ fn a_grid_axis_map_is_taken_in_key_order() {
         &[],
     )
     .unwrap();
-    let outs: Vec<String> = p.jobs.iter().map(|j| j.output.display().to_string()).collect();
+    let outs: Vec<String> = p
+        .jobs
+        .iter()
+        .map(|j| j.output.display().to_string())
+        .collect();
     assert_eq!(outs, ["1_x.png", "2_x.png", "1_y.png", "2_y.png"]);
 }
 
@@ -156,7 +160,10 @@ fn errors_are_worded_like_plugin_errors() {
     );
     // A misspelt key is reported before the required key its absence leaves missing.
     let e = err("batch.job{ scen = 's.lua' }");
-    assert!(e.contains("scen: unknown key; did you mean \"scene\""), "{e}");
+    assert!(
+        e.contains("scen: unknown key; did you mean \"scene\""),
+        "{e}"
+    );
     // Values: the declared meaning and range.
     let e = err("batch.job{ scene = 's.lua', spp = 0 }");
     assert!(
@@ -164,22 +171,46 @@ fn errors_are_worded_like_plugin_errors() {
         "{e}"
     );
     let e = err("batch.job{ output = 'x.png' }");
-    assert!(e.contains("batch.job: scene: the scene file") && e.contains("; missing"), "{e}");
+    assert!(
+        e.contains("batch.job: scene: the scene file") && e.contains("; missing"),
+        "{e}"
+    );
     // Positional arguments are named, tables inside them get a key path.
     let e = err("batch.sweep({ scene = 's.lua', spp = -1 }, 'camera.fov', {1})");
-    assert!(e.contains("b.lua:1: batch.sweep: base.spp: samples per pixel"), "{e}");
+    assert!(
+        e.contains("b.lua:1: batch.sweep: base.spp: samples per pixel"),
+        "{e}"
+    );
     let e = err("batch.sweep({ scene = 's.lua' }, 'camera.fov', {})");
-    assert!(e.contains("batch.sweep: values:") && e.contains("non-empty list"), "{e}");
+    assert!(
+        e.contains("batch.sweep: values:") && e.contains("non-empty list"),
+        "{e}"
+    );
     let e = err("batch.range(0, 1, 0)");
-    assert!(e.contains("batch.range: n: how many values, an integer in [1, 100000]; got 0"), "{e}");
+    assert!(
+        e.contains("batch.range: n: how many values, an integer in [1, 100000]; got 0"),
+        "{e}"
+    );
     let e = err("batch.logrange(0, 1, 3)");
-    assert!(e.contains("batch.logrange: a: the first value, a number > 0; got 0"), "{e}");
+    assert!(
+        e.contains("batch.logrange: a: the first value, a number > 0; got 0"),
+        "{e}"
+    );
     let e = err("batch.job{ scene = 's.lua' }\nbatch.sheet{ output = 's.png', colums = 2 }");
-    assert!(e.contains("b.lua:2: batch.sheet: colums: unknown key; did you mean \"columns\""), "{e}");
+    assert!(
+        e.contains("b.lua:2: batch.sheet: colums: unknown key; did you mean \"columns\""),
+        "{e}"
+    );
     let e = err("batch.job{ scene = 's.lua' }\nbatch.report{ output = 'r.csv' }");
-    assert!(e.contains("batch.report: rows:") && e.contains("missing"), "{e}");
+    assert!(
+        e.contains("batch.report: rows:") && e.contains("missing"),
+        "{e}"
+    );
     let e = err("batch.manifest('m.json', 2)");
-    assert!(e.contains("batch.manifest: expected at most 1 arguments (path), got 2"), "{e}");
+    assert!(
+        e.contains("batch.manifest: expected at most 1 arguments (path), got 2"),
+        "{e}"
+    );
     let e = err("batch.grid({ scene = 's.lua' }, { {'camera.fov'} })");
     assert!(e.contains("batch.grid: axes[1][2]:"), "{e}");
 }
@@ -191,7 +222,11 @@ fn range_and_logrange_hit_both_ends() {
         &[],
     )
     .unwrap();
-    let outs: Vec<String> = p.jobs.iter().map(|j| j.output.display().to_string()).collect();
+    let outs: Vec<String> = p
+        .jobs
+        .iter()
+        .map(|j| j.output.display().to_string())
+        .collect();
     assert_eq!(outs, ["0.01.png", "0.1.png", "1.png"]);
     assert_eq!(values::spaced(30.0, 50.0, 3, false), [30.0, 40.0, 50.0]);
 }
@@ -232,7 +267,12 @@ fn path_error(path: &str) -> Option<String> {
     std::fs::write(&scene, SCENE).unwrap();
     let (_, root) = describe(&scene, Duration::from_secs(2)).unwrap();
     let steps = parse_path(path).unwrap();
-    check_path(&Value::Table(root), &steps, &crate::plugin::catalog::sections()).err()
+    check_path(
+        &Value::Table(root),
+        &steps,
+        &crate::plugin::catalog::sections(),
+    )
+    .err()
 }
 
 #[test]
@@ -257,24 +297,45 @@ fn key_paths_are_checked_against_the_declarations() {
         assert_eq!(path_error(good), None, "{good}");
     }
     let e = path_error("camera.fvo").unwrap();
-    assert!(e.starts_with("camera.fvo: unknown key; did you mean \"fov\"?"), "{e}");
+    assert!(
+        e.starts_with("camera.fvo: unknown key; did you mean \"fov\"?"),
+        "{e}"
+    );
     let e = path_error("materials.steel.alpah_u").unwrap();
-    assert!(e.starts_with("materials.steel.alpah_u: unknown key; did you mean \"alpha_u\""), "{e}");
+    assert!(
+        e.starts_with("materials.steel.alpah_u: unknown key; did you mean \"alpha_u\""),
+        "{e}"
+    );
     let e = path_error("materials.stel.alpha_u").unwrap();
-    assert!(e.contains("materials.stel: no entry \"stel\" in materials; did you mean \"steel\""), "{e}");
+    assert!(
+        e.contains("materials.stel: no entry \"stel\" in materials; did you mean \"steel\""),
+        "{e}"
+    );
     let e = path_error("shapes[1].radious").unwrap();
-    assert!(e.contains("shapes[1].radious: unknown key; did you mean \"radius\""), "{e}");
+    assert!(
+        e.contains("shapes[1].radious: unknown key; did you mean \"radius\""),
+        "{e}"
+    );
     let e = path_error("shapes[1].frame_map.cuont").unwrap();
     assert!(e.contains("did you mean \"count\""), "{e}");
     let e = path_error("camera.fov.x").unwrap();
-    assert!(e.starts_with("camera.fov: ") && e.contains("no key \"x\""), "{e}");
+    assert!(
+        e.starts_with("camera.fov: ") && e.contains("no key \"x\""),
+        "{e}"
+    );
     let e = path_error("flim.width").unwrap();
     assert!(e.contains("did you mean \"film\""), "{e}");
 }
 
 /// Every key path to every value of `v`, below `at`.
 fn all_paths(v: &Value, at: &str, out: &mut Vec<String>) {
-    let join = |k: &str| if at.is_empty() { k.to_string() } else { format!("{at}.{k}") };
+    let join = |k: &str| {
+        if at.is_empty() {
+            k.to_string()
+        } else {
+            format!("{at}.{k}")
+        }
+    };
     match v {
         Value::Table(t) => {
             for (k, x) in t {
@@ -343,7 +404,10 @@ batch.sweep({ scene = "scene.lua", output = "o/{fvo}.png" },
         dir.path(),
         "batch.job { scene = 'scene.lua', set = { ['shapes[3].radius'] = 1 } }",
     );
-    assert!(e.contains("shapes[3].radius") && e.contains("out of range"), "{e}");
+    assert!(
+        e.contains("shapes[3].radius") && e.contains("out of range"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -354,7 +418,11 @@ fn the_api_is_declared_and_its_examples_run() {
     let names: Vec<&str> = BATCH.functions.iter().map(|f| f.name).collect();
     for f in BATCH.functions {
         assert!(!f.doc.is_empty() && !f.example.is_empty(), "{}", f.name);
-        assert!(f.example.contains(f.name), "{}: the example does not call it", f.name);
+        assert!(
+            f.example.contains(f.name),
+            "{}: the example does not call it",
+            f.name
+        );
         for a in f.args.iter().chain(f.returns) {
             assert!(!a.doc.is_empty(), "{}: {}", f.name, a.name);
         }
@@ -369,7 +437,13 @@ fn the_api_is_declared_and_its_examples_run() {
         plan_in(&dir.path().join("scripts"), &script, &[])
             .unwrap_or_else(|e| panic!("{}: {}", f.name, crate::cli::describe(&e)));
     }
-    for n in ["batch.job", "batch.sweep", "batch.grid", "batch.sheet", "batch.report"] {
+    for n in [
+        "batch.job",
+        "batch.sweep",
+        "batch.grid",
+        "batch.sheet",
+        "batch.report",
+    ] {
         assert!(names.contains(&n), "{n}");
     }
     for t in BATCH.tables {
