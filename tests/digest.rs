@@ -4,7 +4,7 @@
 mod common;
 use common::write;
 use lustre::scene::digest::{Digest, Digester};
-use lustre::scene::value::Value;
+use lustre::params::value::Value;
 use lustre::script::{Sandbox, SandboxOptions};
 
 /// Runs `src` as a scene file and hashes the value it returns.

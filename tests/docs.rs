@@ -6,7 +6,7 @@ mod common;
 use common::write;
 use lustre::film::{output, Image};
 use lustre::math::Rgb;
-use lustre::plugin::doc;
+use lustre::docs;
 use lustre::render::{render, RenderOptions};
 use lustre::scene::{load, LoadOptions};
 use std::path::{Path, PathBuf};
@@ -195,9 +195,9 @@ fn every_lua_example_in_the_docs_runs() {
         }
     }
     // The reference alone has one example per plugin and table.
-    let plugins = lustre::plugin::catalog::plugins().len();
+    let plugins = lustre::docs::catalog::plugins().len();
     assert!(ran > plugins + 10, "only {ran} examples ran");
-    for kind in lustre::plugin::Kind::ALL {
+    for kind in lustre::params::Kind::ALL {
         assert!(
             contexts.contains(kind.slug()),
             "no {} example ran",

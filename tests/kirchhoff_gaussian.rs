@@ -9,8 +9,8 @@ use lustre::kirchhoff::geometric::Facets;
 use lustre::kirchhoff::lattice::Series;
 use lustre::kirchhoff::table::transfer;
 use lustre::microsurface::{Grid, HeightField, MicrosurfaceRef, MICROSURFACES};
-use lustre::scene::params::Params;
-use lustre::scene::value::Value;
+use lustre::params::Params;
+use lustre::params::value::Value;
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 

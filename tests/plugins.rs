@@ -4,8 +4,8 @@
 
 mod common;
 use common::write;
-use lustre::plugin::catalog::{self, Section};
-use lustre::plugin::{doc, Bound, Default, Info, Kind, Param, Range, Type};
+use lustre::docs::catalog::{self, Section};
+use lustre::params::{doc, Bound, Default, Info, Kind, Param, Range, Type};
 use lustre::scene::{load, LoadOptions};
 use std::collections::BTreeSet;
 use std::process::Command;
@@ -316,7 +316,7 @@ fn out_of_range_values_are_errors_that_quote_the_meaning_and_range() {
                 }
                 Err(e) => format!("{e:#}"),
             };
-            let shown = lustre::scene::value::show_number(bad);
+            let shown = lustre::params::value::show_number(bad);
             let expected = format!("scene.lua: {key}: {}; got {shown}", param.expects());
             let alternative = combined
                 .iter()

@@ -82,7 +82,7 @@ fn the_properties_catch_broken_models() {
     let ok = BrdfCase {
         spec: MaterialSpec::Params(vec![(
             "type",
-            lustre::scene::value::Value::Str("lambert".into()),
+            lustre::params::value::Value::Str("lambert".into()),
         )]),
         wi,
         wo,

@@ -3,7 +3,7 @@
 //! can skip it.
 
 use super::literal;
-use crate::scene::value::Value;
+use crate::params::value::Value;
 use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;
 use std::path::PathBuf;

@@ -2,7 +2,7 @@
 //! for a `key.path=value` override (read back exactly by the scene's sandbox), as JSON for the
 //! manifest and the dry-run lines, and as text for output-name and label templates.
 
-use crate::scene::value::{show_number, Value};
+use crate::params::value::{show_number, Value};
 use anyhow::{bail, Result};
 
 /// `v` as Lua source that evaluates to the same value. Numbers keep every bit (shortest

@@ -6,8 +6,8 @@
 //! inside substituted values become `_`, so a value never adds a folder.
 
 use super::literal;
-use crate::plugin::suggest;
-use crate::scene::value::Value;
+use crate::params::suggest;
+use crate::params::value::Value;
 
 /// Expands `template`; `lookup` gives a key's value and `known` the keys there are (for the
 /// error's suggestions). `file_name` sanitizes substituted values for use in a path.

@@ -6,11 +6,12 @@
 
 use super::{Brdf, BrdfRef, BrdfSample};
 use crate::math::{Rgb, Vec2, Vec3};
-use crate::plugin::{Entry, Param};
-use crate::scene::params::Params;
+use crate::params::{Entry, Param};
+use crate::params::Params;
 use crate::texture::Texture;
 use anyhow::Result;
 use std::sync::Arc;
+use crate::texture::TextureParams;
 
 /// The perfect specular reflector.
 pub struct Mirror {

@@ -14,7 +14,7 @@ pub mod phong_aniso;
 pub mod tabulated;
 
 use crate::math::{Rgb, Vec2, Vec3};
-use crate::plugin::{Kind, Registry};
+use crate::params::{Kind, Registry};
 use std::sync::Arc;
 
 /// A sampled direction with its Monte Carlo weight.

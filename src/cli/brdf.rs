@@ -3,7 +3,7 @@
 use super::SceneArgs;
 use crate::math::sampler::Sampler;
 use crate::math::{Vec2, Vec3};
-use crate::plugin::suggest;
+use crate::params::suggest;
 use anyhow::{anyhow, bail, Result};
 use std::io::{BufRead, Write};
 

@@ -1,6 +1,6 @@
 //! `lustre plugins [NAME] [--markdown | --luals]`: the plugin reference from the declarations.
 
-use crate::plugin::doc;
+use crate::docs;
 use anyhow::Result;
 use std::io::Write;
 
@@ -21,13 +21,13 @@ pub struct PluginsArgs {
 /// Prints the listing, one plugin, or a generated file.
 pub fn run(a: PluginsArgs) -> Result<()> {
     let text = if a.markdown {
-        doc::markdown()
+        docs::markdown()
     } else if a.luals {
-        doc::luals()
+        docs::luals()
     } else if let Some(name) = &a.name {
-        doc::describe(name)?
+        docs::describe(name)?
     } else {
-        doc::listing()
+        docs::listing()
     };
     let mut out = std::io::stdout().lock();
     match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {

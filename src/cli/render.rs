@@ -75,8 +75,8 @@ pub fn run(a: RenderArgs) -> Result<()> {
         filter: loaded.film.filter,
         progress: !a.quiet,
     };
-    let exact_calls_before = crate::scene::exact::exact_calls();
-    crate::scene::exact::take_failures();
+    let exact_calls_before = crate::params::lua_fn::exact_calls();
+    crate::params::lua_fn::take_failures();
     let t_render = Instant::now();
     let (image, stats) = pool.install(|| {
         render(
@@ -89,9 +89,9 @@ pub fn run(a: RenderArgs) -> Result<()> {
         )
     });
     let render_seconds = t_render.elapsed().as_secs_f64();
-    let exact_lua_calls = crate::scene::exact::exact_calls() - exact_calls_before;
+    let exact_lua_calls = crate::params::lua_fn::exact_calls() - exact_calls_before;
     // An exact-mode map that went over its time or memory limit fails the render (no image).
-    let exact_failure = || match crate::scene::exact::take_failures().into_iter().next() {
+    let exact_failure = || match crate::params::lua_fn::take_failures().into_iter().next() {
         Some(e) => Err(anyhow::anyhow!("{e}")),
         None => Ok(()),
     };

@@ -11,7 +11,7 @@ pub mod output;
 
 use crate::math::sampling::tent;
 use crate::math::{Rgb, Vec2};
-use crate::plugin::{Param, Range, Schema, Type};
+use crate::params::{Param, Range, Schema, Type};
 
 /// The `film` table.
 pub static FILM: Schema = Schema {

@@ -8,9 +8,9 @@
 
 use super::FrameMap;
 use crate::math::{Vec2, Vec3};
-use crate::plugin::{Param, Schema, Signature, Type};
-use crate::scene::exact::ThreadFunction;
-use crate::scene::params::Params;
+use crate::params::{Param, Schema, Signature, Type};
+use crate::params::lua_fn::ThreadFunction;
+use crate::params::Params;
 use crate::script::Sandbox;
 use anyhow::Result;
 use mlua::{Function, MultiValue};
@@ -96,7 +96,7 @@ pub fn call(
     Ok(parse_result(&r))
 }
 
-pub use crate::scene::exact::Origin;
+pub use crate::params::lua_fn::Origin;
 
 /// A Lua frame map evaluated at every shading point (`mode = "exact"`).
 pub struct Exact {

@@ -18,7 +18,7 @@ pub mod stripes;
 pub mod weave;
 
 use crate::math::{Frame, Vec2, Vec3};
-use crate::plugin::{Default, Kind, Param, Range, Registry, Type};
+use crate::params::{Default, Kind, Param, Range, Registry, Type};
 use std::sync::Arc;
 
 /// A perturbation of the surface frame.

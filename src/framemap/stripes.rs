@@ -7,9 +7,10 @@
 //! - `angles` ({a, b}, degrees, default {0, 90}): tangent angle on even and odd stripes.
 
 use super::{rotated_tangent, FrameMap, FrameMapRef};
+use crate::texture::pattern::{Pattern, COUNT, DIRECTION};
 use crate::math::{Vec2, Vec3};
-use crate::plugin::{Default, Entry, Param, Range, Type};
-use crate::scene::params::Params;
+use crate::params::{Default, Entry, Param, Type};
+use crate::params::Params;
 use anyhow::Result;
 use std::sync::Arc;
 
@@ -17,50 +18,6 @@ use std::sync::Arc;
 pub struct Stripes {
     pattern: Pattern,
     tangents: [Vec3; 2],
-}
-
-/// `count`, shared with the `stripes` color map so color and frame patterns line up.
-pub const COUNT: Param = Param::number(
-    "count",
-    Range::POSITIVE,
-    8.0,
-    "stripes per unit of the parameter",
-);
-
-/// `direction`, shared with the `stripes` color map.
-pub const DIRECTION: Param = Param::choice(
-    "direction",
-    &["u", "v"],
-    "the parameter the stripes alternate along",
-);
-
-/// Where a uv falls in a stripe pattern: the `count` and `direction` parameters.
-#[derive(Clone, Copy, Debug)]
-pub struct Pattern {
-    count: f32,
-    along_v: bool,
-}
-
-impl Pattern {
-    /// Reads `count` and `direction`.
-    pub fn read(p: &mut Params) -> Result<Pattern> {
-        Ok(Pattern {
-            count: p.number("count")? as f32,
-            along_v: p.choice("direction")? == "v",
-        })
-    }
-
-    /// The position across the stripes, in stripe widths.
-    #[inline]
-    pub fn position(&self, uv: Vec2) -> f32 {
-        (if self.along_v { uv.y } else { uv.x }) * self.count
-    }
-
-    /// Which stripe (0 or 1) the position `x` falls in.
-    #[inline]
-    pub fn stripe_at(x: f32) -> usize {
-        (x.floor() as i64).rem_euclid(2) as usize
-    }
 }
 
 /// The registered plugin and its parameters.

@@ -14,9 +14,9 @@
 
 use super::{FrameMap, FrameMapRef};
 use crate::math::{Vec2, Vec3, PI};
-use crate::plugin::{Default, Entry, Param, Range, Type};
-use crate::scene::params::Params;
-use crate::scene::value::Value;
+use crate::params::{Default, Entry, Param, Range, Type};
+use crate::params::Params;
+use crate::params::value::Value;
 use anyhow::{anyhow, Result};
 use std::sync::Arc;
 
@@ -59,7 +59,7 @@ fn pattern(p: &mut Params) -> Result<Vec<Vec<u8>>> {
                 p,
                 &format!(
                     "unknown pattern {s:?}{}",
-                    crate::plugin::suggest(&s, &["plain", "twill", "satin"])
+                    crate::params::suggest(&s, &["plain", "twill", "satin"])
                 ),
             )
         }),

@@ -1,10 +1,36 @@
 //! `to_world` transforms: lists of scale / rotate / translate / matrix steps.
 
 use crate::math::Vec3;
-use crate::scene::params::Params;
-use crate::scene::value::Value;
+use crate::params::{Param, Params, Range, Schema, Type};
+use crate::params::value::Value;
 use anyhow::{anyhow, Result};
 use glam::{Affine3A, Mat3, Mat4, Quat};
+
+/// One `to_world` step.
+pub static TO_WORLD_STEP: Schema = Schema {
+    name: "to_world_step",
+    title: "`to_world` steps",
+    doc: "one step of a shape's placement: exactly one of scale, rotate, translate, matrix",
+    params: &[
+        Param::optional(
+            "scale",
+            Type::OneOf(&[Type::Number(Range::ANY), Type::Vec3]),
+            "scale by one factor or per axis",
+        ),
+        Param::optional(
+            "rotate",
+            Type::Numbers(4, "{ax, ay, az, degrees}"),
+            "rotate about an axis through the origin",
+        ),
+        Param::optional("translate", Type::Vec3, "move by a vector"),
+        Param::optional(
+            "matrix",
+            Type::Numbers(16, "{m11, m12, …, m44}"),
+            "an affine 4×4 matrix, row-major (last row 0 0 0 1)",
+        ),
+    ],
+    example: r#"{ {scale = 0.5}, {rotate = {1, 0, 0, -90}}, {translate = {0, 1, 0}} }"#,
+};
 
 /// An affine object-to-world transform with its normal matrix.
 #[derive(Clone, Copy, Debug)]
@@ -90,7 +116,7 @@ impl Transform {
         let mut m = Affine3A::IDENTITY;
         for (i, step) in steps.into_iter().enumerate() {
             let mut sp = Params::from_value(&file, &format!("{path}[{}]", i + 1), step)?
-                .declare(crate::scene::shapes::TO_WORLD_STEP.params);
+                .declare(TO_WORLD_STEP.params);
             m = step_matrix(&mut sp)? * m;
         }
         if !(m.matrix3.determinant().abs() > 1e-12) || !m.is_finite() {

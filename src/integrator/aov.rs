@@ -5,7 +5,7 @@
 use super::{surface_frame, Counters};
 use crate::geometry::Ray;
 use crate::math::Rgb;
-use crate::plugin::suggest;
+use crate::params::suggest;
 use crate::scene::Scene;
 use anyhow::{bail, Result};
 

@@ -22,8 +22,8 @@ use crate::light::select::{LightChoice, Selection};
 use crate::math::sampler::Sampler;
 use crate::math::sampling::power_heuristic;
 use crate::math::{luminance, max_channel, Frame, Rgb, Vec3};
-use crate::plugin::{Entry, Param, Range, Registry};
-use crate::scene::params::Params;
+use crate::params::{Entry, Param, Range, Registry};
+use crate::params::Params;
 use crate::scene::shading::{ShapeShading, Tangent};
 use crate::scene::Scene;
 use anyhow::Result;
@@ -176,7 +176,7 @@ const LIGHT_SELECTION: Param = Param::choice(
 
 /// Every integrator, by scene name (the scene's `integrator` table; the default is `path`).
 pub static INTEGRATORS: Registry<Integrator> = Registry {
-    kind: crate::plugin::Kind::Integrator,
+    kind: crate::params::Kind::Integrator,
     common: &[],
     entries: &[
         Entry {

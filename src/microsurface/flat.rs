@@ -3,8 +3,8 @@
 //! Parameters: only the common `size` and `resolution` (see [`super`]).
 
 use super::{Grid, HeightField, Microsurface, MicrosurfaceRef};
-use crate::plugin::Entry;
-use crate::scene::params::Params;
+use crate::params::Entry;
+use crate::params::Params;
 use anyhow::Result;
 use std::sync::Arc;
 

@@ -14,8 +14,8 @@
 
 use super::{Grid, HeightField, Microsurface, MicrosurfaceRef};
 use crate::film::output;
-use crate::plugin::{Entry, Param, Range, Type};
-use crate::scene::params::Params;
+use crate::params::{Entry, Param, Range, Type};
+use crate::params::Params;
 use anyhow::{anyhow, Context, Result};
 use std::path::Path;
 use std::sync::Arc;

@@ -8,7 +8,7 @@
 //! hash by name. Anything that cannot be hashed faithfully (userdata, threads, unknown C
 //! functions, or values too large to walk) makes the digest `None`: "always rebuild".
 
-use super::value::Value;
+use crate::params::value::Value;
 use mlua::{Function, Lua, Table};
 use sha2::{Digest as _, Sha256};
 use std::collections::HashMap;

@@ -2,14 +2,10 @@
 //! overridden from the command line, validated through params bags, and built into a [`Scene`].
 
 pub mod digest;
-pub mod exact;
 pub mod lights;
-pub mod overrides;
-pub mod params;
 pub mod reuse;
 pub mod shading;
 pub mod shapes;
-pub mod value;
 
 use crate::brdf::{BrdfRef, BRDFS};
 use crate::camera::Camera;
@@ -18,18 +14,67 @@ use crate::geometry::bvh::{AccelKind, Geometry, GeometryBuilder};
 use crate::geometry::mesh_bvh::MeshBvh;
 use crate::integrator::Integrator;
 use crate::light::Light;
-use crate::plugin::suggest;
+use crate::params::suggest;
 use crate::script::{Sandbox, SandboxOptions};
 use anyhow::{anyhow, Result};
 use lights::{LightDesc, LIGHTS};
-use params::Params;
+use crate::params::{Kind, Param, Params, Schema, Type};
 use reuse::{RebuildReport, Reuse};
 use shapes::{ShapeDesc, SHAPES};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
-use value::Value;
+use crate::params::Value;
+
+/// The table a scene file returns.
+pub static SCENE: Schema = Schema {
+    name: "scene",
+    title: "The scene table",
+    doc: "what a scene file returns",
+    params: &[
+        Param::new(
+            "film",
+            Type::Table(&crate::film::FILM),
+            crate::params::Default::Computed("{} (512 × 384, 16 spp)"),
+            "the image: size, samples per pixel, filter, output",
+        ),
+        Param::new(
+            "camera",
+            Type::Table(&crate::camera::CAMERA),
+            crate::params::Default::Computed("{} (at the origin, looking down −z)"),
+            "the camera",
+        ),
+        Param::new(
+            "integrator",
+            Type::Plugin(Kind::Integrator),
+            crate::params::Default::Computed("{ type = \"path\" }"),
+            "how light is transported",
+        ),
+        Param::optional(
+            "lights",
+            Type::List(&Type::Plugin(Kind::Light)),
+            "the emitters (none: only area lights' shapes would glow, and there are none)",
+        ),
+        Param::optional(
+            "materials",
+            Type::Dict(&Type::Plugin(Kind::Material)),
+            "named materials, referred to by the shapes' material keys",
+        ),
+        Param::optional(
+            "shapes",
+            Type::List(&Type::Plugin(Kind::Shape)),
+            "the geometry",
+        ),
+    ],
+    example: r#"{
+  film = { width = 320, height = 240, spp = 4 },
+  camera = { origin = {0, 1, 4}, target = {0, 0.5, 0} },
+  lights = { { type = "point", position = {2, 4, 3}, intensity = {20, 20, 20} } },
+  materials = { steel = { type = "microfacet", alpha_u = 0.05, alpha_v = 0.3 } },
+  shapes = { { type = "sphere", center = {0, 0.5, 0}, radius = 0.5, material = "steel" } },
+}"#,
+};
 
 /// Marks "no material" / "no light" in the per-shape tables.
 pub const NONE: u32 = u32::MAX;
@@ -145,7 +190,7 @@ pub fn load_with(path: &Path, opts: &LoadOptions, reuse: &Reuse) -> Result<Loade
         }
     };
     for o in &opts.overrides {
-        overrides::apply(&mut root, o, &sandbox).map_err(|e| anyhow!("--set {o}: {e}"))?;
+        crate::params::overrides::apply(&mut root, o, &sandbox).map_err(|e| anyhow!("--set {o}: {e}"))?;
     }
     let mut dependencies = sandbox.dependencies();
     if !dependencies.iter().any(|d| d == path) {
@@ -154,15 +199,15 @@ pub fn load_with(path: &Path, opts: &LoadOptions, reuse: &Reuse) -> Result<Loade
     let load_seconds = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
     let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
-    let origin = exact::Origin {
+    let origin = crate::params::lua_fn::Origin {
         scene: path.to_path_buf(),
         overrides: opts.overrides.clone(),
         time_limit: opts.time_limit,
         key_path: String::new(),
     };
-    let lua = Arc::new(exact::LuaContext::new(sandbox.clone(), origin.clone()));
+    let lua = Arc::new(crate::params::lua_fn::LuaContext::new(sandbox.clone(), origin.clone()));
     let mut top = Params::new(&file, "", root)
-        .declare(crate::plugin::catalog::SCENE.params)
+        .declare(SCENE.params)
         .with_dir(&dir)
         .with_lua(Some(lua.clone()));
     let mut shading = shading::ShadingContext {
@@ -216,7 +261,7 @@ struct Materials<'a> {
     index: BTreeMap<String, u32>,
     list: Vec<BrdfRef>,
     names: Vec<String>,
-    lua: Option<Arc<exact::LuaContext>>,
+    lua: Option<Arc<crate::params::lua_fn::LuaContext>>,
     sandbox: &'a Sandbox,
     reuse: &'a Reuse,
     report: RebuildReport,

@@ -8,7 +8,7 @@
 //! last two successful loads are kept, so undoing an edit finds the part from before it.
 
 use super::digest::{self, Digest};
-use super::exact::LuaContext;
+use crate::params::lua_fn::LuaContext;
 use anyhow::Result;
 use serde::Serialize;
 use std::any::Any;

@@ -9,10 +9,10 @@
 //!   exact by default (they are cheap and baking only loses detail) unless `mode = "bake"`.
 
 use super::digest::{self, Digester};
-use super::exact::LuaContext;
-use super::params::Params;
+use crate::params::lua_fn::LuaContext;
+use crate::params::Params;
 use super::reuse::{RebuildReport, Reuse};
-use super::value::Value;
+use crate::params::value::Value;
 use crate::framemap::baked::Baked;
 use crate::framemap::lua::{self, Exact, Origin};
 use crate::framemap::{FrameMapRef, FRAME_MAPS};

@@ -14,12 +14,13 @@
 //! - `rectangle`: no further parameters: the square [−1, 1]² in the xy plane, normal +z.
 //! - `mesh`: `file` (file name, required: an OBJ file relative to the scene's folder).
 
+use crate::geometry::transform::TO_WORLD_STEP;
 use crate::geometry::mesh::Mesh;
 use crate::geometry::rectangle::Rectangle;
 use crate::geometry::sphere::Sphere;
 use crate::geometry::transform::Transform;
-use crate::plugin::{Default, Entry, Kind, Param, Range, Registry, Schema, Type};
-use crate::scene::params::Params;
+use crate::params::{Default, Entry, Kind, Param, Range, Registry, Schema, Type};
+use crate::params::Params;
 use anyhow::Result;
 
 /// A shape, built but not yet placed in the BVH.
@@ -31,32 +32,6 @@ pub enum ShapeDesc {
     /// A triangle mesh.
     Mesh(Mesh),
 }
-
-/// One `to_world` step.
-pub static TO_WORLD_STEP: Schema = Schema {
-    name: "to_world_step",
-    title: "`to_world` steps",
-    doc: "one step of a shape's placement: exactly one of scale, rotate, translate, matrix",
-    params: &[
-        Param::optional(
-            "scale",
-            Type::OneOf(&[Type::Number(Range::ANY), Type::Vec3]),
-            "scale by one factor or per axis",
-        ),
-        Param::optional(
-            "rotate",
-            Type::Numbers(4, "{ax, ay, az, degrees}"),
-            "rotate about an axis through the origin",
-        ),
-        Param::optional("translate", Type::Vec3, "move by a vector"),
-        Param::optional(
-            "matrix",
-            Type::Numbers(16, "{m11, m12, …, m44}"),
-            "an affine 4×4 matrix, row-major (last row 0 0 0 1)",
-        ),
-    ],
-    example: r#"{ {scale = 0.5}, {rotate = {1, 0, 0, -90}}, {translate = {0, 1, 0}} }"#,
-};
 
 static STEP: Type = Type::Table(&TO_WORLD_STEP);
 static TO_WORLD_TYPES: [Type; 2] = [Type::List(&STEP), Type::Table(&TO_WORLD_STEP)];

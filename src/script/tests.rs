@@ -83,14 +83,11 @@ fn error_is_send_sync() {
 fn script_returns_table() {
     let scene = Scene::new(&[("scene.lua", "return { film = { width = 64 }, name = 'x' }")]);
     let v = scene.run("scene.lua").unwrap();
-    let v = crate::scene::value::Value::from_lua(v, "")
-        .unwrap()
-        .unwrap();
-    let crate::scene::value::Value::Table(t) = v else {
+    let mlua::Value::Table(t) = v else {
         panic!("not a table: {v:?}")
     };
-    assert!(matches!(t["name"], crate::scene::value::Value::Str(ref s) if s == "x"));
-    assert!(t.contains_key("film"));
+    assert_eq!(t.get::<String>("name").unwrap(), "x");
+    assert!(t.contains_key("film").unwrap());
 }
 
 #[test]

@@ -14,13 +14,14 @@
 pub mod checker;
 pub mod image;
 pub mod lua;
+pub mod pattern;
 pub mod stripes;
 pub mod texels;
 
 use crate::math::{Rgb, Vec2};
-use crate::plugin::{Bound, Kind, Registry};
-use crate::scene::params::Params;
-use crate::scene::value::Value;
+use crate::params::{Bound, Kind, Registry};
+use crate::params::Params;
+use crate::params::value::Value;
 use anyhow::Result;
 use std::sync::Arc;
 
@@ -91,6 +92,18 @@ pub static COLOR_MAPS: Registry<ColorMapRef> = Registry {
     common: &[],
     entries: &[checker::ENTRY, stripes::ENTRY, image::ENTRY],
 };
+
+/// Reading a color parameter that may also be a color map, as a method of the bag.
+pub trait TextureParams {
+    /// A color parameter that may also be a color map.
+    fn texture(&mut self, key: &str) -> Result<Texture>;
+}
+
+impl TextureParams for Params {
+    fn texture(&mut self, key: &str) -> Result<Texture> {
+        read(self, key)
+    }
+}
 
 /// Reads the color parameter `key` (constant or map); its declaration gives the default and the
 /// component range (maps evaluated lazily are clamped to it instead).

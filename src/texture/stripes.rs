@@ -8,10 +8,10 @@
 //! - `b` (color, default `{0.1, 0.1, 0.1}`): the color of odd stripes.
 
 use super::{ColorMap, ColorMapRef};
-use crate::framemap::stripes::{Pattern, COUNT, DIRECTION};
+use super::pattern::{Pattern, COUNT, DIRECTION};
 use crate::math::{Rgb, Vec2};
-use crate::plugin::{Default, Entry, Param, Range, Type};
-use crate::scene::params::Params;
+use crate::params::{Default, Entry, Param, Range, Type};
+use crate::params::Params;
 use anyhow::Result;
 use std::sync::Arc;
 

@@ -1,11 +1,11 @@
 //! Parameter declarations: what a plugin (or a plain scene table) accepts, written once as data.
 //!
 //! A [`Param`] names a key, its [`Type`], its [`Default`] and a one-line meaning. The params bag
-//! ([`crate::scene::params::Params`]) looks the declaration up by name on every read, so the
+//! ([`crate::params::Params`]) looks the declaration up by name on every read, so the
 //! validation, the error messages (`meaning, expectation; got value`), `lustre plugins`, the
 //! generated `docs/lua-api.md` and the LuaLS annotations in `types/lustre.lua` all come from it.
 
-use crate::scene::value::show_number;
+use crate::params::value::show_number;
 
 /// One end of a numeric range.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -2,8 +2,10 @@
 //! annotations `types/lustre.lua` ([`luals`]), the `lustre plugins` listing ([`listing`],
 //! [`describe`]), and the scenes that run each documented example ([`example_scene`]).
 
-use super::catalog::{self, Section};
-use super::{Default, Info, Kind, Param, Schema, Type};
+pub mod catalog;
+
+use catalog::Section;
+use crate::params::{Default, Info, Kind, Param, Schema, Type};
 use anyhow::{bail, Result};
 use std::fmt::Write;
 
@@ -12,8 +14,8 @@ pub const MARKDOWN_COMMAND: &str = "cargo run --release -- plugins --markdown > 
 /// The command that regenerates `types/lustre.lua`.
 pub const LUALS_COMMAND: &str = "cargo run --release -- plugins --luals > types/lustre.lua";
 
-const INTRO: &str = include_str!("doc/intro.md");
-const LUA_SIDE: &str = include_str!("doc/lua.md");
+const INTRO: &str = include_str!("intro.md");
+const LUA_SIDE: &str = include_str!("lua.md");
 
 /// A GitHub heading anchor: lower case, punctuation dropped, spaces as hyphens.
 pub fn anchor(title: &str) -> String {
@@ -491,7 +493,7 @@ pub fn describe(name: &str) -> Result<String> {
     if parts.is_empty() {
         let all = names();
         let known: Vec<&str> = all.iter().map(String::as_str).collect();
-        let hint = super::suggest(name, &known);
+        let hint = crate::params::suggest(name, &known);
         let hint = match hint.split_once(" (known:") {
             Some((near, _)) => near.to_string(),
             None => String::new(),

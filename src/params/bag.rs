@@ -1,5 +1,5 @@
 //! The params bag every plugin factory reads: typed getters that take their type, range and
-//! default from the parameter's declaration ([`crate::plugin::Param`]), errors that name the key
+//! default from the parameter's declaration ([`crate::params::Param`]), errors that name the key
 //! path and quote the declared meaning (`materials.steel.alpha_u: roughness along the tangent, a
 //! number in [0.0001, 1]; got -1`), and a final check that rejects keys nobody read (listing the
 //! declared ones).
@@ -8,13 +8,12 @@
 //! plain tables); reading a key the bag does not declare is a bug in Lustre, reported by
 //! [`Params::finish`] (the tests run every scene and example through it).
 
-use super::exact::LuaContext;
+use super::lua_fn::LuaContext;
 use super::value::{show_number, Value};
 use crate::math::{Rgb, Vec2, Vec3};
-use crate::plugin::param::find;
-use crate::plugin::suggest;
-use crate::plugin::{Default, Param, Range, Type};
-use crate::texture::Texture;
+use crate::params::decl::find;
+use crate::params::suggest;
+use crate::params::{Default, Param, Range, Type};
 use anyhow::{anyhow, Result};
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -512,11 +511,6 @@ impl Params {
             Type::Color(r) | Type::Texture(r) => Some(*r),
             _ => None,
         })
-    }
-
-    /// A color parameter that may also be a color map (see [`crate::texture`]).
-    pub fn texture(&mut self, key: &str) -> Result<Texture> {
-        crate::texture::read(self, key)
     }
 
     /// A Lua function, if present.

@@ -5,7 +5,7 @@
 //! The value is read as a Lua expression; text that is not valid Lua is taken as a string
 //! (`film.output=out.png`).
 
-use super::value::Value;
+use crate::params::value::Value;
 use crate::script::Sandbox;
 use anyhow::{anyhow, bail, Result};
 use std::collections::BTreeMap;

@@ -4,17 +4,11 @@
 //! Every plugin registers an [`Entry`]: its name, a one-line doc, its declared [`Param`]s, an
 //! example and its factory. [`Registry::build`] hands the bag the declarations (the registry's
 //! common keys, `type`, and the plugin's own), so each typed read validates against them and
-//! quotes their meaning in errors; [`catalog`] lists every registry and plain table for the
-//! generated docs ([`doc`]).
+//! quotes their meaning in errors; [`crate::docs::catalog`] lists every registry and plain table for the
+//! generated docs ([`crate::docs`]).
 
-pub mod catalog;
-pub mod doc;
-pub mod param;
-
-pub use param::{Bound, Default, Kind, Param, Range, Schema, Signature, Type};
-
-use crate::scene::params::Params;
-use crate::scene::value::Value;
+use super::decl::{Kind, Param, Type};
+use super::{Params, Value};
 use anyhow::{bail, Result};
 
 /// A plugin factory: reads its parameters from a bag and builds the object.
