@@ -8,8 +8,9 @@ use lustre::film::Image;
 
 mod common;
 use common::{arg, rmse};
+use lustre::load::{load, LoadOptions};
+use lustre::params::lua_fn as exact;
 use lustre::render::{render, RenderOptions};
-use lustre::scene::{exact, load, LoadOptions};
 use std::path::Path;
 use std::time::Instant;
 

@@ -11,8 +11,8 @@ use lustre::film::Image;
 mod common;
 use common::{arg, rmse};
 use lustre::kirchhoff::cache;
+use lustre::load::{load, LoadOptions};
 use lustre::render::{render, RenderOptions};
-use lustre::scene::{load, LoadOptions};
 use std::path::Path;
 use std::time::Instant;
 

@@ -7,10 +7,10 @@ use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughpu
 use lustre::geometry::bvh::{AccelKind, Geometry, GeometryBuilder};
 use lustre::geometry::mesh::Mesh;
 use lustre::geometry::Ray;
+use lustre::load::{load, LoadOptions};
 use lustre::math::sampling::uniform_sphere;
 use lustre::math::{Vec2, Vec3};
 use lustre::render::{render, RenderOptions};
-use lustre::scene::{load, LoadOptions};
 use std::hint::black_box;
 use std::path::Path;
 

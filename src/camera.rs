@@ -10,8 +10,8 @@
 
 use crate::geometry::Ray;
 use crate::math::{Vec2, Vec3};
-use crate::params::{Default, Param, Range, Schema, Type};
 use crate::params::Params;
+use crate::params::{Default, Param, Range, Schema, Type};
 use anyhow::Result;
 
 /// The `camera` table.

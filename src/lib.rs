@@ -18,6 +18,7 @@ pub mod geometry;
 pub mod integrator;
 pub mod kirchhoff;
 pub mod light;
+pub mod load;
 pub mod math;
 pub mod microsurface;
 pub mod params;

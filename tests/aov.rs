@@ -5,9 +5,9 @@ mod common;
 use common::write;
 use lustre::film::output;
 use lustre::integrator::aov::Aov;
+use lustre::load::{load, LoadOptions};
 use lustre::math::{Rgb, Vec3};
 use lustre::render::{render_aovs, RenderOptions};
-use lustre::scene::{load, LoadOptions};
 use std::process::Command;
 
 /// A unit sphere (pole +z) seen from +y, so the centre pixel sees (0, 1, 0): φ = 90°, θ = 90°.

@@ -3,7 +3,7 @@
 
 mod common;
 use common::write;
-use lustre::scene::digest::{Digest, Digester};
+use lustre::load::digest::{Digest, Digester};
 use lustre::params::value::Value;
 use lustre::script::{Sandbox, SandboxOptions};
 

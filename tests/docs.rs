@@ -4,11 +4,11 @@
 
 mod common;
 use common::write;
-use lustre::film::{output, Image};
-use lustre::math::Rgb;
 use lustre::docs;
+use lustre::film::{output, Image};
+use lustre::load::{load, LoadOptions};
+use lustre::math::Rgb;
 use lustre::render::{render, RenderOptions};
-use lustre::scene::{load, LoadOptions};
 use std::path::{Path, PathBuf};
 
 /// Where the committed text differs from the generated one, or `None` when they agree.

@@ -6,8 +6,8 @@ use common::{render_file, write};
 use lustre::framemap::baked::Baked;
 use lustre::framemap::{lua, FrameMap, FRAME_MAPS};
 use lustre::math::{Rgb, Vec2, Vec3};
-use lustre::params::Params;
 use lustre::params::value::Value;
+use lustre::params::Params;
 use lustre::script::{Sandbox, SandboxOptions};
 use std::path::Path;
 

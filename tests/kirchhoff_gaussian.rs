@@ -9,8 +9,8 @@ use lustre::kirchhoff::geometric::Facets;
 use lustre::kirchhoff::lattice::Series;
 use lustre::kirchhoff::table::transfer;
 use lustre::microsurface::{Grid, HeightField, MicrosurfaceRef, MICROSURFACES};
-use lustre::params::Params;
 use lustre::params::value::Value;
+use lustre::params::Params;
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 

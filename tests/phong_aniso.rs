@@ -9,8 +9,8 @@ use lustre::brdf::check::{
 use lustre::brdf::phong_aniso::PhongAniso;
 use lustre::brdf::{Brdf, BrdfRef, BRDFS};
 use lustre::math::{Rgb, Vec2, Vec3};
-use lustre::params::Params;
 use lustre::params::value::Value;
+use lustre::params::Params;
 use std::collections::BTreeMap;
 
 /// χ² tests run by this file, for the Šidák correction.

@@ -5,8 +5,8 @@
 mod common;
 use common::write;
 use lustre::docs::catalog::{self, Section};
+use lustre::load::{load, LoadOptions};
 use lustre::params::{doc, Bound, Default, Info, Kind, Param, Range, Type};
-use lustre::scene::{load, LoadOptions};
 use std::collections::BTreeSet;
 use std::process::Command;
 
@@ -197,7 +197,7 @@ fn source_headers_list_every_declared_parameter_with_its_default() {
             declared_in_file
                 .entry(common_source(s.kind))
                 .or_default()
-                .extend(lustre::scene::shapes::ENTRY_KEYS.iter().map(|q| q.name));
+                .extend(lustre::load::shapes::ENTRY_KEYS.iter().map(|q| q.name));
         }
         let common = common_source(s.kind);
         if !common.is_empty() {

@@ -2,7 +2,7 @@
 
 mod common;
 use common::write;
-use lustre::scene::{load, LoadOptions};
+use lustre::load::{load, LoadOptions};
 
 #[test]
 fn readme_lua_examples_load() {

@@ -4,8 +4,8 @@
 
 mod common;
 use common::write;
-use lustre::scene::reuse::Reuse;
-use lustre::scene::{load_with, LoadOptions};
+use lustre::load::reuse::Reuse;
+use lustre::load::{load_with, LoadOptions};
 
 const SCENE: &str = r#"
 local k = K
@@ -32,7 +32,7 @@ fn png(path: &std::path::Path, grey: u8) {
 }
 
 /// The kinds and paths a load rebuilt, e.g. `["map shapes[1].frame_map"]`.
-fn rebuilt(l: &lustre::scene::Loaded) -> Vec<String> {
+fn rebuilt(l: &lustre::load::Loaded) -> Vec<String> {
     l.rebuild
         .rebuilt
         .iter()
@@ -116,6 +116,6 @@ fn exact_maps_and_fresh_stores_always_build() {
         assert_eq!(l.rebuild.built("map"), 1);
     }
     // `scene::load` starts from an empty store.
-    let l = lustre::scene::load(&scene, &opts).unwrap();
+    let l = lustre::load::load(&scene, &opts).unwrap();
     assert_eq!(l.rebuild.built("bvh"), 1);
 }

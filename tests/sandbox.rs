@@ -9,7 +9,7 @@
 
 mod common;
 use common::write;
-use lustre::scene::{load, LoadOptions};
+use lustre::load::{load, LoadOptions};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};

@@ -1,8 +1,8 @@
 //! Every shipped scene loads and renders (tiny and fast here), without NaN or fallbacks.
 
 mod common;
+use lustre::load::{load, LoadOptions};
 use lustre::render::{render, RenderOptions};
-use lustre::scene::{load, LoadOptions};
 
 #[test]
 fn every_shipped_scene_renders() {

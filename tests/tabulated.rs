@@ -4,7 +4,7 @@
 mod common;
 use common::write;
 use lustre::brdf::check::direction;
-use lustre::scene::{load, LoadOptions};
+use lustre::load::{load, LoadOptions};
 
 fn scene(body: &str) -> String {
     format!(

@@ -4,8 +4,8 @@
 mod common;
 use common::{render_file, write};
 use lustre::film::{output, Image};
+use lustre::load::{load, LoadOptions, Loaded};
 use lustre::math::{Rgb, Vec2};
-use lustre::scene::{load, LoadOptions, Loaded};
 use std::path::Path;
 
 fn load_scene(dir: &Path, text: &str) -> Loaded {

@@ -4,7 +4,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use lustre::scene::{load, LoadOptions};
+use lustre::load::{load, LoadOptions};
 use std::path::PathBuf;
 use std::sync::OnceLock;
 use std::time::Duration;

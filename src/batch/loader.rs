@@ -2,7 +2,7 @@
 //! [`Reuse`] store for the whole run, so jobs share what they have in common:
 //!
 //! - built parts (meshes with their BVHs, baked frame and color maps, materials with their
-//!   Kirchhoff tables, the top-level BVH) are kept by content hash ([`crate::scene::reuse`]):
+//!   Kirchhoff tables, the top-level BVH) are kept by content hash ([`crate::load::reuse`]):
 //!   a camera sweep builds the scene once and each further job only re-runs the scene script
 //!   (about a millisecond), a material sweep rebuilds only that material;
 //! - Kirchhoff tables are also shared through the process-wide cache of
@@ -11,8 +11,8 @@
 //! Reuse never changes an image: a job's output is bit-identical to a fresh `lustre render` of
 //! the same scene and overrides (tested).
 
-use crate::scene::reuse::{RebuildReport, Reuse};
-use crate::scene::{LoadOptions, Loaded};
+use crate::load::reuse::{RebuildReport, Reuse};
+use crate::load::{LoadOptions, Loaded};
 use anyhow::Result;
 use std::path::Path;
 use std::time::Duration;
@@ -39,7 +39,7 @@ impl Loader {
             overrides: overrides.to_vec(),
             time_limit: self.time_limit,
         };
-        crate::scene::load_with(scene, &opts, &self.reuse)
+        crate::load::load_with(scene, &opts, &self.reuse)
     }
 }
 

@@ -38,15 +38,15 @@ use crate::kirchhoff::quadrature;
 use crate::kirchhoff::table::{transfer, Table};
 use crate::math::spectrum;
 use crate::microsurface::{self, HeightField};
-use crate::params::{Default, Entry, Param, Range, Type};
-use crate::params::Params;
 use crate::params::value::{show_number, Value};
+use crate::params::Params;
+use crate::params::{Default, Entry, Param, Range, Type};
+use crate::texture::TextureParams;
 use anyhow::Result;
 use glam::DVec3;
 use num_complex::Complex64;
 use std::f64::consts::PI;
 use std::sync::Arc;
-use crate::texture::TextureParams;
 
 /// Default cells per hemisphere, chosen by measurement on `fig6_weave.lua` (benches/fig6_tables):
 /// 24 × 96 lowers the image error by a third against 16 × 64 for 3× the (cached) tabulation time.

@@ -7,12 +7,12 @@
 use super::{same_hemisphere_up, Brdf, BrdfRef, BrdfSample};
 use crate::math::sampling::{cosine_hemisphere, cosine_hemisphere_pdf};
 use crate::math::{Rgb, Vec2, Vec3, INV_PI};
-use crate::params::{Entry, Param};
 use crate::params::Params;
+use crate::params::{Entry, Param};
 use crate::texture::Texture;
+use crate::texture::TextureParams;
 use anyhow::Result;
 use std::sync::Arc;
-use crate::texture::TextureParams;
 
 /// The Lambertian BRDF.
 pub struct Lambert {

@@ -43,15 +43,15 @@
 
 use super::{Brdf, BrdfRef, BrdfSample};
 use crate::math::{Rgb, Vec2, Vec3};
-use crate::params::{Entry, Param, Range, Type};
 use crate::params::Params;
+use crate::params::{Entry, Param, Range, Type};
 use crate::texture::Texture;
+use crate::texture::TextureParams;
 use anyhow::Result;
 use glam::{DVec2, DVec3};
 use statrs::function::erf::{erf_inv, erfc};
 use std::f64::consts::PI;
 use std::sync::Arc;
-use crate::texture::TextureParams;
 
 /// The smallest accepted roughness.
 pub const MIN_ALPHA: f64 = 1e-4;

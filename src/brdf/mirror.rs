@@ -6,12 +6,12 @@
 
 use super::{Brdf, BrdfRef, BrdfSample};
 use crate::math::{Rgb, Vec2, Vec3};
-use crate::params::{Entry, Param};
 use crate::params::Params;
+use crate::params::{Entry, Param};
 use crate::texture::Texture;
+use crate::texture::TextureParams;
 use anyhow::Result;
 use std::sync::Arc;
-use crate::texture::TextureParams;
 
 /// The perfect specular reflector.
 pub struct Mirror {

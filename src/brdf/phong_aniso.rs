@@ -56,14 +56,14 @@
 use super::{Brdf, BrdfRef, BrdfSample};
 use crate::math::sampling::cosine_hemisphere;
 use crate::math::{Rgb, Vec2, Vec3};
-use crate::params::{Entry, Param, Range};
 use crate::params::Params;
+use crate::params::{Entry, Param, Range};
 use crate::texture::Texture;
+use crate::texture::TextureParams;
 use anyhow::Result;
 use glam::DVec3;
 use std::f64::consts::{FRAC_1_PI, FRAC_PI_2, PI};
 use std::sync::Arc;
-use crate::texture::TextureParams;
 
 /// The largest accepted Phong exponent.
 pub const MAX_EXPONENT: f64 = 1e7;

@@ -9,8 +9,8 @@
 
 use super::{FilmArgs, SceneArgs};
 use crate::film::{output, Image};
+use crate::load::{load, LoadOptions};
 use crate::render::{render, RenderOptions};
-use crate::scene::{load, LoadOptions};
 use anyhow::{anyhow, bail, Context, Result};
 use sha2::{Digest, Sha256};
 use std::io::Write;

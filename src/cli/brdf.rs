@@ -74,7 +74,7 @@ fn finite(x: f32) -> f64 {
 
 /// Runs `lustre brdf`.
 pub fn run(a: BrdfArgs) -> Result<()> {
-    let loaded = crate::scene::load(&a.scene.scene, &a.scene.load_options(vec![])?)?;
+    let loaded = crate::load::load(&a.scene.scene, &a.scene.load_options(vec![])?)?;
     let scene = &loaded.scene;
     let brdf = &*find_material(scene, &a.scene.scene, &a.material)?;
     let uv = parse_floats(&a.uv, 2, "--uv")?;

@@ -54,7 +54,7 @@ pub struct SceneArgs {
 
 impl SceneArgs {
     /// Load options from these arguments plus extra overrides applied last.
-    pub fn load_options(&self, extra: Vec<String>) -> anyhow::Result<crate::scene::LoadOptions> {
+    pub fn load_options(&self, extra: Vec<String>) -> anyhow::Result<crate::load::LoadOptions> {
         if !(self.time_limit > 0.0 && self.time_limit.is_finite()) {
             anyhow::bail!(
                 "--time-limit: expected a number of seconds > 0, got {}",
@@ -63,7 +63,7 @@ impl SceneArgs {
         }
         let mut overrides = self.set.clone();
         overrides.extend(extra);
-        Ok(crate::scene::LoadOptions {
+        Ok(crate::load::LoadOptions {
             overrides,
             time_limit: std::time::Duration::from_secs_f64(self.time_limit),
         })

@@ -44,7 +44,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
         Format::of(out)?;
     }
     let aovs = a.aov.as_deref().map(Aov::parse_list).transpose()?;
-    let loaded = crate::scene::load(&a.scene.scene, &a.scene.load_options(extra)?)?;
+    let loaded = crate::load::load(&a.scene.scene, &a.scene.load_options(extra)?)?;
     let out = super::output_path(
         a.output.as_deref(),
         loaded.film.output.as_deref(),

@@ -43,7 +43,7 @@ pub fn run(a: TabulateArgs) -> Result<()> {
         }
     }
     let t0 = std::time::Instant::now();
-    let loaded = crate::scene::load(&a.scene.scene, &a.scene.load_options(vec![])?)?;
+    let loaded = crate::load::load(&a.scene.scene, &a.scene.load_options(vec![])?)?;
     let brdf = super::brdf::find_material(&loaded.scene, &a.scene.scene, &a.material)?;
     let table = brdf.table().ok_or_else(|| {
         anyhow!(

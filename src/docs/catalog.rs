@@ -1,23 +1,22 @@
 //! Everything a scene table can hold, for the docs: the scene root, the plain tables and every
 //! plugin registry, in documentation order.
 
-use crate::params::{Info, Kind, Param, Schema};
 use crate::brdf::BRDFS;
 use crate::framemap::FRAME_MAPS;
 use crate::integrator::INTEGRATORS;
+use crate::load::lights::LIGHTS;
+use crate::load::shapes::SHAPES;
 use crate::microsurface::MICROSURFACES;
-use crate::scene::lights::LIGHTS;
-use crate::scene::shapes::SHAPES;
+use crate::params::{Info, Kind, Param, Schema};
 use crate::texture::COLOR_MAPS;
-
 
 /// The plain (non-plugin) tables, in documentation order.
 pub fn tables() -> Vec<&'static Schema> {
     vec![
-        &crate::scene::SCENE,
+        &crate::load::SCENE,
         &crate::film::FILM,
         &crate::camera::CAMERA,
-        &crate::scene::shapes::SHAPE_KEYS,
+        &crate::load::shapes::SHAPE_KEYS,
         &crate::geometry::transform::TO_WORLD_STEP,
         &crate::framemap::lua::TABLE,
         &crate::framemap::rotate::ANGLE_TABLE,

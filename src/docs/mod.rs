@@ -4,9 +4,9 @@
 
 pub mod catalog;
 
-use catalog::Section;
 use crate::params::{Default, Info, Kind, Param, Schema, Type};
 use anyhow::{bail, Result};
+use catalog::Section;
 use std::fmt::Write;
 
 /// The command that regenerates `docs/lua-api.md`.
@@ -287,7 +287,7 @@ fn luals_class(
 /// The parent class of a kind's plugin classes (shapes share the scene-level shape keys).
 fn parent_schema(kind: Kind) -> Option<&'static Schema> {
     match kind {
-        Kind::Shape => Some(&crate::scene::shapes::SHAPE_KEYS),
+        Kind::Shape => Some(&crate::load::shapes::SHAPE_KEYS),
         _ => None,
     }
 }

@@ -8,9 +8,9 @@
 
 use super::FrameMap;
 use crate::math::{Vec2, Vec3};
-use crate::params::{Param, Schema, Signature, Type};
 use crate::params::lua_fn::ThreadFunction;
 use crate::params::Params;
+use crate::params::{Param, Schema, Signature, Type};
 use crate::script::Sandbox;
 use anyhow::Result;
 use mlua::{Function, MultiValue};

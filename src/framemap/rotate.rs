@@ -13,16 +13,16 @@
 use super::baked::Baked;
 use super::{rotated_tangent, FrameMap, FrameMapRef};
 use crate::math::{Vec2, Vec3};
-use crate::params::{Default, Entry, Param, Range, Schema, Signature, Type};
 use crate::params::lua_fn::ThreadFunction;
-use crate::params::Params;
 use crate::params::value::Value;
+use crate::params::Params;
+use crate::params::{Default, Entry, Param, Range, Schema, Signature, Type};
 use crate::script::Sandbox;
 use crate::texture::Texture;
+use crate::texture::TextureParams;
 use anyhow::{anyhow, Result};
 use mlua::MultiValue;
 use std::sync::Arc;
-use crate::texture::TextureParams;
 
 /// A constant rotation of the tangent.
 pub struct Rotate {

@@ -7,10 +7,10 @@
 //! - `angles` ({a, b}, degrees, default {0, 90}): tangent angle on even and odd stripes.
 
 use super::{rotated_tangent, FrameMap, FrameMapRef};
-use crate::texture::pattern::{Pattern, COUNT, DIRECTION};
 use crate::math::{Vec2, Vec3};
-use crate::params::{Default, Entry, Param, Type};
 use crate::params::Params;
+use crate::params::{Default, Entry, Param, Type};
+use crate::texture::pattern::{Pattern, COUNT, DIRECTION};
 use anyhow::Result;
 use std::sync::Arc;
 

@@ -14,9 +14,9 @@
 
 use super::{FrameMap, FrameMapRef};
 use crate::math::{Vec2, Vec3, PI};
-use crate::params::{Default, Entry, Param, Range, Type};
-use crate::params::Params;
 use crate::params::value::Value;
+use crate::params::Params;
+use crate::params::{Default, Entry, Param, Range, Type};
 use anyhow::{anyhow, Result};
 use std::sync::Arc;
 

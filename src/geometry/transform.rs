@@ -1,8 +1,8 @@
 //! `to_world` transforms: lists of scale / rotate / translate / matrix steps.
 
 use crate::math::Vec3;
-use crate::params::{Param, Params, Range, Schema, Type};
 use crate::params::value::Value;
+use crate::params::{Param, Params, Range, Schema, Type};
 use anyhow::{anyhow, Result};
 use glam::{Affine3A, Mat3, Mat4, Quat};
 

@@ -17,9 +17,9 @@
 
 use super::spectral::{synthesize, Rng};
 use super::{location, num, Grid, HeightField, Microsurface, MicrosurfaceRef};
-use crate::params::{Entry, Param, Range, Type};
-use crate::params::Params;
 use crate::params::value::show_number;
+use crate::params::Params;
+use crate::params::{Entry, Param, Range, Type};
 use anyhow::{anyhow, Result};
 use num_complex::Complex64;
 use std::f64::consts::TAU;

@@ -18,9 +18,9 @@
 //! grid's band (|m|, |n| < resolution/2).
 
 use super::{location, num, Grid, HeightField, Microsurface, MicrosurfaceRef};
-use crate::params::{Entry, Param, Range, Type};
-use crate::params::Params;
 use crate::params::value::show_number;
+use crate::params::Params;
+use crate::params::{Entry, Param, Range, Type};
 use anyhow::{anyhow, Result};
 use std::f64::consts::TAU;
 use std::sync::Arc;

@@ -14,8 +14,8 @@
 
 use super::{Grid, HeightField, Microsurface, MicrosurfaceRef};
 use crate::film::output;
-use crate::params::{Entry, Param, Range, Type};
 use crate::params::Params;
+use crate::params::{Entry, Param, Range, Type};
 use anyhow::{anyhow, Context, Result};
 use std::path::Path;
 use std::sync::Arc;

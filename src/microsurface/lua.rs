@@ -17,10 +17,10 @@
 
 use super::{num, Grid, HeightField, Microsurface, MicrosurfaceRef};
 use crate::math::Vec2;
-use crate::params::{Param, Schema, Signature, Type};
 use crate::params::lua_fn::LuaContext;
-use crate::params::Params;
 use crate::params::value::show_number;
+use crate::params::Params;
+use crate::params::{Param, Schema, Signature, Type};
 use crate::script::Sandbox;
 use anyhow::{anyhow, Result};
 use mlua::Function;

@@ -32,9 +32,9 @@ pub mod lua;
 pub mod spectral;
 pub mod threads;
 
-use crate::params::{Default, Kind, Param, Range, Registry, Type, TYPE_KEY};
-use crate::params::Params;
 use crate::params::value::{show_number, Value};
+use crate::params::Params;
+use crate::params::{Default, Kind, Param, Range, Registry, Type, TYPE_KEY};
 use anyhow::{anyhow, Result};
 use std::collections::BTreeMap;
 use std::sync::Arc;

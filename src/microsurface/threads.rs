@@ -25,9 +25,9 @@
 //! an error if this changes the spacing by more than 1%, or if r spans fewer than 2 grid spacings.
 
 use super::{location, num, Grid, HeightField, Microsurface, MicrosurfaceRef};
-use crate::params::{Entry, Param, Range, Type};
-use crate::params::Params;
 use crate::params::value::show_number;
+use crate::params::Params;
+use crate::params::{Entry, Param, Range, Type};
 use anyhow::{anyhow, Result};
 use std::f64::consts::PI;
 use std::sync::Arc;

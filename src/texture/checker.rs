@@ -7,8 +7,8 @@
 
 use super::{ColorMap, ColorMapRef};
 use crate::math::{Rgb, Vec2};
-use crate::params::{Default, Entry, Param, Range, Type};
 use crate::params::Params;
+use crate::params::{Default, Entry, Param, Range, Type};
 use anyhow::Result;
 use std::sync::Arc;
 

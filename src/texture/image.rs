@@ -13,8 +13,8 @@ use super::texels::{Filter, Texels, Wrap};
 use super::{ColorMap, ColorMapRef};
 use crate::film::output::{self, srgb_encode};
 use crate::math::{Rgb, Vec2};
-use crate::params::{Default, Entry, Param, Range, Type};
 use crate::params::Params;
+use crate::params::{Default, Entry, Param, Range, Type};
 use anyhow::Result;
 use std::sync::Arc;
 

@@ -9,9 +9,9 @@
 use super::texels::Texels;
 use super::{ColorMap, ColorMapRef};
 use crate::math::{Rgb, Vec2};
-use crate::params::{Param, Range, Schema, Signature, Type};
 use crate::params::lua_fn::ThreadFunction;
 use crate::params::Params;
+use crate::params::{Param, Range, Schema, Signature, Type};
 use crate::script::Sandbox;
 use anyhow::{anyhow, Result};
 use mlua::{Function, MultiValue};

@@ -19,9 +19,9 @@ pub mod stripes;
 pub mod texels;
 
 use crate::math::{Rgb, Vec2};
-use crate::params::{Bound, Kind, Registry};
-use crate::params::Params;
 use crate::params::value::Value;
+use crate::params::Params;
+use crate::params::{Bound, Kind, Registry};
 use anyhow::Result;
 use std::sync::Arc;
 

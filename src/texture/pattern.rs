@@ -48,4 +48,3 @@ impl Pattern {
         (x.floor() as i64).rem_euclid(2) as usize
     }
 }
-

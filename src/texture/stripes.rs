@@ -7,11 +7,11 @@
 //! - `a` (color, default `{0.8, 0.8, 0.8}`): the color of even stripes.
 //! - `b` (color, default `{0.1, 0.1, 0.1}`): the color of odd stripes.
 
-use super::{ColorMap, ColorMapRef};
 use super::pattern::{Pattern, COUNT, DIRECTION};
+use super::{ColorMap, ColorMapRef};
 use crate::math::{Rgb, Vec2};
-use crate::params::{Default, Entry, Param, Range, Type};
 use crate::params::Params;
+use crate::params::{Default, Entry, Param, Range, Type};
 use anyhow::Result;
 use std::sync::Arc;
 

@@ -16,7 +16,7 @@
 //! 4 × 4 block: the fast first look), `pass 3: 4/16 spp in 0.21 s`, `done: 16 spp in 0.9 s`,
 //! `error: scene.lua:3: …`.
 //!
-//! Reloads rebuild only what changed ([`crate::scene::reuse`]): meshes with their BVHs, baked
+//! Reloads rebuild only what changed ([`crate::load::reuse`]): meshes with their BVHs, baked
 //! frame maps, materials and the top-level BVH are kept by content hash between reloads, so a
 //! camera edit rebuilds nothing, a frame-map edit re-bakes that map alone, a material edit
 //! rebuilds that material alone (and Kirchhoff tables come from the memory or disk cache when
@@ -28,9 +28,9 @@ pub mod tev;
 
 use crate::cli::{describe, FilmArgs, SceneArgs};
 use crate::film::output::{self, Format};
+use crate::load::reuse::Reuse;
+use crate::load::{load_with, Loaded};
 use crate::render::{render_samples, RenderOptions};
-use crate::scene::reuse::Reuse;
-use crate::scene::{load_with, Loaded};
 use anyhow::{Context, Result};
 use notify::{RecursiveMode, Watcher};
 use std::collections::HashSet;

@@ -2,8 +2,8 @@
 #![allow(dead_code)]
 
 use lustre::film::Image;
+use lustre::load::{load, LoadOptions};
 use lustre::render::{render, RenderOptions, RenderStats};
-use lustre::scene::{load, LoadOptions};
 use std::path::Path;
 
 /// Writes `text` as `name` into `dir` and returns the path.

@@ -24,9 +24,9 @@ use lustre::geometry::mesh::Mesh;
 use lustre::geometry::{Hit, Ray};
 use lustre::integrator::{shading_frame, Counters};
 use lustre::math::{Frame, Vec2, Vec3};
+use lustre::params::value::Value;
 use lustre::params::Params;
 use lustre::scene::shading::{ShapeShading, Tangent};
-use lustre::params::value::Value;
 use proptest::prelude::*;
 use proptest::strategy::ValueTree;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
@@ -326,7 +326,7 @@ pub const TABLES: [(&str, &str); 7] = [
     ),
 ];
 
-/// The tables of [`TABLES`], built once per process through `lustre::scene::load` (so the real
+/// The tables of [`TABLES`], built once per process through `lustre::load::load` (so the real
 /// factories run), with the on-disk cache off.
 pub fn tables() -> &'static [BrdfRef] {
     static T: OnceLock<Vec<BrdfRef>> = OnceLock::new();
@@ -342,7 +342,7 @@ pub fn tables() -> &'static [BrdfRef] {
         );
         let path = dir.path().join("tables.lua");
         std::fs::write(&path, src).unwrap();
-        let loaded = lustre::scene::load(&path, &lustre::scene::LoadOptions::default())
+        let loaded = lustre::load::load(&path, &lustre::load::LoadOptions::default())
             .unwrap_or_else(|e| panic!("building the stress tables: {e:#}"));
         TABLES
             .iter()

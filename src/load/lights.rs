@@ -9,9 +9,9 @@
 
 use super::shapes::{ShapeDesc, SHAPES};
 use crate::math::{Rgb, Vec3};
-use crate::params::{Default, Entry, Kind, Param, Range, Registry, Type};
-use crate::params::Params;
 use crate::params::value::Value;
+use crate::params::Params;
+use crate::params::{Default, Entry, Kind, Param, Range, Registry, Type};
 use anyhow::Result;
 
 /// A light before its shape is placed in the scene.

@@ -14,13 +14,13 @@
 //! - `rectangle`: no further parameters: the square [−1, 1]² in the xy plane, normal +z.
 //! - `mesh`: `file` (file name, required: an OBJ file relative to the scene's folder).
 
-use crate::geometry::transform::TO_WORLD_STEP;
 use crate::geometry::mesh::Mesh;
 use crate::geometry::rectangle::Rectangle;
 use crate::geometry::sphere::Sphere;
 use crate::geometry::transform::Transform;
-use crate::params::{Default, Entry, Kind, Param, Range, Registry, Schema, Type};
+use crate::geometry::transform::TO_WORLD_STEP;
 use crate::params::Params;
+use crate::params::{Default, Entry, Kind, Param, Range, Registry, Schema, Type};
 use anyhow::Result;
 
 /// A shape, built but not yet placed in the BVH.
