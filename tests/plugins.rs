@@ -4,9 +4,10 @@
 
 mod common;
 use common::write;
+use lustre::docs as doc;
 use lustre::docs::catalog::{self, Section};
 use lustre::load::{load, LoadOptions};
-use lustre::params::{doc, Bound, Default, Info, Kind, Param, Range, Type};
+use lustre::params::{Bound, Default, Info, Kind, Param, Range, Type};
 use std::collections::BTreeSet;
 use std::process::Command;
 

@@ -2,31 +2,24 @@
 //! [`Value`](crate::params::Value)s, overridden from the command line, validated through params
 //! bags, and built into a runtime [`Scene`] (reusing what earlier loads built).
 
+mod build;
 pub mod digest;
 pub mod lights;
+mod materials;
 pub mod reuse;
 pub mod shading;
 pub mod shapes;
 
-use crate::scene::shading::ShapeShading;
-use crate::scene::{Scene, NONE};
+use crate::scene::Scene;
 
-use crate::brdf::{BrdfRef, BRDFS};
 use crate::camera::Camera;
 use crate::film::Filter;
-use crate::geometry::bvh::{AccelKind, GeometryBuilder};
-use crate::geometry::mesh_bvh::MeshBvh;
 use crate::integrator::Integrator;
-use crate::light::Light;
-use crate::params::suggest;
 use crate::params::Value;
 use crate::params::{Kind, Param, Params, Schema, Type};
 use crate::script::{Sandbox, SandboxOptions};
 use anyhow::{anyhow, Result};
-use lights::{LightDesc, LIGHTS};
 use reuse::{RebuildReport, Reuse};
-use shapes::{ShapeDesc, SHAPES};
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -201,7 +194,7 @@ pub fn load_with(path: &Path, opts: &LoadOptions, reuse: &Reuse) -> Result<Loade
         reuse,
         report: RebuildReport::default(),
     };
-    let built = build(&mut top, &mut dependencies, &mut shading)?;
+    let built = build::build(&mut top, &mut dependencies, &mut shading)?;
     top.finish()?;
     reuse.commit();
     let lua_bakes = lua.stats();
@@ -217,319 +210,5 @@ pub fn load_with(path: &Path, opts: &LoadOptions, reuse: &Reuse) -> Result<Loade
         load_seconds,
         dependencies,
         ..built
-    })
-}
-
-fn film_settings(p: &mut Params) -> Result<FilmSettings> {
-    let width = p.integer("width")? as u32;
-    let height = p.integer("height")? as u32;
-    let spp = p.integer("spp")? as u32;
-    let filter_name = p.choice("filter")?;
-    let filter = Filter::from_name(&filter_name).unwrap_or(Filter::Box);
-    let output = p.string_opt("output")?.map(PathBuf::from);
-    Ok(FilmSettings {
-        width,
-        height,
-        spp,
-        filter,
-        output,
-    })
-}
-
-/// Materials by name, built lazily from the scene's `materials` table.
-struct Materials<'a> {
-    file: String,
-    dir: PathBuf,
-    table: BTreeMap<String, Value>,
-    index: BTreeMap<String, u32>,
-    list: Vec<BrdfRef>,
-    names: Vec<String>,
-    lua: Option<Arc<crate::params::lua_fn::LuaContext>>,
-    sandbox: &'a Sandbox,
-    reuse: &'a Reuse,
-    report: RebuildReport,
-}
-
-impl Materials<'_> {
-    /// Builds the material at `path` from its table, or reuses it when it did not change.
-    fn build(&mut self, path: &str, v: Value) -> Result<BrdfRef> {
-        let key = (!digest::needs_live_lua(&v))
-            .then(|| digest::Digester::new(self.sandbox.lua()).value(&v))
-            .flatten()
-            .map(|d| {
-                let dir = digest::of_bytes("dir", self.dir.to_string_lossy().as_bytes());
-                digest::combine("material", &[d, dir])
-            });
-        let (file, dir, lua) = (&self.file, &self.dir, self.lua.clone());
-        self.reuse.part(
-            "material",
-            key,
-            path,
-            self.lua.as_deref(),
-            &mut self.report,
-            || {
-                let mut p = Params::from_value(file, path, v)?
-                    .with_dir(dir)
-                    .with_lua(lua);
-                BRDFS.build(&mut p, None)
-            },
-        )
-    }
-
-    fn build_all(&mut self) -> Result<()> {
-        for (name, v) in std::mem::take(&mut self.table) {
-            let path = format!("materials.{name}");
-            let b = self.build(&path, v)?;
-            self.index.insert(name.clone(), self.list.len() as u32);
-            self.list.push(b);
-            self.names.push(name);
-        }
-        Ok(())
-    }
-
-    /// Resolves a `material` value found at key path `path`: a name, an inline table, or absent
-    /// (a grey Lambert for ordinary shapes, black for emitters).
-    fn resolve(&mut self, path: &str, v: Option<Value>, default_grey: bool) -> Result<u32> {
-        let err = |msg: String| anyhow!("{}: {path}: {msg}", self.file);
-        let v = match v {
-            Some(v) => v,
-            None if default_grey => Value::Table(BTreeMap::from([(
-                "type".into(),
-                Value::Str("lambert".into()),
-            )])),
-            None => return Ok(NONE),
-        };
-        match v {
-            Value::Str(name) => self.index.get(&name).copied().ok_or_else(|| {
-                let known: Vec<&str> = self.index.keys().map(String::as_str).collect();
-                err(format!(
-                    "undefined material {name:?}{}",
-                    suggest(&name, &known)
-                ))
-            }),
-            v @ Value::Table(_) => {
-                let b = self.build(path, v)?;
-                self.list.push(b);
-                self.names.push(path.to_string());
-                Ok(self.list.len() as u32 - 1)
-            }
-            v => Err(err(format!(
-                "expected a material name or table, got {}",
-                v.show()
-            ))),
-        }
-    }
-}
-
-fn list_of(p: &mut Params, key: &str) -> Result<Vec<Value>> {
-    match p.take(key) {
-        None => Ok(vec![]),
-        Some(Value::List(l)) => Ok(l),
-        Some(Value::Table(t)) if t.is_empty() => Ok(vec![]),
-        Some(v) => Err(p.error_at(key, &format!("expected a list, got {}", v.show()))),
-    }
-}
-
-fn build(
-    top: &mut Params,
-    deps: &mut Vec<PathBuf>,
-    shading: &mut shading::ShadingContext,
-) -> Result<Loaded> {
-    let reuse = shading.reuse;
-    let file = top.file().to_string();
-    let mut film_p = top.child_or_empty("film")?;
-    let film = film_settings(&mut film_p)?;
-    film_p.finish()?;
-    let mut cam_p = top.child_or_empty("camera")?;
-    let camera = Camera::from_params(&mut cam_p, film.width, film.height)?;
-    cam_p.finish()?;
-    let mut int_p = top.child_or_empty("integrator")?;
-    let integrator = Integrator::from_params(&mut int_p)?;
-    int_p.finish()?;
-
-    let scene_dir = top.dir().to_path_buf();
-    let mat_table = match top.take("materials") {
-        None => BTreeMap::new(),
-        Some(Value::Table(t)) => t,
-        Some(Value::List(l)) if l.is_empty() => BTreeMap::new(),
-        Some(v) => {
-            return Err(top.error_at(
-                "materials",
-                &format!("expected a table of named materials, got {}", v.show()),
-            ))
-        }
-    };
-    let mut mats = Materials {
-        file: file.clone(),
-        dir: scene_dir.clone(),
-        table: mat_table,
-        index: BTreeMap::new(),
-        list: vec![],
-        names: vec![],
-        lua: top.lua().cloned(),
-        sandbox: shading.sandbox,
-        reuse,
-        report: RebuildReport::default(),
-    };
-    mats.build_all()?;
-
-    let mut geo = GeometryBuilder::default();
-    let mut shape_material = Vec::new();
-    let mut shape_light = Vec::new();
-    let mut shape_shading = Vec::new();
-    let add_shape = |geo: &mut GeometryBuilder, s: ShapeDesc| match s {
-        ShapeDesc::Sphere(s) => geo.add_sphere(s),
-        ShapeDesc::Rect(r) => geo.add_rect(r),
-        ShapeDesc::Mesh(m) => geo.add_mesh(m),
-    };
-    let mut report = RebuildReport::default();
-    // The geometry's key: every shape's digest in order (None: some shape cannot be hashed).
-    let mut geo_keys: Option<Vec<digest::Digest>> = Some(vec![]);
-    let scene_dir_digest = digest::of_bytes("dir", scene_dir.to_string_lossy().as_bytes());
-    for (i, v) in list_of(top, "shapes")?.into_iter().enumerate() {
-        let path = format!("shapes[{}]", i + 1);
-        let shape_key = match &v {
-            Value::Table(m) => {
-                let mut m = m.clone();
-                for k in ["material", "tangent", "frame_map"] {
-                    m.remove(k);
-                }
-                digest::Digester::new(shading.sandbox.lua()).value(&Value::Table(m))
-            }
-            _ => None,
-        };
-        let mut sp = Params::from_value(&file, &path, v)?
-            .inherit(top)
-            .declare(&shapes::ENTRY_KEYS);
-        let mat = mats.resolve(&sp.key_path("material"), sp.take("material"), true)?;
-        if let Some(Value::Str(f)) = sp.peek("file") {
-            deps.push(scene_dir.join(f));
-        }
-        let sh = shading.read(&mut sp)?;
-        let needs_tangents = sh.maps_frame() || mats.list[mat as usize].needs_frame();
-        let key = shape_key.map(|k| {
-            let t = digest::of_bytes("tangents", &[needs_tangents as u8]);
-            digest::combine("shape", &[k, scene_dir_digest, t])
-        });
-        match (key, &mut geo_keys) {
-            (Some(k), Some(keys)) => keys.push(k),
-            _ => geo_keys = None,
-        }
-        if matches!(sp.peek("type"), Some(Value::Str(t)) if t == "mesh") {
-            let lua = sp.lua().cloned();
-            let mesh = reuse.part(
-                "mesh",
-                key,
-                &path,
-                lua.as_deref(),
-                &mut report,
-                || match SHAPES.build(&mut sp, None)? {
-                    ShapeDesc::Mesh(mut m) => {
-                        if needs_tangents {
-                            m.compute_tangents();
-                        }
-                        Ok(Arc::new(MeshBvh::build(m, AccelKind::CwBvh)))
-                    }
-                    _ => Err(anyhow!("{file}: {path}: expected a mesh")),
-                },
-            )?;
-            // The BVH over the shapes depends on the mesh itself (its file may have changed):
-            // a stored geometry holds its meshes alive, so their addresses stay unique.
-            if let Some(keys) = &mut geo_keys {
-                let at = (Arc::as_ptr(&mesh) as usize).to_le_bytes();
-                keys.push(digest::of_bytes("mesh at", &at));
-            }
-            geo.add_mesh_bvh(mesh);
-        } else {
-            add_shape(&mut geo, SHAPES.build(&mut sp, None)?);
-        }
-        shape_material.push(mat);
-        shape_light.push(NONE);
-        shape_shading.push(sh);
-    }
-
-    let mut lights = Vec::new();
-    let mut environment = None;
-    for (i, v) in list_of(top, "lights")?.into_iter().enumerate() {
-        let path = format!("lights[{}]", i + 1);
-        let light_key = digest::Digester::new(shading.sandbox.lua()).value(&v);
-        match (light_key, &mut geo_keys) {
-            (Some(k), Some(keys)) => keys.push(digest::combine("light", &[k])),
-            _ => geo_keys = None,
-        }
-        let mut lp = Params::from_value(&file, &path, v)?.with_dir(&scene_dir);
-        let light = LIGHTS.build(&mut lp, None)?;
-        let index = lights.len() as u32;
-        lights.push(match light {
-            LightDesc::Point {
-                position,
-                intensity,
-            } => Light::Point {
-                position,
-                intensity,
-            },
-            LightDesc::Constant { radiance } => {
-                if environment.is_some() {
-                    return Err(
-                        lp.error_at("type", "only one constant environment light is supported")
-                    );
-                }
-                environment = Some(index);
-                Light::Constant { radiance }
-            }
-            LightDesc::Area {
-                shape,
-                material,
-                radiance,
-            } => {
-                let mat = match material {
-                    None => NONE,
-                    Some((mpath, v)) => mats.resolve(&mpath, Some(v), false)?,
-                };
-                let id = add_shape(&mut geo, *shape);
-                shape_material.push(mat);
-                shape_light.push(index);
-                shape_shading.push(ShapeShading::default());
-                Light::Area {
-                    shape: id,
-                    radiance,
-                }
-            }
-        });
-    }
-    let geo_key = geo_keys.map(|k| digest::combine("geometry", &k));
-    let geometry = reuse.part("bvh", geo_key, "shapes", None, &mut report, || {
-        Ok(Arc::new(geo.build()))
-    })?;
-    report.rebuilt.append(&mut mats.report.rebuilt);
-    report.rebuilt.append(&mut shading.report.rebuilt);
-    for r in [&mats.report, &shading.report] {
-        for (k, n) in &r.reused {
-            *report.reused.entry(k).or_default() += n;
-        }
-    }
-    let light_estimators = crate::light::select::Estimator::for_lights(&lights, &geometry);
-    let scene = Scene {
-        light_estimators,
-        geometry,
-        shape_material,
-        shape_light,
-        shape_shading,
-        materials: mats.list,
-        material_names: mats.names,
-        lights,
-        environment,
-    };
-    Ok(Loaded {
-        scene,
-        camera,
-        integrator,
-        film,
-        dependencies: vec![],
-        load_seconds: 0.0,
-        build_seconds: 0.0,
-        bake_seconds: 0.0,
-        bake_lua_calls: 0,
-        rebuild: report,
     })
 }

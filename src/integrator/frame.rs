@@ -1,0 +1,87 @@
+//! Shading frames at a hit: the plain frame (tangent override, Gram–Schmidt), the frame map on
+//! top, and the two-sided orientation; isotropic materials get only a normal.
+
+use super::Counters;
+use crate::brdf::Brdf;
+use crate::framemap::perturb;
+use crate::geometry::Hit;
+use crate::math::{Frame, Vec3};
+use crate::scene::shading::{ShapeShading, Tangent};
+use crate::scene::Scene;
+
+/// The shading frame at a hit: the plain frame (tangent from ∂p/∂u or the shape's override,
+/// Gram–Schmidt against the shading normal), then the shape's frame map. Degenerate inputs fall
+/// back to a valid frame and are counted.
+pub fn shading_frame(
+    shading: &ShapeShading,
+    hit: &Hit,
+    ns: Vec3,
+    counters: &mut Counters,
+) -> Frame {
+    let tangent = match shading.tangent {
+        Tangent::Fixed(t) => t,
+        _ => hit.dpdu,
+    };
+    let mut plain = Frame::from_tangent_normal(tangent, ns).unwrap_or_else(|| {
+        counters.frame_fallbacks += 1;
+        Frame::from_normal(ns)
+    });
+    if let Tangent::Angle(a) = shading.tangent {
+        let (s, c) = a.sin_cos();
+        let t = plain.t * c + plain.b * s;
+        if t.is_finite() {
+            plain = Frame {
+                t,
+                b: plain.n.cross(t),
+                n: plain.n,
+            };
+        } else {
+            // An angle beyond f32 (`tangent = 1e39` degrees) has no sine: keep the plain frame.
+            counters.frame_fallbacks += 1;
+        }
+    }
+    match &shading.frame_map {
+        None => plain,
+        Some(map) => {
+            let (t, n) = map.eval(hit.uv, hit.p);
+            perturb(&plain, t, n).unwrap_or_else(|| {
+                counters.frame_fallbacks += 1;
+                plain
+            })
+        }
+    }
+}
+
+/// The oriented geometric normal and the shading frame at `hit` seen from `wi_world` (two-sided
+/// shading: both normals face the viewer). The full frame (tangent, frame map) is built only when
+/// the material or the shape needs it, or when `full` asks for it (AOVs); uvs likewise.
+pub(crate) fn surface_frame(
+    scene: &Scene,
+    hit: &mut Hit,
+    brdf: &dyn Brdf,
+    wi_world: Vec3,
+    full: bool,
+    counters: &mut Counters,
+) -> (Vec3, Frame) {
+    let shading = &scene.shape_shading[hit.shape as usize];
+    let needs_frame = full || brdf.needs_frame() || shading.maps_frame();
+    if full || brdf.needs_uv() || shading.maps_frame() {
+        scene.geometry.fill_uv(hit);
+    } else if needs_frame {
+        scene.geometry.fill_tangent(hit);
+    }
+    let (mut ng, mut ns) = (hit.ng, hit.ns);
+    if wi_world.dot(ng) < 0.0 {
+        ng = -ng;
+        ns = -ns;
+    }
+    if wi_world.dot(ns) <= 0.0 {
+        ns = ng;
+    }
+    let frame = if needs_frame {
+        shading_frame(shading, hit, ns, counters)
+    } else {
+        Frame::from_normal(ns)
+    };
+    (ng, frame)
+}

@@ -1,0 +1,267 @@
+//! The path loop: at each vertex, emission found by the ray (weighted by MIS against light
+//! sampling), next-event estimation, and the BRDF-sampled continuation with Russian roulette.
+
+use super::{surface_frame, Counters, Integrator, Kind, Strategy};
+use crate::brdf::Brdf;
+use crate::geometry::{spawn_ray, Hit, Ray};
+use crate::light::select::{LightChoice, Selection};
+use crate::light::Light;
+use crate::math::sampler::Sampler;
+use crate::math::sampling::power_heuristic;
+use crate::math::{luminance, max_channel, Frame, Rgb, Vec2, Vec3};
+use crate::scene::{Scene, NONE};
+
+/// What MIS needs of the vertex the current ray left: its BRDF pdf for the ray, whether that
+/// bounce was a delta one, its position and oriented geometric normal, and the light-choice
+/// probabilities there.
+struct PrevVertex {
+    pdf: f32,
+    delta: bool,
+    p: Vec3,
+    ng: Vec3,
+    choice: LightChoice,
+}
+
+/// A surface vertex ready for shading: the hit, its material, oriented geometric normal, shading
+/// frame and the incident direction in that frame.
+struct Vertex<'a> {
+    hit: Hit,
+    brdf: &'a dyn Brdf,
+    ng: Vec3,
+    frame: Frame,
+    wi: Vec3,
+}
+
+impl Integrator {
+    /// Radiance arriving along `ray`; `counters` gathers rays traced and frame fallbacks.
+    pub fn li(
+        &self,
+        scene: &Scene,
+        mut ray: Ray,
+        sampler: &mut Sampler,
+        counters: &mut Counters,
+    ) -> Rgb {
+        let max_depth = if self.max_depth < 0 {
+            i32::MAX
+        } else {
+            self.max_depth
+        };
+        let mut l = Rgb::ZERO;
+        let mut beta = Rgb::ONE;
+        let mut depth = 0i32;
+        let mut prev = PrevVertex {
+            pdf: 0.0,
+            delta: true,
+            p: ray.o,
+            ng: Vec3::Z,
+            choice: LightChoice::EMPTY,
+        };
+        loop {
+            counters.rays += 1;
+            let Some(hit) = scene.geometry.intersect(&ray) else {
+                if let Some((le, w)) = self.environment_hit(scene, &ray, &prev) {
+                    l += beta * le * w;
+                }
+                break;
+            };
+            if let Some((le, w)) = self.emitter_hit(scene, &ray, &hit, &prev) {
+                l += beta * le * w;
+            }
+            if depth + 1 >= max_depth || (self.kind == Kind::Direct && !prev.delta) {
+                break;
+            }
+            let Some(mut v) = Self::vertex(scene, hit, &ray, counters) else {
+                break; // a pure emitter: absorbs everything
+            };
+            // One 2D sample picks the light (from x, rescaled) and the point on it, so the
+            // stratification of the pair carries over to every light.
+            let u_nee = sampler.next_2d();
+            if let Some(c) = self.next_event(scene, &v, u_nee, &mut prev.choice, counters) {
+                l += beta * c;
+            }
+            let Some((weight, pdf, wo_world)) = Self::bounce(&mut v, sampler) else {
+                break;
+            };
+            beta *= weight;
+            prev.pdf = pdf;
+            prev.delta = v.brdf.is_delta();
+            prev.p = v.hit.p;
+            prev.ng = v.ng;
+            ray = spawn_ray(v.hit.p, v.ng, wo_world);
+            depth += 1;
+            if depth >= self.rr_depth {
+                let q = max_channel(beta).min(0.95);
+                if sampler.next_1d() >= q {
+                    break;
+                }
+                beta /= q;
+            }
+        }
+        l
+    }
+
+    /// The MIS weight of emission found by a BRDF-sampled ray, given the light-sampling pdf of
+    /// the same direction (light choice included), which is computed only when needed.
+    fn emitter_weight(&self, prev: &PrevVertex, light_pdf: impl FnOnce() -> f32) -> f32 {
+        if prev.delta {
+            1.0
+        } else if self.strategy == Strategy::Light {
+            0.0
+        } else if self.strategy == Strategy::Brdf {
+            1.0
+        } else {
+            power_heuristic(prev.pdf, light_pdf())
+        }
+    }
+
+    /// Radiance of the constant environment seen by a ray that left the scene, and its MIS
+    /// weight.
+    fn environment_hit(&self, scene: &Scene, ray: &Ray, prev: &PrevVertex) -> Option<(Rgb, f32)> {
+        let env = scene.environment?;
+        let light = &scene.lights[env as usize];
+        let Light::Constant { radiance } = light else {
+            return None;
+        };
+        let w = self.emitter_weight(prev, || {
+            let lp = light.pdf(
+                &scene.geometry,
+                prev.p,
+                prev.ng,
+                ray.d,
+                Vec3::ZERO,
+                Vec3::ZERO,
+            );
+            lp * prev.choice.prob(env as usize)
+        });
+        Some((*radiance, w))
+    }
+
+    /// Emission of an area light the ray hit (when not zero), and its MIS weight.
+    fn emitter_hit(
+        &self,
+        scene: &Scene,
+        ray: &Ray,
+        hit: &Hit,
+        prev: &PrevVertex,
+    ) -> Option<(Rgb, f32)> {
+        let light_id = scene.shape_light[hit.shape as usize];
+        if light_id == NONE {
+            return None;
+        }
+        let light = &scene.lights[light_id as usize];
+        let le = light.emitted(hit.ng, -ray.d);
+        if le == Rgb::ZERO {
+            return None;
+        }
+        let w = self.emitter_weight(prev, || {
+            let lp = light.pdf(&scene.geometry, prev.p, prev.ng, ray.d, hit.p, hit.ng);
+            lp * prev.choice.prob(light_id as usize)
+        });
+        Some((le, w))
+    }
+
+    /// The shading vertex at `hit`, or `None` for a shape without a material.
+    fn vertex<'a>(
+        scene: &'a Scene,
+        mut hit: Hit,
+        ray: &Ray,
+        counters: &mut Counters,
+    ) -> Option<Vertex<'a>> {
+        let mat = scene.shape_material[hit.shape as usize];
+        if mat == NONE {
+            return None;
+        }
+        let brdf = &*scene.materials[mat as usize];
+        let wi_world = -ray.d;
+        let (ng, frame) = surface_frame(scene, &mut hit, brdf, wi_world, false, counters);
+        let wi = frame.to_local(wi_world);
+        Some(Vertex {
+            hit,
+            brdf,
+            ng,
+            frame,
+            wi,
+        })
+    }
+
+    /// Next-event estimation at `v`: one light chosen with `u.x` (rescaled, then reused for the
+    /// point on it), a shadow ray, MIS against BRDF sampling; `None` when nothing is added. `choice` receives the light-choice
+    /// probabilities at `v` (the MIS weight of the next emitter hit needs them).
+    fn next_event(
+        &self,
+        scene: &Scene,
+        v: &Vertex,
+        u: Vec2,
+        choice: &mut LightChoice,
+        counters: &mut Counters,
+    ) -> Option<Rgb> {
+        let use_brdf_hits = self.strategy != Strategy::Light;
+        if v.brdf.is_delta() || scene.lights.is_empty() || self.strategy == Strategy::Brdf {
+            return None;
+        }
+        *choice = self.light_choice(scene, v, use_brdf_hits);
+        let (idx, select_pdf, ux) = choice.choose(u.x)?;
+        let light = &scene.lights[idx];
+        let ls = light.sample(&scene.geometry, v.hit.p, v.ng, Vec2::new(ux, u.y))?;
+        let wo = v.frame.to_local(ls.wi);
+        if !(ls.wi.dot(v.ng) > 0.0 && wo.z > 0.0) {
+            return None;
+        }
+        let f = v.brdf.eval(v.wi, wo, v.hit.uv);
+        if f == Rgb::ZERO {
+            return None;
+        }
+        counters.rays += 1;
+        if scene.geometry.occluded(&ls.shadow) {
+            return None;
+        }
+        Some(if light.is_delta() {
+            f * wo.z * ls.li / select_pdf
+        } else {
+            let pl = ls.pdf * select_pdf;
+            let w = if use_brdf_hits {
+                power_heuristic(pl, v.brdf.pdf(v.wi, wo, v.hit.uv))
+            } else {
+                1.0
+            };
+            f * wo.z * ls.li * (w / pl)
+        })
+    }
+
+    /// The light-choice probabilities at `v`: by estimated irradiance (non-diffuse BRDFs also
+    /// weigh point lights by their reflectance towards them), or uniform.
+    fn light_choice(&self, scene: &Scene, v: &Vertex, use_brdf_hits: bool) -> LightChoice {
+        let brdf = v.brdf;
+        let weighs_by_brdf = self.light_selection == Selection::Importance && !brdf.is_diffuse();
+        let albedo = if weighs_by_brdf {
+            luminance(brdf.albedo(v.hit.uv))
+        } else {
+            0.0
+        };
+        let response = |w: Vec3| {
+            let f = luminance(brdf.eval(v.wi, v.frame.to_local(w), v.hit.uv));
+            (f * std::f32::consts::PI / albedo).min(1e6)
+        };
+        let response: Option<&dyn Fn(Vec3) -> f32> =
+            (albedo > 0.0).then_some(&response as &dyn Fn(Vec3) -> f32);
+        LightChoice::at(
+            &scene.light_estimators,
+            v.hit.p,
+            v.ng,
+            self.light_selection,
+            response,
+            use_brdf_hits && brdf.samples_whole_lobe(),
+        )
+    }
+
+    /// Samples the BRDF at `v` for the continuation: (weight f·cos/pdf, pdf, world direction),
+    /// or `None` when the path ends (no sample, or one below the geometric surface).
+    fn bounce(v: &mut Vertex, sampler: &mut Sampler) -> Option<(Rgb, f32, Vec3)> {
+        let bs = v.brdf.sample(v.wi, sampler.next_2d(), v.hit.uv)?;
+        let wo_world = v.frame.to_world(bs.wo);
+        if wo_world.dot(v.ng) <= 0.0 || bs.weight == Rgb::ZERO {
+            return None; // below the geometric surface: no transmission, no light leaks
+        }
+        Some((bs.weight, bs.pdf, wo_world))
+    }
+}

@@ -1,0 +1,338 @@
+//! Building a scene from its validated top-level bag, in steps: the settings (film, camera,
+//! integrator), the materials, the shapes, the lights, then the geometry and the runtime
+//! [`Scene`]. Each step reuses what an earlier load built when its content digest matches.
+
+use super::digest::{self, Digest};
+use super::materials::Materials;
+use super::reuse::{RebuildReport, Reuse};
+use super::shading::ShadingContext;
+use super::shapes::{ShapeDesc, ENTRY_KEYS, SHAPES};
+use super::{FilmSettings, Loaded};
+use crate::camera::Camera;
+use crate::film::Filter;
+use crate::geometry::bvh::{AccelKind, GeometryBuilder};
+use crate::geometry::mesh_bvh::MeshBvh;
+use crate::integrator::Integrator;
+use crate::light::select::Estimator;
+use crate::light::Light;
+use crate::params::{Params, Value};
+use crate::scene::shading::ShapeShading;
+use crate::scene::{Scene, NONE};
+use anyhow::{anyhow, Result};
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use super::lights::{LightDesc, LIGHTS};
+
+/// The per-shape tables and the geometry under construction.
+#[derive(Default)]
+struct Shapes {
+    geo: GeometryBuilder,
+    material: Vec<u32>,
+    light: Vec<u32>,
+    shading: Vec<ShapeShading>,
+    /// The geometry's key: every shape's digest in order (`None`: some shape cannot be hashed).
+    keys: Option<Vec<Digest>>,
+}
+
+impl Shapes {
+    fn add(&mut self, s: ShapeDesc) -> u32 {
+        match s {
+            ShapeDesc::Sphere(s) => self.geo.add_sphere(s),
+            ShapeDesc::Rect(r) => self.geo.add_rect(r),
+            ShapeDesc::Mesh(m) => self.geo.add_mesh(m),
+        }
+    }
+
+    fn key(&mut self, k: Option<Digest>) {
+        match (k, &mut self.keys) {
+            (Some(k), Some(keys)) => keys.push(k),
+            _ => self.keys = None,
+        }
+    }
+}
+
+/// The lights and the index of the constant environment.
+#[derive(Default)]
+struct Lights {
+    list: Vec<Light>,
+    environment: Option<u32>,
+}
+
+/// Builds everything the scene's top-level bag describes; `deps` gathers files it reads.
+pub(super) fn build(
+    top: &mut Params,
+    deps: &mut Vec<PathBuf>,
+    shading: &mut ShadingContext,
+) -> Result<Loaded> {
+    let (film, camera, integrator) = settings(top)?;
+    let mut mats = materials(top, shading)?;
+    let mut shapes = Shapes {
+        keys: Some(vec![]),
+        ..Shapes::default()
+    };
+    let mut report = RebuildReport::default();
+    add_shapes(top, deps, shading, &mut mats, &mut shapes, &mut report)?;
+    let lights = add_lights(top, shading, &mut mats, &mut shapes)?;
+    let scene = assemble(shading, mats, shapes, lights, &mut report)?;
+    Ok(Loaded {
+        scene,
+        camera,
+        integrator,
+        film,
+        dependencies: vec![],
+        load_seconds: 0.0,
+        build_seconds: 0.0,
+        bake_seconds: 0.0,
+        bake_lua_calls: 0,
+        rebuild: report,
+    })
+}
+
+/// The `film`, `camera` and `integrator` tables.
+fn settings(top: &mut Params) -> Result<(FilmSettings, Camera, Integrator)> {
+    let mut film_p = top.child_or_empty("film")?;
+    let film = film_settings(&mut film_p)?;
+    film_p.finish()?;
+    let mut cam_p = top.child_or_empty("camera")?;
+    let camera = Camera::from_params(&mut cam_p, film.width, film.height)?;
+    cam_p.finish()?;
+    let mut int_p = top.child_or_empty("integrator")?;
+    let integrator = Integrator::from_params(&mut int_p)?;
+    int_p.finish()?;
+    Ok((film, camera, integrator))
+}
+
+fn film_settings(p: &mut Params) -> Result<FilmSettings> {
+    let width = p.integer("width")? as u32;
+    let height = p.integer("height")? as u32;
+    let spp = p.integer("spp")? as u32;
+    let filter_name = p.choice("filter")?;
+    let filter = Filter::from_name(&filter_name).unwrap_or(Filter::Box);
+    let output = p.string_opt("output")?.map(PathBuf::from);
+    Ok(FilmSettings {
+        width,
+        height,
+        spp,
+        filter,
+        output,
+    })
+}
+
+/// The named materials of the `materials` table.
+fn materials<'a>(top: &mut Params, shading: &ShadingContext<'a>) -> Result<Materials<'a>> {
+    let table = match top.take("materials") {
+        None => BTreeMap::new(),
+        Some(Value::Table(t)) => t,
+        Some(Value::List(l)) if l.is_empty() => BTreeMap::new(),
+        Some(v) => {
+            return Err(top.error_at(
+                "materials",
+                &format!("expected a table of named materials, got {}", v.show()),
+            ))
+        }
+    };
+    let mut mats = Materials {
+        file: top.file().to_string(),
+        dir: top.dir().to_path_buf(),
+        table,
+        index: BTreeMap::new(),
+        list: vec![],
+        names: vec![],
+        lua: top.lua().cloned(),
+        sandbox: shading.sandbox,
+        reuse: shading.reuse,
+        report: RebuildReport::default(),
+    };
+    mats.build_all()?;
+    Ok(mats)
+}
+
+fn list_of(p: &mut Params, key: &str) -> Result<Vec<Value>> {
+    match p.take(key) {
+        None => Ok(vec![]),
+        Some(Value::List(l)) => Ok(l),
+        Some(Value::Table(t)) if t.is_empty() => Ok(vec![]),
+        Some(v) => Err(p.error_at(key, &format!("expected a list, got {}", v.show()))),
+    }
+}
+
+/// The `shapes` list: each shape's material, shading settings and geometry (meshes with their
+/// BVHs reused by digest).
+fn add_shapes(
+    top: &mut Params,
+    deps: &mut Vec<PathBuf>,
+    shading: &mut ShadingContext,
+    mats: &mut Materials,
+    shapes: &mut Shapes,
+    report: &mut RebuildReport,
+) -> Result<()> {
+    let file = top.file().to_string();
+    let scene_dir = top.dir().to_path_buf();
+    let scene_dir_digest = digest::of_bytes("dir", scene_dir.to_string_lossy().as_bytes());
+    for (i, v) in list_of(top, "shapes")?.into_iter().enumerate() {
+        let path = format!("shapes[{}]", i + 1);
+        let shape_key = match &v {
+            Value::Table(m) => {
+                let mut m = m.clone();
+                for k in ["material", "tangent", "frame_map"] {
+                    m.remove(k);
+                }
+                digest::Digester::new(shading.sandbox.lua()).value(&Value::Table(m))
+            }
+            _ => None,
+        };
+        let mut sp = Params::from_value(&file, &path, v)?
+            .inherit(top)
+            .declare(&ENTRY_KEYS);
+        let mat = mats.resolve(&sp.key_path("material"), sp.take("material"), true)?;
+        if let Some(Value::Str(f)) = sp.peek("file") {
+            deps.push(scene_dir.join(f));
+        }
+        let sh = shading.read(&mut sp)?;
+        let needs_tangents = sh.maps_frame() || mats.list[mat as usize].needs_frame();
+        let key = shape_key.map(|k| {
+            let t = digest::of_bytes("tangents", &[needs_tangents as u8]);
+            digest::combine("shape", &[k, scene_dir_digest, t])
+        });
+        shapes.key(key);
+        if matches!(sp.peek("type"), Some(Value::Str(t)) if t == "mesh") {
+            let mesh = mesh(shading.reuse, &mut sp, key, &path, needs_tangents, report)?;
+            // The BVH over the shapes depends on the mesh itself (its file may have changed):
+            // a stored geometry holds its meshes alive, so their addresses stay unique.
+            if let Some(keys) = &mut shapes.keys {
+                let at = (Arc::as_ptr(&mesh) as usize).to_le_bytes();
+                keys.push(digest::of_bytes("mesh at", &at));
+            }
+            shapes.geo.add_mesh_bvh(mesh);
+        } else {
+            let s = SHAPES.build(&mut sp, None)?;
+            shapes.add(s);
+        }
+        shapes.material.push(mat);
+        shapes.light.push(NONE);
+        shapes.shading.push(sh);
+    }
+    Ok(())
+}
+
+/// A mesh shape with its BVH (and smooth tangents when its material or frame map needs them),
+/// reused from an earlier load when its digest matches.
+fn mesh(
+    reuse: &Reuse,
+    sp: &mut Params,
+    key: Option<Digest>,
+    path: &str,
+    needs_tangents: bool,
+    report: &mut RebuildReport,
+) -> Result<Arc<MeshBvh>> {
+    let lua = sp.lua().cloned();
+    let file = sp.file().to_string();
+    reuse.part("mesh", key, path, lua.as_deref(), report, || {
+        match SHAPES.build(sp, None)? {
+            ShapeDesc::Mesh(mut m) => {
+                if needs_tangents {
+                    m.compute_tangents();
+                }
+                Ok(Arc::new(MeshBvh::build(m, AccelKind::CwBvh)))
+            }
+            _ => Err(anyhow!("{file}: {path}: expected a mesh")),
+        }
+    })
+}
+
+/// The `lights` list; area lights add their shapes (with an optional material).
+fn add_lights(
+    top: &mut Params,
+    shading: &ShadingContext,
+    mats: &mut Materials,
+    shapes: &mut Shapes,
+) -> Result<Lights> {
+    let file = top.file().to_string();
+    let scene_dir = top.dir().to_path_buf();
+    let mut lights = Lights::default();
+    for (i, v) in list_of(top, "lights")?.into_iter().enumerate() {
+        let path = format!("lights[{}]", i + 1);
+        let light_key = digest::Digester::new(shading.sandbox.lua()).value(&v);
+        shapes.key(light_key.map(|k| digest::combine("light", &[k])));
+        let mut lp = Params::from_value(&file, &path, v)?.with_dir(&scene_dir);
+        let light = LIGHTS.build(&mut lp, None)?;
+        let index = lights.list.len() as u32;
+        let light = match light {
+            LightDesc::Point {
+                position,
+                intensity,
+            } => Light::Point {
+                position,
+                intensity,
+            },
+            LightDesc::Constant { radiance } => {
+                if lights.environment.is_some() {
+                    return Err(
+                        lp.error_at("type", "only one constant environment light is supported")
+                    );
+                }
+                lights.environment = Some(index);
+                Light::Constant { radiance }
+            }
+            LightDesc::Area {
+                shape,
+                material,
+                radiance,
+            } => {
+                let mat = match material {
+                    None => NONE,
+                    Some((mpath, v)) => mats.resolve(&mpath, Some(v), false)?,
+                };
+                let id = shapes.add(*shape);
+                shapes.material.push(mat);
+                shapes.light.push(index);
+                shapes.shading.push(ShapeShading::default());
+                Light::Area {
+                    shape: id,
+                    radiance,
+                }
+            }
+        };
+        lights.list.push(light);
+    }
+    Ok(lights)
+}
+
+/// The geometry (its BVH reused when every shape's digest matches), the merged rebuild report
+/// and the runtime scene.
+fn assemble(
+    shading: &mut ShadingContext,
+    mut mats: Materials,
+    shapes: Shapes,
+    lights: Lights,
+    report: &mut RebuildReport,
+) -> Result<Scene> {
+    let geo_key = shapes.keys.map(|k| digest::combine("geometry", &k));
+    let geo = shapes.geo;
+    let geometry = shading
+        .reuse
+        .part("bvh", geo_key, "shapes", None, report, || {
+            Ok(Arc::new(geo.build()))
+        })?;
+    report.rebuilt.append(&mut mats.report.rebuilt);
+    report.rebuilt.append(&mut shading.report.rebuilt);
+    for r in [&mats.report, &shading.report] {
+        for (k, n) in &r.reused {
+            *report.reused.entry(k).or_default() += n;
+        }
+    }
+    let light_estimators = Estimator::for_lights(&lights.list, &geometry);
+    Ok(Scene {
+        light_estimators,
+        geometry,
+        shape_material: shapes.material,
+        shape_light: shapes.light,
+        shape_shading: shapes.shading,
+        materials: mats.list,
+        material_names: mats.names,
+        lights: lights.list,
+        environment: lights.environment,
+    })
+}
