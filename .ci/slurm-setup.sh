@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Starts a single-node Slurm cluster on loopback for tests/slurm.rs (Debian bookworm: slurm-wlm
+# Starts a single-node Slurm cluster on loopback for tests/it/slurm.rs (Debian bookworm: slurm-wlm
 # 22.05 and munge from apt). Idempotent: when `sinfo` already shows the node idle it does nothing.
 # Runs as root (uses sudo otherwise). No systemd needed: the daemons are started directly.
 #

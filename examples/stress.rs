@@ -1,5 +1,5 @@
 //! The long numerical stress run (issue 7 item 3): the same strategies and properties as
-//! `tests/stress_*.rs` (`tests/common/stress.rs`), over many more cases, in parallel.
+//! `tests/it/stress_*.rs` (`tests/it/common/stress.rs`), over many more cases, in parallel.
 //!
 //! ```sh
 //! nice -n 19 cargo run --release --example stress -- --cases 1e8            # every family
@@ -11,7 +11,7 @@
 //! (seed, family, chunk), so a run is reproducible and a failure names its chunk. Exits 1 if any
 //! property failed, printing the first failures with their inputs.
 
-#[path = "../tests/common/stress.rs"]
+#[path = "../tests/it/common/stress.rs"]
 mod stress;
 
 use proptest::strategy::Strategy;

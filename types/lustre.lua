@@ -1,7 +1,7 @@
 ---@meta lustre
 -- LuaLS annotations for Lustre scene tables, generated from the parameter declarations:
 --   cargo run --release -- plugins --luals > types/lustre.lua
--- Do not edit (tests/docs.rs fails when this file is stale). Put this folder on the language
+-- Do not edit (tests/it/docs.rs fails when this file is stale). Put this folder on the language
 -- server's `workspace.library` (the repository's .luarc.json does) and annotate a scene:
 --   ---@type lustre.Scene
 --   local scene = { … }

@@ -1,6 +1,6 @@
 //! Whole-renderer properties checked against analytic answers.
 
-mod common;
+use crate::common;
 use common::{render_file, write};
 use lustre::geometry::mesh::Mesh;
 use lustre::math::Vec3;

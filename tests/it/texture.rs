@@ -1,7 +1,7 @@
 //! Color maps: built-in values, Lua maps (baked and exact) equal the built-ins, baking converges,
 //! image textures keep their orientation and values, and a mapped sphere renders its map.
 
-mod common;
+use crate::common;
 use common::{render_file, write};
 use lustre::film::{output, Image};
 use lustre::load::{load, LoadOptions, Loaded};

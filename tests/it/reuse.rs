@@ -2,7 +2,7 @@
 //! rebuilt — by the content of its value, the Lua code and captured values behind it, and the
 //! files it read — and an undone edit finds the part from before it.
 
-mod common;
+use crate::common;
 use common::write;
 use lustre::load::reuse::Reuse;
 use lustre::load::{load_with, LoadOptions};

@@ -1,14 +1,12 @@
 //! Every shipped scene loads and renders (tiny and fast here), without NaN or fallbacks.
 
-mod common;
 use lustre::load::{load, LoadOptions};
 use lustre::render::{render, RenderOptions};
 
 #[test]
 fn every_shipped_scene_renders() {
-    // One test in this binary, so setting the cache folder cannot race another test.
-    let cache = tempfile::tempdir().unwrap();
-    std::env::set_var("LUSTRE_CACHE", cache.path());
+    // The shipped scenes' tables go to the test process's own cache.
+    crate::common::private_cache();
     let mut scenes: Vec<_> = std::fs::read_dir("scenes")
         .unwrap()
         .filter_map(|e| e.ok().map(|e| e.path()))

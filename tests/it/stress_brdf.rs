@@ -1,9 +1,8 @@
 //! Numerical stress of every BRDF plugin (design §3, issue 7 item 3): 10⁵ proptest cases over
-//! extreme parameters and directions; see `tests/common/stress.rs` for the properties.
+//! extreme parameters and directions; see `tests/it/common/stress.rs` for the properties.
 //! `LUSTRE_STRESS_CASES=N` changes the count (the 10⁸ run is `examples/stress.rs`).
 
-#[path = "common/stress.rs"]
-mod stress;
+use crate::common::stress;
 
 use stress::{
     brdf_batch, cases, check_brdf, check_brdf_batch, run_proptest, BrdfCase, MaterialSpec, BATCH,

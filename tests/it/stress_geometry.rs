@@ -2,8 +2,7 @@
 //! duplicate vertices, aimed exactly at edges and vertices, never escape, and hits are finite and
 //! consistent (10⁵ proptest cases; `LUSTRE_STRESS_CASES=N` scales).
 
-#[path = "common/stress.rs"]
-mod stress;
+use crate::common::stress;
 
 use stress::{cases, check_triangle_batch, run_proptest, triangle_batch, BATCH, SUITE_CASES};
 

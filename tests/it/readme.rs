@@ -1,6 +1,6 @@
 //! The README's Lua examples are real scenes: each ```lua block loads (and renders a few pixels).
 
-mod common;
+use crate::common;
 use common::write;
 use lustre::load::{load, LoadOptions};
 

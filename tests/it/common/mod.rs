@@ -37,3 +37,17 @@ pub fn render_file(path: &Path, spp: u32, seed: u64, threads: usize) -> (Image, 
         )
     })
 }
+
+pub mod stress;
+
+/// Points `LUSTRE_CACHE` at one temporary folder for the whole test process (set once, before
+/// any table is built), so tests never read or fill the user's cache and never race on the
+/// variable.
+pub fn private_cache() {
+    static DIR: std::sync::OnceLock<tempfile::TempDir> = std::sync::OnceLock::new();
+    DIR.get_or_init(|| {
+        let d = tempfile::tempdir().unwrap();
+        std::env::set_var("LUSTRE_CACHE", d.path());
+        d
+    });
+}

@@ -2,7 +2,7 @@
 //! the source files' header comments, bad values quote the declared meaning and range, and
 //! `lustre plugins` shows them.
 
-mod common;
+use crate::common;
 use common::write;
 use lustre::docs as doc;
 use lustre::docs::catalog::{self, Section};
@@ -264,8 +264,7 @@ fn outside(r: &Range, integer: bool) -> Option<f64> {
 
 #[test]
 fn out_of_range_values_are_errors_that_quote_the_meaning_and_range() {
-    let cache = tempfile::tempdir().unwrap();
-    std::env::set_var("LUSTRE_CACHE", cache.path());
+    crate::common::private_cache();
     let dir = tempfile::tempdir().unwrap();
     std::fs::create_dir_all(dir.path().join("meshes")).unwrap();
     std::fs::copy(

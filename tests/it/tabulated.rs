@@ -1,7 +1,7 @@
 //! The `tabulated` plugin: a Lua f(wi, wo) becomes a table that reproduces it (exactly for a
 //! constant, to interpolation error for a smooth lobe), and bad Lua is a clear load error.
 
-mod common;
+use crate::common;
 use common::write;
 use lustre::brdf::check::direction;
 use lustre::load::{load, LoadOptions};

@@ -2,7 +2,7 @@
 //! save by rename each re-render (or report the error and keep going), and the final image equals
 //! a fresh `lustre render` of the final files.
 
-mod common;
+use crate::common;
 use common::write;
 use std::io::{BufRead, BufReader};
 use std::process::{Child, Command, Stdio};

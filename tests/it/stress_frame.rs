@@ -2,8 +2,7 @@
 //! item 3): degenerate hit frames, tangent overrides and adversarial map values always give a
 //! finite orthonormal frame, with fallbacks counted. 10⁵ cases; `LUSTRE_STRESS_CASES=N` scales.
 
-#[path = "common/stress.rs"]
-mod stress;
+use crate::common::stress;
 
 use lustre::math::{Vec2, Vec3};
 use lustre::scene::shading::Tangent;

@@ -1,7 +1,7 @@
 //! Content hashes of scene values: equal for the same scene run in two VMs, different when a
 //! function's code or a value it captures changes, and `None` for what cannot be hashed.
 
-mod common;
+use crate::common;
 use common::write;
 use lustre::load::digest::{Digest, Digester};
 use lustre::params::value::Value;

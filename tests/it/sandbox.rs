@@ -7,7 +7,7 @@
 //! content in the message, a file created outside the scene folder, or the word LEAK (the
 //! attack returned instead of failing).
 
-mod common;
+use crate::common;
 use common::write;
 use lustre::load::{load, LoadOptions};
 use std::path::{Path, PathBuf};
@@ -201,7 +201,7 @@ fn options() -> LoadOptions {
 
 #[test]
 fn no_attack_escapes_in_any_context() {
-    std::env::set_var("LUSTRE_CACHE", "off");
+    crate::common::private_cache();
     let mut problems = Vec::new();
     // The runaway attacks (loops, bombs) are in `limits_give_clear_messages_in_every_context`.
     let runaway = ["endless", "bomb", "doubling"];

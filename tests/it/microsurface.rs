@@ -3,7 +3,7 @@
 //! functions equal to the built-ins, the λ/4 spacing check, error messages with key paths, and
 //! exact periodicity (sampling at n and 2n agrees on the common points).
 
-mod common;
+use crate::common;
 use common::write;
 use lustre::film::{output, Image};
 use lustre::math::Rgb;

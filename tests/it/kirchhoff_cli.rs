@@ -2,7 +2,7 @@
 //! stats show the cache hit), an edit to the microsurface misses, and `lustre tabulate` writes
 //! the table and the lobe plot.
 
-mod common;
+use crate::common;
 use common::write;
 use std::process::Command;
 

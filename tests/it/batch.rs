@@ -3,7 +3,7 @@
 //! that render nothing (and resume after a crash), failures that are contained and reported,
 //! reports, Kirchhoff tables tabulated once per sweep, and clear errors for bad input.
 
-mod common;
+use crate::common;
 use common::write;
 use serde_json::Value;
 use std::path::{Path, PathBuf};

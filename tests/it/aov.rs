@@ -1,7 +1,7 @@
 //! AOVs: first-hit tangent, normal, uv and albedo against the analytic sphere, the tangent
 //! override visible in the tangent AOV, and `lustre render --aov` writing EXRs beside the image.
 
-mod common;
+use crate::common;
 use common::write;
 use lustre::film::output;
 use lustre::integrator::aov::Aov;

@@ -6,7 +6,7 @@
 //! itself: two renders at S = 1 with different seeds give the independent-noise level, and a
 //! scaled render (same seed as the reference) must be no further from the reference than that.
 
-mod common;
+use crate::common;
 use common::{render_file, write};
 use lustre::film::Image;
 

@@ -2,9 +2,9 @@
 //! `types/lustre.lua` equal what the registry generates, every ```lua block of the README and
 //! of `docs/` renders at a tiny size, and the tutorial's commands make its images.
 
-mod common;
+use crate::common;
 use common::write;
-use lustre::docs;
+use lustre::docs as doc;
 use lustre::film::{output, Image};
 use lustre::load::{load, LoadOptions};
 use lustre::math::Rgb;
@@ -148,10 +148,8 @@ fn markdown_files() -> Vec<PathBuf> {
 
 #[test]
 fn every_lua_example_in_the_docs_runs() {
-    // One test touches the cache variable in this binary (the tutorial test runs scene files
-    // whose tables are small), so the tables the examples tabulate stay out of the user's cache.
-    let cache = tempfile::tempdir().unwrap();
-    std::env::set_var("LUSTRE_CACHE", cache.path());
+    // The tables the examples tabulate stay out of the user's cache.
+    crate::common::private_cache();
     let dir = example_dir();
     let mut ran = 0;
     let mut contexts = std::collections::BTreeSet::new();

@@ -1,7 +1,7 @@
 //! Frame maps: the Lua plugins equal the built-ins, baking converges to the exact map, bad Lua
 //! values fall back (counted) instead of producing NaN, and mesh tangents are continuous.
 
-mod common;
+use crate::common;
 use common::{render_file, write};
 use lustre::framemap::baked::Baked;
 use lustre::framemap::{lua, FrameMap, FRAME_MAPS};

@@ -1,4 +1,4 @@
-//! Property code shared by the numerical stress tests (`tests/stress_*.rs`) and the long release
+//! Property code shared by the numerical stress tests (`tests/it/stress_*.rs`) and the long release
 //! run (`examples/stress.rs`): proptest strategies for extreme inputs and plain property functions
 //! that return `Err(description)` on the first violated property.
 //!

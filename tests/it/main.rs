@@ -1,0 +1,36 @@
+//! The integration tests, in one binary so a change links once: each module is one concern
+//! (the CLI, the scenes, the stress suites, …); `common` holds the shared helpers.
+
+mod aov;
+mod bad_scenes;
+mod batch;
+mod batch_scripts;
+mod bench_cli;
+mod brdf;
+mod cli;
+mod common;
+mod digest;
+mod docs;
+mod framemap;
+mod geometry;
+mod kirchhoff;
+mod kirchhoff_cli;
+mod kirchhoff_gaussian;
+mod kirchhoff_table;
+mod layers;
+mod microsurface;
+mod phong_aniso;
+mod plugins;
+mod readme;
+mod render;
+mod reuse;
+mod sandbox;
+mod scenes;
+mod slurm;
+mod stress_brdf;
+mod stress_frame;
+mod stress_geometry;
+mod stress_scale;
+mod tabulated;
+mod texture;
+mod watch;
