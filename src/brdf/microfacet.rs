@@ -43,9 +43,10 @@
 
 use super::{Brdf, BrdfRef, BrdfSample};
 use crate::math::{Rgb, Vec2, Vec3};
-use crate::plugin::{Entry, Param, Range, Type};
-use crate::scene::params::Params;
+use crate::params::Params;
+use crate::params::{Entry, Param, Range, Type};
 use crate::texture::Texture;
+use crate::texture::TextureParams;
 use anyhow::Result;
 use glam::{DVec2, DVec3};
 use statrs::function::erf::{erf_inv, erfc};

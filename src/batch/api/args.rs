@@ -2,8 +2,8 @@
 //! an error ([`check_all_read`]), so a typo does not go unnoticed.
 
 use super::{fail, lock, Shared, State};
-use crate::plugin::{suggest, Default, Param, Range, Type};
-use crate::scene::value::Value;
+use crate::params::Value;
+use crate::params::{suggest, Default, Param, Range, Type};
 use anyhow::{anyhow, Result};
 use mlua::{Lua, Table};
 use std::collections::BTreeMap;

@@ -6,9 +6,9 @@ use super::{declared_at, fail, fields_bag, lock, outputs::normalize, Shared, Sta
 use crate::batch::job::Job;
 use crate::batch::{literal, template};
 use crate::film::output::Format;
-use crate::plugin::{Default, Function, Param, Range, Schema, Type};
-use crate::scene::params::Params;
-use crate::scene::value::Value;
+use crate::params::Params;
+use crate::params::Value;
+use crate::params::{Default, Function, Param, Range, Schema, Type};
 use crate::script::sandbox::display_path;
 use mlua::{Lua, Table};
 use std::collections::BTreeMap;

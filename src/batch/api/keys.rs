@@ -11,10 +11,10 @@
 
 use crate::batch::job::Job;
 use crate::batch::literal;
-use crate::plugin::catalog::{self, Section, SCENE};
-use crate::plugin::{suggest, Kind, Param, Type, TYPE_KEY};
-use crate::scene::overrides::{self, parse_path, Step};
-use crate::scene::value::Value;
+use crate::load::SCENE;
+use crate::params::overrides::{self, parse_path, Step};
+use crate::params::Value;
+use crate::params::{suggest, Info, Kind, Param, Type, TYPE_KEY};
 use crate::script::{Sandbox, SandboxOptions};
 use anyhow::{anyhow, Result};
 use std::collections::BTreeMap;
@@ -46,14 +46,13 @@ pub fn describe(scene: &Path, time_limit: Duration) -> Result<Described> {
 /// Scenes that cannot be described are skipped: their jobs fail, with the loader's error, when
 /// they run.
 pub fn check_jobs(jobs: &[Job], time_limit: Duration) -> Result<()> {
-    let sections = catalog::sections();
     let mut scenes: BTreeMap<PathBuf, Option<Described>> = BTreeMap::new();
     for job in jobs.iter().filter(|j| !j.set.is_empty()) {
         let described = scenes
             .entry(job.scene.clone())
             .or_insert_with(|| describe(&job.scene, time_limit).ok());
         if let Some((sandbox, root)) = described {
-            check_job(job, sandbox, root, &sections).map_err(|e| {
+            check_job(job, sandbox, root).map_err(|e| {
                 anyhow!(
                     "{}: job {} ({}): set: {}: {e}",
                     job.declared_at,
@@ -68,16 +67,11 @@ pub fn check_jobs(jobs: &[Job], time_limit: Duration) -> Result<()> {
 }
 
 /// Applies the job's overrides in order to a copy of `root`, checking each path first.
-fn check_job(
-    job: &Job,
-    sandbox: &Sandbox,
-    root: &BTreeMap<String, Value>,
-    sections: &[Section],
-) -> Result<(), String> {
+fn check_job(job: &Job, sandbox: &Sandbox, root: &BTreeMap<String, Value>) -> Result<(), String> {
     let mut tree = Value::Table(root.clone());
     for (path, v) in &job.set {
         let steps = parse_path(path).map_err(|e| e.to_string())?;
-        check_path(&tree, &steps, sections)?;
+        check_path(&tree, &steps)?;
         let Value::Table(t) = &mut tree else {
             unreachable!("the root stays a table")
         };
@@ -103,28 +97,39 @@ enum Keys {
 fn context_keys(kind: Kind) -> Vec<&'static [Param]> {
     match kind {
         Kind::Shape => vec![
-            &crate::scene::shapes::ENTRY_KEYS,
-            &crate::scene::lights::AREA_SHAPE_KEYS,
+            &crate::load::shapes::ENTRY_KEYS,
+            &crate::load::lights::AREA_SHAPE_KEYS,
         ],
         Kind::FrameMap => vec![&crate::framemap::MAP_KEYS],
         _ => vec![],
     }
 }
 
+/// The declaration of plugin `name` of `kind`, from its kind's registry.
+fn plugin_info(kind: Kind, name: &str) -> Option<Info> {
+    let infos = match kind {
+        Kind::Material => crate::brdf::BRDFS.infos(),
+        Kind::Shape => crate::load::shapes::SHAPES.infos(),
+        Kind::Light => crate::load::lights::LIGHTS.infos(),
+        Kind::Integrator => crate::integrator::INTEGRATORS.infos(),
+        Kind::FrameMap => crate::framemap::FRAME_MAPS.infos(),
+        Kind::ColorMap => crate::texture::COLOR_MAPS.infos(),
+        Kind::Microsurface => crate::microsurface::MICROSURFACES.infos(),
+    };
+    infos.into_iter().find(|i| i.name == name)
+}
+
 /// The declared keys of a plugin table of `kind` (by its `type`, or the kind's default).
-fn plugin_keys(kind: Kind, value: Option<&Value>, sections: &[Section]) -> Keys {
+fn plugin_keys(kind: Kind, value: Option<&Value>) -> Keys {
     let name = match field(value, "type") {
         Some(Value::Str(s)) => s.as_str(),
         None if kind == Kind::Integrator => "path",
         _ => return Keys::Unknown,
     };
-    let Some(section) = sections.iter().find(|s| s.kind == kind) else {
+    let Some(info) = plugin_info(kind, name) else {
         return Keys::Unknown;
     };
-    let Some(info) = section.plugins.iter().find(|p| p.name == name) else {
-        return Keys::Unknown;
-    };
-    let mut keys: Vec<&'static [Param]> = vec![&TYPE_KEY, section.common, info.params];
+    let mut keys: Vec<&'static [Param]> = vec![&TYPE_KEY, info.common, info.params];
     keys.extend(context_keys(kind));
     Keys::Declared(keys)
 }
@@ -182,19 +187,17 @@ fn pick(ts: &'static [Type], value: Option<&Value>) -> Option<&'static Type> {
 }
 
 /// What a table of type `ty` (holding `value`, if the scene has one) takes.
-fn keys_of(ty: &'static Type, value: Option<&Value>, sections: &[Section]) -> Keys {
+fn keys_of(ty: &'static Type, value: Option<&Value>) -> Keys {
     match ty {
         Type::Table(s) => Keys::Declared(vec![s.params]),
-        Type::Plugin(kind) => plugin_keys(*kind, value, sections),
+        Type::Plugin(kind) => plugin_keys(*kind, value),
         Type::Dict(inner) => Keys::Entries(inner),
-        Type::Texture(_) if field(value, "type").is_some() => {
-            plugin_keys(Kind::ColorMap, value, sections)
-        }
+        Type::Texture(_) if field(value, "type").is_some() => plugin_keys(Kind::ColorMap, value),
         Type::Texture(_) if field(value, "fn").is_some() => {
             Keys::Declared(vec![crate::texture::lua::TABLE.params])
         }
         Type::OneOf(ts) => match pick(ts, value) {
-            Some(t) => keys_of(t, value, sections),
+            Some(t) => keys_of(t, value),
             None if keyless(ty) => Keys::None,
             None => Keys::Unknown,
         },
@@ -218,7 +221,7 @@ fn item_of(ty: &'static Type) -> Option<&'static Type> {
 /// Checks a key path against the declarations along it, in the scene table `root`: each named
 /// key must be declared where it is (or, for named entries, be one of the scene's names, unless
 /// the path ends there and so adds an entry). The error names the path as far as it is valid.
-pub fn check_path(root: &Value, steps: &[Step], sections: &[Section]) -> Result<(), String> {
+pub fn check_path(root: &Value, steps: &[Step]) -> Result<(), String> {
     let mut ty: &'static Type = &ROOT;
     let mut value = Some(root);
     let mut at = String::new();
@@ -231,7 +234,7 @@ pub fn check_path(root: &Value, steps: &[Step], sections: &[Section]) -> Result<
                 } else {
                     format!("{at}.{k}")
                 };
-                match keys_of(ty, value, sections) {
+                match keys_of(ty, value) {
                     Keys::Declared(lists) => {
                         let Some(p) = lists.iter().flat_map(|l| l.iter()).find(|p| p.name == *k)
                         else {

@@ -28,9 +28,9 @@ mod tests;
 
 use super::job::Job;
 use super::sheet::Sheet;
-use crate::plugin::{Api, Function, Param};
-use crate::scene::params::Params;
-use crate::scene::value::Value;
+use crate::params::Params;
+use crate::params::Value;
+use crate::params::{Api, Function, Param};
 use crate::script::sandbox::caller_where;
 use crate::script::{Sandbox, SandboxOptions};
 use anyhow::{anyhow, Result};

@@ -5,7 +5,7 @@ use super::report::Report;
 use super::{args_bag, fail, lock, Shared};
 use crate::batch::job::Job;
 use crate::batch::sheet::Sheet;
-use crate::plugin::{Function, Param, Type};
+use crate::params::{Function, Param, Type};
 use anyhow::{anyhow, Result};
 use mlua::{Lua, Table};
 use std::collections::BTreeMap;

@@ -4,9 +4,9 @@
 use super::job::HANDLE;
 use super::sheet::job_id;
 use super::{declared_at, fail, fields_bag, lock, outputs::normalize, Shared};
-use crate::plugin::{Default, Function, Param, Range, Schema, Signature, Type};
-use crate::scene::params::Params;
-use crate::scene::value::Value;
+use crate::params::Params;
+use crate::params::Value;
+use crate::params::{Default, Function, Param, Range, Schema, Signature, Type};
 use mlua::{Lua, Table};
 use std::path::{Path, PathBuf};
 

@@ -5,9 +5,9 @@
 use super::job::{self, Spec, HANDLE, JOB};
 use super::vars::last_name;
 use super::{args_bag, fail, table_arg, Shared};
-use crate::plugin::{Default, Function, Param, Type};
-use crate::scene::params::Params;
-use crate::scene::value::Value;
+use crate::params::Params;
+use crate::params::Value;
+use crate::params::{Default, Function, Param, Type};
 use mlua::{Lua, Table};
 
 static VALUES: Type = Type::List(&Type::Data);

@@ -4,7 +4,7 @@
 use super::job::{finish, Spec};
 use super::keys::{check_path, describe};
 use super::*;
-use crate::scene::overrides::parse_path;
+use crate::params::overrides::parse_path;
 
 fn plan_in(dir: &Path, src: &str, args: &[(&str, &str)]) -> Result<Plan> {
     let p = dir.join("b.lua");
@@ -267,12 +267,7 @@ fn path_error(path: &str) -> Option<String> {
     std::fs::write(&scene, SCENE).unwrap();
     let (_, root) = describe(&scene, Duration::from_secs(2)).unwrap();
     let steps = parse_path(path).unwrap();
-    check_path(
-        &Value::Table(root),
-        &steps,
-        &crate::plugin::catalog::sections(),
-    )
-    .err()
+    check_path(&Value::Table(root), &steps).err()
 }
 
 #[test]
@@ -356,7 +351,6 @@ fn all_paths(v: &Value, at: &str, out: &mut Vec<String>) {
 
 #[test]
 fn every_key_path_of_every_shipped_scene_checks() {
-    let sections = crate::plugin::catalog::sections();
     let mut checked = 0;
     for entry in std::fs::read_dir("scenes").unwrap() {
         let path = entry.unwrap().path();
@@ -369,7 +363,7 @@ fn every_key_path_of_every_shipped_scene_checks() {
         all_paths(&root, "", &mut paths);
         for p in paths {
             let steps = parse_path(&p).unwrap();
-            if let Err(e) = check_path(&root, &steps, &sections) {
+            if let Err(e) = check_path(&root, &steps) {
                 panic!("{}: {p}: {e}", path.display());
             }
             checked += 1;

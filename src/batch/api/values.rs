@@ -2,7 +2,7 @@
 //! values from a to b, ends included.
 
 use super::{args_bag, fail};
-use crate::plugin::{Function, Param, Range, Type};
+use crate::params::{Function, Param, Range, Type};
 use mlua::{Lua, Table};
 
 const COUNT: Param = Param::required(

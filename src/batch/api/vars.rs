@@ -1,7 +1,7 @@
 //! The values a job's templates (`name`, `label`, `output`, a sheet's `label`) may use.
 
 use crate::batch::job::Job;
-use crate::scene::value::Value;
+use crate::params::Value;
 use std::collections::BTreeMap;
 
 /// The template values of a job: `id`, `name`, `scene` (file stem), `spp`/`width`/`height`/
