@@ -17,7 +17,7 @@ use crate::params::Value;
 use crate::params::{suggest, Info, Kind, Param, Type, TYPE_KEY};
 use crate::script::{Sandbox, SandboxOptions};
 use anyhow::{anyhow, Result};
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
@@ -218,6 +218,68 @@ fn item_of(ty: &'static Type) -> Option<&'static Type> {
     }
 }
 
+/// `at.k`, or `k` at the root.
+fn join(at: &str, k: &str) -> String {
+    if at.is_empty() {
+        k.to_string()
+    } else {
+        format!("{at}.{k}")
+    }
+}
+
+/// The error for a named entry `k` the table `value` at `at` does not have.
+fn no_entry(value: Option<&Value>, k: &str, at: &str) -> String {
+    let names: Vec<&str> = match value {
+        Some(Value::Table(t)) => t.keys().map(String::as_str).collect(),
+        _ => vec![],
+    };
+    let hint = if names.is_empty() {
+        " (it has none)".to_string()
+    } else {
+        suggest(k, &names)
+    };
+    format!("{}: no entry {k:?} in {at}{hint}", join(at, k))
+}
+
+/// Where the named key `k` leads from a table of type `ty` (holding `value`) at `at`: its type
+/// and value, `None` when the declarations cannot tell, or the error (`last`: the path ends
+/// here, so a new named entry may be added).
+fn key_step<'a>(
+    ty: &'static Type,
+    value: Option<&'a Value>,
+    k: &str,
+    at: &str,
+    last: bool,
+) -> Result<Option<(&'static Type, Option<&'a Value>)>, String> {
+    match keys_of(ty, value) {
+        Keys::Declared(lists) => {
+            let declared = || lists.iter().flat_map(|l| l.iter());
+            if let Some(p) = declared().find(|p| p.name == k) {
+                return Ok(Some((&p.ty, field(value, k))));
+            }
+            let mut seen = BTreeSet::new();
+            let names: Vec<&str> = declared()
+                .map(|p| p.name)
+                .filter(|n| seen.insert(*n))
+                .collect();
+            Err(format!(
+                "{}: unknown key{}",
+                join(at, k),
+                suggest(k, &names)
+            ))
+        }
+        Keys::Entries(inner) => {
+            let entry = field(value, k);
+            if entry.is_none() && !last {
+                return Err(no_entry(value, k, at));
+            }
+            Ok(Some((inner, entry)))
+        }
+        Keys::None => Err(format!("{at}: {}; it has no key {k:?}", ty.describe())),
+        Keys::Unknown => Ok(None),
+    }
+}
+
 /// Checks a key path against the declarations along it, in the scene table `root`: each named
 /// key must be declared where it is (or, for named entries, be one of the scene's names, unless
 /// the path ends there and so adds an entry). The error names the path as far as it is valid.
@@ -226,63 +288,21 @@ pub fn check_path(root: &Value, steps: &[Step]) -> Result<(), String> {
     let mut value = Some(root);
     let mut at = String::new();
     for (i, step) in steps.iter().enumerate() {
-        let last = i + 1 == steps.len();
-        match step {
-            Step::Key(k) => {
-                let here = if at.is_empty() {
-                    k.clone()
-                } else {
-                    format!("{at}.{k}")
-                };
-                match keys_of(ty, value) {
-                    Keys::Declared(lists) => {
-                        let Some(p) = lists.iter().flat_map(|l| l.iter()).find(|p| p.name == *k)
-                        else {
-                            let mut names: Vec<&str> = lists
-                                .iter()
-                                .flat_map(|l| l.iter())
-                                .map(|p| p.name)
-                                .collect();
-                            names.dedup();
-                            return Err(format!("{here}: unknown key{}", suggest(k, &names)));
-                        };
-                        ty = &p.ty;
-                        value = field(value, k);
-                    }
-                    Keys::Entries(inner) => {
-                        let entry = field(value, k);
-                        if entry.is_none() && !last {
-                            let names: Vec<&str> = match value {
-                                Some(Value::Table(t)) => t.keys().map(String::as_str).collect(),
-                                _ => vec![],
-                            };
-                            return Err(format!(
-                                "{here}: no entry {k:?} in {at}{}",
-                                suggest(k, &names)
-                            ));
-                        }
-                        ty = inner;
-                        value = entry;
-                    }
-                    Keys::None => {
-                        return Err(format!("{at}: {}; it has no key {k:?}", ty.describe()))
-                    }
-                    Keys::Unknown => return Ok(()),
-                }
-                at = here;
-            }
-            Step::Index(n) => {
-                let Some(inner) = item_of(ty) else {
-                    return Ok(());
-                };
-                ty = inner;
-                value = match value {
-                    Some(Value::List(l)) => l.get(*n),
-                    _ => None,
-                };
-                at = format!("{at}[{}]", n + 1);
-            }
-        }
+        let next = match step {
+            Step::Key(k) => key_step(ty, value, k, &at, i + 1 == steps.len())?,
+            Step::Index(n) => item_of(ty).map(|inner| match value {
+                Some(Value::List(l)) => (inner, l.get(*n)),
+                _ => (inner, None),
+            }),
+        };
+        let Some((t, v)) = next else {
+            return Ok(());
+        };
+        (ty, value) = (t, v);
+        at = match step {
+            Step::Key(k) => join(&at, k),
+            Step::Index(n) => format!("{at}[{}]", n + 1),
+        };
     }
     Ok(())
 }

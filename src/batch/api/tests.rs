@@ -24,14 +24,14 @@ fn plan(src: &str, args: &[(&str, &str)]) -> Result<Plan> {
 fn err_in(dir: &Path, src: &str) -> String {
     match plan_in(dir, src, &[]) {
         Ok(_) => panic!("expected an error"),
-        Err(e) => crate::cli::describe(&e),
+        Err(e) => format!("{e:#}"),
     }
 }
 
 fn err(src: &str) -> String {
     match plan(src, &[]) {
         Ok(_) => panic!("expected an error"),
-        Err(e) => crate::cli::describe(&e),
+        Err(e) => format!("{e:#}"),
     }
 }
 
@@ -110,7 +110,7 @@ for i = 1, n do batch.job{ scene = "s.lua", output = "o" .. i .. (batch.args.ext
     assert_eq!(plan(src, &[("n", "3")]).unwrap().jobs.len(), 3);
     assert_eq!(plan(src, &[]).unwrap().jobs.len(), 2);
     let e = match plan(src, &[("m", "3")]) {
-        Err(e) => crate::cli::describe(&e),
+        Err(e) => format!("{e:#}"),
         Ok(_) => panic!(),
     };
     assert!(e.contains("--arg m") && e.contains("reads: ext, n"), "{e}");
@@ -429,7 +429,7 @@ fn the_api_is_declared_and_its_examples_run() {
         );
         std::fs::create_dir_all(dir.path().join("scripts")).unwrap();
         plan_in(&dir.path().join("scripts"), &script, &[])
-            .unwrap_or_else(|e| panic!("{}: {}", f.name, crate::cli::describe(&e)));
+            .unwrap_or_else(|e| panic!("{}: {e:#}", f.name));
     }
     for n in [
         "batch.job",
