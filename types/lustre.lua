@@ -116,7 +116,7 @@
 ---@class lustre.LuaFrameMap
 ---@field fn lustre.FrameFunction the map: perturbed tangent and normal in the plain frame
 ---@field point? boolean the function also receives the hit point (x, y, z); such maps are always exact (default false)
----@field mode? "exact"|"bake" evaluate at every shading point, or sample once at load into a texture (default "exact" for built-in maps, "bake" for Lua maps)
+---@field mode? "exact"|"bake" evaluate at every shading point, or sample once at load into a texture (default "bake" for Lua functions, "exact" for built-in maps)
 ---@field resolution? integer texels per side when the map is baked; in [1, 16384] (default 512)
 ---@field type? "lua" may say "lua"
 
@@ -129,8 +129,8 @@
 ---A color map written in Lua, with its options (a bare function takes the defaults).
 ---@class lustre.LuaColorMap
 ---@field fn lustre.ColorFunction the color at (u, v): r, g, b, a table {r, g, b} or one grey number
----@field mode? "bake"|"exact" sample once at load into a texture, or call Lua at every shading point (default "bake")
----@field resolution? integer texels per side when baked; in [1, 16384] (default 512)
+---@field mode? "exact"|"bake" evaluate at every shading point, or sample once at load into a texture (default "bake" for Lua functions, "exact" for built-in maps)
+---@field resolution? integer texels per side when the map is baked; in [1, 16384] (default 512)
 ---@field type? "lua" may say "lua"
 
 ---A height function written in Lua, with its options (a bare function takes the defaults).
@@ -243,7 +243,7 @@
 ---Frame map `stripes`: alternating tangent directions on stripes (the paper's Fig. 5).
 ---@class lustre.frame_map.stripes
 ---@field type "stripes" which plugin
----@field mode? "exact"|"bake" evaluate at every shading point, or sample once at load into a texture (default "exact" for built-in maps, "bake" for Lua maps)
+---@field mode? "exact"|"bake" evaluate at every shading point, or sample once at load into a texture (default "bake" for Lua functions, "exact" for built-in maps)
 ---@field resolution? integer texels per side when the map is baked; in [1, 16384] (default 512)
 ---@field count? number stripes per unit of the parameter; > 0 (default 8)
 ---@field direction? "u"|"v" the parameter the stripes alternate along (default "u")
@@ -252,7 +252,7 @@
 ---Frame map `rotate`: rotates the tangent by a constant or a mapped angle (an anisotropy-rotation map).
 ---@class lustre.frame_map.rotate
 ---@field type "rotate" which plugin
----@field mode? "exact"|"bake" evaluate at every shading point, or sample once at load into a texture (default "exact" for built-in maps, "bake" for Lua maps)
+---@field mode? "exact"|"bake" evaluate at every shading point, or sample once at load into a texture (default "bake" for Lua functions, "exact" for built-in maps)
 ---@field resolution? integer texels per side when the map is baked; in [1, 16384] (default 512)
 ---@field angle? number|lustre.AngleFunction|lustre.LuaAngle|lustre.ColorParam rotation of the tangent towards the binormal, in degrees (a color map: red × scale); components ≥ 0 (default 0)
 ---@field scale? number degrees per unit of a color map's red channel (default 360)
@@ -260,7 +260,7 @@
 ---Frame map `weave`: woven threads: warp/weft pattern with bulging threads that cross over and under.
 ---@class lustre.frame_map.weave
 ---@field type "weave" which plugin
----@field mode? "exact"|"bake" evaluate at every shading point, or sample once at load into a texture (default "exact" for built-in maps, "bake" for Lua maps)
+---@field mode? "exact"|"bake" evaluate at every shading point, or sample once at load into a texture (default "bake" for Lua functions, "exact" for built-in maps)
 ---@field resolution? integer texels per side when the map is baked; in [1, 16384] (default 512)
 ---@field pattern? "plain"|"twill"|"satin"|integer[][] which thread lies on top, cell by cell: a named pattern or rows of 0/1 (1 = warp) (default "plain")
 ---@field tiles? number|number[] pattern repeats per unit of u and v; > 0 (default {8, 8})

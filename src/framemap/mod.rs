@@ -18,7 +18,7 @@ pub mod stripes;
 pub mod weave;
 
 use crate::math::{Frame, Vec2, Vec3};
-use crate::params::{Default, Kind, Param, Range, Registry, Type};
+use crate::params::{Kind, Param, Registry, Type};
 use std::sync::Arc;
 
 /// A perturbation of the surface frame.
@@ -35,18 +35,8 @@ pub trait FrameMap: Send + Sync {
 /// Shared handle to a frame map.
 pub type FrameMapRef = Arc<dyn FrameMap>;
 
-const MODE: Param = Param::new(
-    "mode",
-    Type::Choice(&["exact", "bake"]),
-    Default::Computed("\"exact\" for built-in maps, \"bake\" for Lua maps"),
-    "evaluate at every shading point, or sample once at load into a texture",
-);
-const RESOLUTION: Param = Param::integer(
-    "resolution",
-    Range::closed(1.0, 16384.0),
-    512,
-    "texels per side when the map is baked",
-);
+use crate::params::lua_field::{MODE, RESOLUTION};
+
 const FN: Param = Param::required(
     "fn",
     Type::Function(&lua::FRAME_FN),

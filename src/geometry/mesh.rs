@@ -23,6 +23,34 @@ pub struct Mesh {
 }
 
 impl Mesh {
+    /// A SHA-256 digest of the mesh's content (positions, normals, uvs, triangles, tangents), so
+    /// two meshes with the same data get the same key whatever file or address they came from.
+    pub fn content_digest(&self) -> [u8; 32] {
+        use sha2::{Digest as _, Sha256};
+        let mut h = Sha256::new();
+        let mut part = |tag: &[u8], words: &mut dyn Iterator<Item = u32>| {
+            let bytes: Vec<u8> = words.flat_map(u32::to_le_bytes).collect();
+            h.update(tag);
+            h.update((bytes.len() as u64).to_le_bytes());
+            h.update(&bytes);
+        };
+        let v3 = |v: &[Vec3]| {
+            v.iter()
+                .flat_map(|p| p.to_array())
+                .map(f32::to_bits)
+                .collect::<Vec<_>>()
+        };
+        part(b"positions", &mut v3(&self.positions).into_iter());
+        part(b"normals", &mut v3(&self.normals).into_iter());
+        part(b"tangents", &mut v3(&self.tangents).into_iter());
+        part(
+            b"uvs",
+            &mut self.uvs.iter().flat_map(|p| p.to_array()).map(f32::to_bits),
+        );
+        part(b"triangles", &mut self.triangles.iter().flatten().copied());
+        h.finalize().into()
+    }
+
     /// Loads every object of an OBJ file (triangulated, one index per vertex) and places it.
     pub fn load_obj(path: &Path, to_world: &Transform) -> Result<Mesh> {
         let opts = tobj::LoadOptions {

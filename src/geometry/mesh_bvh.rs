@@ -36,6 +36,8 @@ fn is_sliver(a: Vec3, b: Vec3, c: Vec3) -> bool {
 pub struct MeshBvh {
     /// The mesh.
     pub mesh: Mesh,
+    /// The mesh's content digest ([`Mesh::content_digest`]), the reuse store's key for it.
+    pub digest: [u8; 32],
     tris: Vec<Tri>,
     bvh: Option<Accel>,
     bounds: (Vec3, Vec3),
@@ -68,6 +70,7 @@ impl MeshBvh {
         }
         let bvh = Accel::build(kind, &boxes, &mut tris, FLAT_MAX);
         MeshBvh {
+            digest: mesh.content_digest(),
             mesh,
             tris,
             bvh,

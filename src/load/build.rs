@@ -199,11 +199,10 @@ fn add_shapes(
         shapes.key(key);
         if matches!(sp.peek("type"), Some(Value::Str(t)) if t == "mesh") {
             let mesh = mesh(shading.reuse, &mut sp, key, &path, needs_tangents, report)?;
-            // The BVH over the shapes depends on the mesh itself (its file may have changed):
-            // a stored geometry holds its meshes alive, so their addresses stay unique.
+            // The BVH over the shapes depends on the mesh itself (its file may have changed
+            // under the same table): keyed by the mesh's content.
             if let Some(keys) = &mut shapes.keys {
-                let at = (Arc::as_ptr(&mesh) as usize).to_le_bytes();
-                keys.push(digest::of_bytes("mesh at", &at));
+                keys.push(digest::combine("mesh", &[mesh.digest]));
             }
             shapes.geo.add_mesh_bvh(mesh);
         } else {

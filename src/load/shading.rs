@@ -14,6 +14,7 @@ use crate::framemap::baked::Baked;
 use crate::framemap::lua::{self, Exact, Origin};
 use crate::framemap::{FrameMapRef, FRAME_MAPS};
 use crate::math::{Vec2, Vec3};
+use crate::params::lua_field::{Evaluation, LuaField};
 use crate::params::lua_fn::LuaContext;
 use crate::params::value::Value;
 use crate::params::Params;
@@ -139,13 +140,12 @@ impl ShadingContext<'_> {
             }
         };
         p.add_declarations(&crate::framemap::MAP_KEYS);
-        let mode = p.choice_opt("mode")?;
-        let res = p.integer("resolution")? as usize;
+        let (evaluation, res) = Evaluation::read(&mut p)?;
         match func {
             Some(f) => {
                 let with_point = crate::framemap::lua::options(&mut p)?;
                 p.finish()?;
-                if mode.as_deref() == Some("exact") || with_point {
+                if evaluation == Some(Evaluation::Exact) || with_point {
                     // Validate once now, so a broken map fails at load with its line.
                     lua::call(self.sandbox, &f, Vec2::splat(0.5), Vec3::ZERO, with_point)?
                         .ok_or_else(|| {
@@ -160,12 +160,12 @@ impl ShadingContext<'_> {
                     };
                     Ok(std::sync::Arc::new(Exact::new(origin, with_point)))
                 } else {
-                    self.bake_lua(&p, &func_path, &f, res)
+                    self.bake_lua(&p, &LuaField::new(f, &func_path), res)
                 }
             }
             None => {
                 let map = FRAME_MAPS.build(&mut p, None)?;
-                if mode.as_deref() == Some("bake") {
+                if let Some(Evaluation::Bake(res)) = evaluation {
                     let t0 = Instant::now();
                     let baked = Baked::from_map(&*map, res, res).into_ref();
                     self.bake_seconds += t0.elapsed().as_secs_f64();
@@ -177,14 +177,9 @@ impl ShadingContext<'_> {
         }
     }
 
-    fn bake_lua(
-        &mut self,
-        p: &Params,
-        path: &str,
-        f: &mlua::Function,
-        res: usize,
-    ) -> Result<FrameMapRef> {
-        let texels = self.lua.bake(f, path, res, |sb, f, uv| {
+    fn bake_lua(&mut self, p: &Params, field: &LuaField, res: usize) -> Result<FrameMapRef> {
+        let path = &field.key_path;
+        let texels = field.bake(&self.lua, res, |sb, f, uv| {
             lua::call(sb, f, uv, Vec3::ZERO, false)?.ok_or_else(|| {
                 anyhow!(
                     "{}: {path}: at (u, v) = ({}, {}): a frame map must return a tangent and a normal",

@@ -17,6 +17,7 @@
 
 use super::{num, Grid, HeightField, Microsurface, MicrosurfaceRef};
 use crate::math::Vec2;
+use crate::params::lua_field::LuaField;
 use crate::params::lua_fn::LuaContext;
 use crate::params::value::show_number;
 use crate::params::Params;
@@ -67,11 +68,10 @@ pub static TABLE: Schema = Schema {
 /// A height function in Lua.
 pub struct LuaSurface {
     ctx: Arc<LuaContext>,
-    func: Function,
+    /// The function and its key path (always baked: the table samples the grid).
+    field: LuaField,
     /// `"file: key.path"` of the function.
     at: String,
-    /// Key path of the function (for the per-thread VMs).
-    key_path: String,
     /// `" (the function at line N)"`, or empty.
     defined: String,
     check_periodic: bool,
@@ -89,16 +89,12 @@ pub fn from_table(p: &mut Params, fn_path: &str) -> Result<MicrosurfaceRef> {
             p.file()
         )
     })?;
-    let defined = match func.info().line_defined {
-        Some(n) => format!(" (the function at line {n})"),
-        None => String::new(),
-    };
+    let field = LuaField::new(func, fn_path);
     Ok(Arc::new(LuaSurface {
         ctx,
-        func,
         at: format!("{}: {fn_path}", p.file()),
-        key_path: fn_path.to_string(),
-        defined,
+        defined: field.defined_at(),
+        field,
         check_periodic,
     }))
 }
@@ -142,7 +138,7 @@ impl LuaSurface {
         for k in 0..n {
             let t = k as f64 * d;
             for (x, y, at0) in [(size, t, field.h[k * n]), (t, size, field.h[k])] {
-                let h = self.height(sb, &self.func, x, y)?;
+                let h = self.height(sb, &self.field.function, x, y)?;
                 if (h - at0).abs() > tol {
                     let (x0, y0) = if x == size { (0.0, y) } else { (x, 0.0) };
                     return Err(anyhow!(
@@ -173,11 +169,9 @@ impl Microsurface for LuaSurface {
         let d = grid.size / n as f64;
         // Texel centre (i + ½)/n → grid index i (exact: the f32 error is far below ½).
         let index = |u: f32| (u as f64 * n as f64 - 0.5).round();
-        let h = self
-            .ctx
-            .bake(&self.func, &self.key_path, n, |sb, f, uv: Vec2| {
-                self.height(sb, f, index(uv.x) * d, index(uv.y) * d)
-            })?;
+        let h = self.field.bake(&self.ctx, n, |sb, f, uv: Vec2| {
+            self.height(sb, f, index(uv.x) * d, index(uv.y) * d)
+        })?;
         let field = HeightField {
             n,
             size: grid.size,

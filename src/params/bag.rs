@@ -176,9 +176,30 @@ impl Params {
         self.error_at(key, &format!("{}; got {got}", self.expects(key)))
     }
 
-    /// The error for a missing required `key`.
+    /// The error for a missing required `key`. When the bag holds an undeclared key that looks
+    /// like a misspelling of it (`alpah_u` for `alpha_u`), the error names that key first.
     pub fn missing(&self, key: &str) -> anyhow::Error {
+        if let Some(typo) = self.misspelling_of(key) {
+            return self.error_at(
+                &typo,
+                &format!(
+                    "unknown key; did you mean {key:?}? ({key}: {}; missing)",
+                    self.expects(key)
+                ),
+            );
+        }
         self.error_at(key, &format!("{}; missing", self.expects(key)))
+    }
+
+    /// An unread, undeclared key of the bag within a small edit distance of `key`.
+    fn misspelling_of(&self, key: &str) -> Option<String> {
+        self.map
+            .keys()
+            .filter(|k| !self.read.contains(*k) && self.declaration(k).is_none())
+            .map(|k| (strsim::levenshtein(k, key), k))
+            .filter(|(d, k)| *d <= 2 || strsim::jaro_winkler(k, key) > 0.9)
+            .min_by_key(|(d, _)| *d)
+            .map(|(_, k)| k.clone())
     }
 
     /// Whether `key` is present (marks it as accepted).
@@ -653,6 +674,31 @@ mod tests {
             e.contains("one of \"ggx\", \"beckmann\"; got \"becmann\"; did you mean \"beckmann\"?"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn a_misspelt_required_key_is_named_with_its_suggestion() {
+        static DECL: [Param; 1] = [Param::required(
+            "alpha_u",
+            Type::Number(Range::POSITIVE),
+            "roughness along the tangent",
+        )];
+        let map = BTreeMap::from([("alpah_u".to_string(), Value::Number(0.1))]);
+        let mut p = Params::new("scene.lua", "materials.gold", map).declare(&DECL);
+        let e = p.number("alpha_u").unwrap_err().to_string();
+        assert!(
+            e.starts_with(
+                "scene.lua: materials.gold.alpah_u: unknown key; did you mean \"alpha_u\"?"
+            ),
+            "{e}"
+        );
+        assert!(e.contains("alpha_u: roughness along the tangent"), "{e}");
+        // A far-off extra key does not hide the missing one.
+        let map = BTreeMap::from([("colour".to_string(), Value::Number(0.1))]);
+        let mut p = Params::new("scene.lua", "materials.gold", map).declare(&DECL);
+        let e = p.number("alpha_u").unwrap_err().to_string();
+        assert!(e.starts_with("scene.lua: materials.gold.alpha_u: "), "{e}");
+        assert!(e.ends_with("missing"), "{e}");
     }
 
     #[test]

@@ -8,6 +8,7 @@
 
 pub mod bag;
 pub mod decl;
+pub mod lua_field;
 pub mod lua_fn;
 pub mod overrides;
 pub mod registry;

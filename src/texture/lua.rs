@@ -9,9 +9,10 @@
 use super::texels::Texels;
 use super::{ColorMap, ColorMapRef};
 use crate::math::{Rgb, Vec2};
+use crate::params::lua_field::{Evaluation, LuaField, MODE, RESOLUTION};
 use crate::params::lua_fn::ThreadFunction;
 use crate::params::Params;
-use crate::params::{Param, Range, Schema, Signature, Type};
+use crate::params::{Param, Schema, Signature, Type};
 use crate::script::Sandbox;
 use anyhow::{anyhow, Result};
 use mlua::{Function, MultiValue};
@@ -38,15 +39,6 @@ pub fn parse_result(values: &MultiValue) -> Option<Rgb> {
     }
 }
 
-/// How a Lua color map is evaluated.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Mode {
-    /// Sampled once at load on `resolution`² texels.
-    Bake(usize),
-    /// Lua at every shading point.
-    Exact,
-}
-
 /// A color map written in Lua.
 pub static COLOR_FN: Signature = Signature {
     human: "function(u, v) → r, g, b",
@@ -65,17 +57,8 @@ pub static TABLE: Schema = Schema {
             Type::Function(&COLOR_FN),
             "the color at (u, v): r, g, b, a table {r, g, b} or one grey number",
         ),
-        Param::choice(
-            "mode",
-            &["bake", "exact"],
-            "sample once at load into a texture, or call Lua at every shading point",
-        ),
-        Param::integer(
-            "resolution",
-            Range::closed(1.0, 16384.0),
-            512,
-            "texels per side when baked",
-        ),
+        MODE,
+        RESOLUTION,
         Param::optional("type", Type::Choice(&["lua"]), "may say \"lua\""),
     ],
     example: r#"{ fn = function(u, v) return 0.5 + 0.4 * math.sin(40 * u), 0.2, 0.3 end, resolution = 256 }"#,
@@ -85,15 +68,9 @@ pub static TABLE: Schema = Schema {
 pub fn from_table(p: &mut Params, hi: f32) -> Result<ColorMapRef> {
     let f = p.function("fn")?;
     p.choice_opt("type")?;
-    let mode = p.choice("mode")?;
-    let res = p.integer("resolution")? as usize;
-    let mode = if mode == "exact" {
-        Mode::Exact
-    } else {
-        Mode::Bake(res)
-    };
+    let evaluation = Evaluation::read_or_bake(p)?;
     let path = p.key_path("fn");
-    build(p, &path, f, Some(mode), hi)
+    build(p, &path, f, Some(evaluation), hi)
 }
 
 /// Builds the Lua color map `f` found at key path `path` (default mode: bake at 512²).
@@ -101,7 +78,7 @@ pub fn build(
     p: &Params,
     path: &str,
     f: Function,
-    mode: Option<Mode>,
+    evaluation: Option<Evaluation>,
     hi: f32,
 ) -> Result<ColorMapRef> {
     let ctx = p.lua().ok_or_else(|| {
@@ -110,10 +87,8 @@ pub fn build(
             p.file()
         )
     })?;
-    let defined = match f.info().line_defined {
-        Some(n) => format!(" (the function at line {n})"),
-        None => String::new(),
-    };
+    let field = LuaField::new(f, path);
+    let defined = field.defined_at();
     let value_at = |sandbox: &Sandbox, f: &Function, uv: Vec2| -> Result<Rgb> {
         let r: MultiValue = sandbox.call(f, (uv.x, uv.y))?;
         match parse_result(&r) {
@@ -132,17 +107,17 @@ pub fn build(
             )),
         }
     };
-    match mode.unwrap_or(Mode::Bake(512)) {
-        Mode::Exact => {
+    match evaluation.unwrap_or(Evaluation::Bake(512)) {
+        Evaluation::Exact => {
             // Validate once now, so a broken map fails at load with its line.
-            value_at(&ctx.sandbox, &f, Vec2::splat(0.5))?;
+            value_at(&ctx.sandbox, &field.function, Vec2::splat(0.5))?;
             Ok(Arc::new(Exact {
-                func: ThreadFunction::new(ctx.origin_of(path)),
+                func: field.exact(ctx),
                 hi,
             }))
         }
-        Mode::Bake(res) => {
-            let data = ctx.bake(&f, path, res, value_at)?;
+        Evaluation::Bake(res) => {
+            let data = field.bake(ctx, res, value_at)?;
             Ok(Arc::new(super::image::ImageTexture::new(
                 Texels::new(res, res, data),
                 Vec2::ONE,

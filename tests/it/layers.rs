@@ -47,40 +47,47 @@ fn code_of(line: &str) -> &str {
     }
 }
 
-/// Module names referred to as `crate::name` or inside `crate::{name, other::x}`.
-fn referenced(code: &str) -> Vec<String> {
+/// Module names referred to as `crate::name` or inside `crate::{name, other::x}` (a group may
+/// span lines), with the byte offset of each.
+fn referenced_at(code: &str) -> Vec<(String, usize)> {
     let ident = |s: &str| -> String {
         s.chars()
             .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
             .collect()
     };
     let mut out = Vec::new();
-    let mut rest = code;
-    while let Some(i) = rest.find("crate::") {
-        let after = &rest[i + "crate::".len()..];
+    let mut from = 0;
+    while let Some(i) = code[from..].find("crate::") {
+        let at = from + i;
+        let after = &code[at + "crate::".len()..];
         if let Some(group) = after.strip_prefix('{') {
-            let end = group.find('}').unwrap_or(group.len());
-            // Top-level names in the group: those at brace depth 0.
+            // Top-level names in the group: those at brace depth 0, up to its closing brace.
             let mut depth = 0;
             let mut start = true;
-            for (k, c) in group[..end].char_indices() {
+            for (k, c) in group.char_indices() {
                 match c {
                     '{' => depth += 1,
+                    '}' if depth == 0 => break,
                     '}' => depth -= 1,
                     ',' if depth == 0 => start = true,
                     c if start && depth == 0 && !c.is_whitespace() => {
-                        out.push(ident(&group[k..]));
+                        out.push((ident(&group[k..]), at));
                         start = false;
                     }
                     _ => {}
                 }
             }
         } else {
-            out.push(ident(after));
+            out.push((ident(after), at));
         }
-        rest = &rest[i + 1..];
+        from = at + 1;
     }
     out
+}
+
+/// The module names of [`referenced_at`], without offsets.
+fn referenced(code: &str) -> Vec<String> {
+    referenced_at(code).into_iter().map(|(m, _)| m).collect()
 }
 
 /// Every edge between distinct top-level modules.
@@ -103,15 +110,15 @@ fn graph(src: &Path) -> BTreeMap<String, Vec<Edge>> {
             continue;
         }
         let text = std::fs::read_to_string(&f).unwrap();
-        for (n, line) in text.lines().enumerate() {
-            for to in referenced(code_of(line)) {
-                if to != from && mods.contains(&to) {
-                    g.get_mut(&from).unwrap().push(Edge {
-                        to,
-                        file: format!("src/{}", rel.display()),
-                        line: n + 1,
-                    });
-                }
+        let code: Vec<&str> = text.lines().map(code_of).collect();
+        let code = code.join("\n");
+        for (to, at) in referenced_at(&code) {
+            if to != from && mods.contains(&to) {
+                g.get_mut(&from).unwrap().push(Edge {
+                    to,
+                    file: format!("src/{}", rel.display()),
+                    line: code[..at].matches('\n').count() + 1,
+                });
             }
         }
     }
@@ -172,6 +179,10 @@ fn the_parser_finds_plain_grouped_and_inline_paths() {
     assert_eq!(
         referenced("let x = crate::film::Image::new(crate::math::W, 2);"),
         ["film", "math"]
+    );
+    assert_eq!(
+        referenced("use crate::{\n    film::Image,\n    load::{a, b},\n};"),
+        ["film", "load"]
     );
     assert_eq!(code_of("let a = 1; // crate::scene"), "let a = 1; ");
 }

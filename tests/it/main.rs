@@ -1,5 +1,7 @@
 //! The integration tests, in one binary so a change links once: each module is one concern
-//! (the CLI, the scenes, the stress suites, …); `common` holds the shared helpers.
+//! (the CLI, the scenes, the stress suites, …); `common` holds the shared helpers. The
+//! sandbox's attacks are the one other binary (`tests/sandbox/`): a runaway library call ends its
+//! process by design.
 
 mod aov;
 mod bad_scenes;
@@ -24,7 +26,6 @@ mod plugins;
 mod readme;
 mod render;
 mod reuse;
-mod sandbox;
 mod scenes;
 mod slurm;
 mod stress_brdf;

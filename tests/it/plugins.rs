@@ -133,7 +133,7 @@ fn plain(s: &str) -> String {
 /// The file whose header documents a kind's common keys.
 fn common_source(kind: Kind) -> &'static str {
     match kind {
-        Kind::Shape => "src/scene/shapes.rs",
+        Kind::Shape => "src/load/shapes.rs",
         Kind::FrameMap => "src/framemap/mod.rs",
         Kind::Microsurface => "src/microsurface/mod.rs",
         _ => "",

@@ -88,6 +88,11 @@ fn only_changed_parts_are_rebuilt() {
     // The mesh file: that mesh and the BVH over the shapes.
     write(d, "m.obj", "v 0 0 0\nv 2 0 0\nv 0 1 0\nf 1 2 3\n");
     assert_eq!(rebuilt(&load()), ["mesh shapes[2]", "bvh shapes"]);
+    // Written back as it was: the mesh is read again, and the BVH over the shapes is found by
+    // the mesh's content (not by where the new mesh happens to live in memory).
+    std::thread::sleep(std::time::Duration::from_millis(20));
+    write(d, "m.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    assert_eq!(rebuilt(&load()), ["mesh shapes[2]"]);
     // A broken save loses nothing.
     std::fs::write(&scene, "return {").unwrap();
     assert!(load_with(&scene, &opts, &reuse).is_err());

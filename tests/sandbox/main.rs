@@ -7,7 +7,11 @@
 //! content in the message, a file created outside the scene folder, or the word LEAK (the
 //! attack returned instead of failing).
 
-use crate::common;
+// The sandbox's attacks run in their own test binary: a script that overruns inside a library
+// call is ended by the watchdog, which ends the whole process (status 1), and that must not take
+// the rest of the suite's results with it.
+#[path = "../it/common/mod.rs"]
+mod common;
 use common::write;
 use lustre::load::{load, LoadOptions};
 use std::path::{Path, PathBuf};
