@@ -293,3 +293,39 @@ fn a_quarter_turn_also_agrees_under_path_tracing_with_sampling() {
     let mean = |x: &lustre::film::Image| x.pixels.iter().map(|p| p.x + p.y + p.z).sum::<f32>();
     assert!((mean(&a) / mean(&b) - 1.0).abs() < 0.01);
 }
+
+#[test]
+fn an_error_inside_a_baked_lua_map_names_the_map() {
+    // The function fails only where u > 0.5, past the first texel the loader validates.
+    let dir = tempfile::tempdir().unwrap();
+    let body = "function(u, v) if u > 0.5 then error('boom') end return 1, 0, 0, 0, 0, 1 end";
+    let cases = [
+        (
+            format!("frame_map = {body}"),
+            "materials = { m = { type = \"microfacet\", alpha_u = 0.1, alpha_v = 0.3 } }",
+            "shapes[1].frame_map",
+        ),
+        (
+            format!("frame_map = {{ fn = {body}, resolution = 8 }}"),
+            "materials = { m = { type = \"microfacet\", alpha_u = 0.1, alpha_v = 0.3 } }",
+            "shapes[1].frame_map.fn",
+        ),
+        (
+            String::new(),
+            "materials = { m = { type = \"lambert\", reflectance = function(u, v) if u > 0.5 then error('boom') end return 1, 0, 0 end } }",
+            "materials.m.reflectance",
+        ),
+    ];
+    for (map, materials, path) in cases {
+        let src = format!(
+            "return {{ {materials},\n  shapes = {{ {{ type = \"sphere\", material = \"m\", {map} }} }} }}"
+        );
+        let scene = write(dir.path(), "scene.lua", &src);
+        let e = lustre::load::load(&scene, &lustre::load::LoadOptions::default())
+            .err()
+            .unwrap_or_else(|| panic!("{path}: loaded"));
+        let msg = format!("{e:#}");
+        let want = format!("scene.lua: {path}: baking the Lua function: ");
+        assert!(msg.contains(&want) && msg.contains("boom"), "{path}: {msg}");
+    }
+}
