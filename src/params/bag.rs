@@ -592,21 +592,6 @@ impl Params {
                 &format!("{} — not used with the other settings here", d.doc),
             ));
         }
-        Err(self.unknown_key(k))
-    }
-
-    /// Rejects, before anything is read, a key the declarations do not name (so a misspelt key
-    /// is reported before the errors its absence would cause, such as a missing required key).
-    pub fn reject_undeclared(&self) -> Result<()> {
-        match self.map.keys().find(|k| self.declaration(k).is_none()) {
-            Some(k) if !self.decls.is_empty() => Err(self.unknown_key(k)),
-            _ => Ok(()),
-        }
-    }
-
-    /// `file: path.key: unknown key; did you mean …? (known: …)`, listing the declared keys (or
-    /// the ones read, for a bag without declarations).
-    fn unknown_key(&self, k: &str) -> anyhow::Error {
         let accepted: Vec<&str> = if self.decls.is_empty() {
             self.read.iter().map(String::as_str).collect()
         } else {
@@ -616,7 +601,7 @@ impl Params {
                 .filter(|n| seen.insert(*n))
                 .collect()
         };
-        self.error_at(k, &format!("unknown key{}", suggest(k, &accepted)))
+        Err(self.error_at(k, &format!("unknown key{}", suggest(k, &accepted))))
     }
 }
 

@@ -158,7 +158,6 @@ fn dict(p: &mut Params, key: &str) -> Result<BTreeMap<String, Value>, String> {
 /// Reads a job table from a bag declared with [`JOB`]'s parameters.
 pub fn spec(mut p: Params) -> Result<Spec, String> {
     let s = |e: anyhow::Error| e.to_string();
-    p.reject_undeclared().map_err(s)?;
     let scene = p.string("scene").map_err(s)?;
     let set = dict(&mut p, "set")?;
     for (k, v) in &set {

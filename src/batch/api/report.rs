@@ -158,7 +158,6 @@ pub static COMPARE: Function = Function {
 /// Reads a report's fields.
 fn read(mut p: Params, at: String) -> Result<Report, String> {
     let s = |e: anyhow::Error| e.to_string();
-    p.reject_undeclared().map_err(s)?;
     let output = p.string("output").map_err(s)?;
     if !output.ends_with(".csv") {
         return Err(p

@@ -155,7 +155,6 @@ fn job_ids(p: &mut Params, count: usize) -> Result<Option<Vec<usize>>, String> {
 /// Reads a sheet's fields; `count` jobs are declared so far.
 fn read(mut p: Params, count: usize, at: String) -> Result<SheetDecl, String> {
     let s = |e: anyhow::Error| e.to_string();
-    p.reject_undeclared().map_err(s)?;
     let output = p.string("output").map_err(s)?;
     if Format::of(Path::new(&output)).ok() != Some(Format::Png) {
         return Err(p
