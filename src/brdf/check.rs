@@ -224,110 +224,163 @@ pub fn chi2_test(brdf: &dyn Brdf, wi: Vec3, samples: usize, seed: u64) -> Chi2Re
 
 /// The χ² goodness-of-fit test of `brdf.sample` against `brdf.pdf` for the incident direction `wi`.
 pub fn chi2_test_with(brdf: &dyn Brdf, wi: Vec3, cfg: &Chi2Config) -> Chi2Result {
-    let nz = cfg.cos_bins.max(1);
-    let nphi = cfg.phi_bins.max(1);
-    let (zmin, zmax) = match cfg.domain {
-        Domain::Sphere => (-1.0, 1.0),
-        Domain::UpperHemisphere => (0.0, 1.0),
-    };
-    let mut failures = Vec::new();
-    let mut bad = 0usize;
-    let mut fail = |msg: String, failures: &mut Vec<String>| {
-        bad += 1;
-        if failures.len() < 8 {
-            failures.push(msg);
+    let grid = Grid::new(cfg);
+    let mut h = histogram(brdf, wi, cfg, &grid);
+    let n = cfg.samples as f64;
+    let mass = expected_mass(brdf, wi, &grid, 0.01 / n.max(1.0));
+    let integral: f64 = mass[..grid.none_cell()].iter().sum();
+    let pooled = pool(&mass, &h.observed, n, cfg.min_expected);
+    let (chi2, dof, p_value) = statistic(&pooled, &mut h.failures);
+    Chi2Result {
+        chi2,
+        dof,
+        p_value,
+        samples: cfg.samples,
+        none_fraction: h.observed[grid.none_cell()] as f64 / n.max(1.0),
+        pdf_integral: integral,
+        max_pdf_rel_error: h.max_pdf_err,
+        bad_samples: h.bad,
+        failures: h.failures,
+    }
+}
+
+/// The χ² bins: `nz` bands of equal cos θ over the domain times `nphi` sectors of φ, plus one
+/// cell for "no sample".
+struct Grid {
+    nz: usize,
+    nphi: usize,
+    zmin: f64,
+    zmax: f64,
+}
+
+impl Grid {
+    fn new(cfg: &Chi2Config) -> Grid {
+        let (zmin, zmax) = match cfg.domain {
+            Domain::Sphere => (-1.0, 1.0),
+            Domain::UpperHemisphere => (0.0, 1.0),
+        };
+        Grid {
+            nz: cfg.cos_bins.max(1),
+            nphi: cfg.phi_bins.max(1),
+            zmin,
+            zmax,
         }
-    };
-    if brdf.is_delta() {
-        failures.push("a delta BRDF has no density to test".into());
     }
 
-    // Histogram of the samples.
-    let mut observed = vec![0u64; nz * nphi + 1];
-    let none_cell = nz * nphi;
+    /// The index of the "no sample" cell (after the direction bins).
+    fn none_cell(&self) -> usize {
+        self.nz * self.nphi
+    }
+
+    /// The bin of a unit direction at or above `zmin`.
+    fn cell(&self, wo: Vec3) -> usize {
+        let z = wo.z as f64;
+        let iz = (((z - self.zmin) / (self.zmax - self.zmin) * self.nz as f64) as usize)
+            .min(self.nz - 1);
+        let phi = (wo.y as f64).atan2(wo.x as f64).rem_euclid(2.0 * PI);
+        let ip = ((phi / (2.0 * PI) * self.nphi as f64) as usize).min(self.nphi - 1);
+        iz * self.nphi + ip
+    }
+}
+
+/// The sampled histogram and what went wrong on the way.
+struct Histogram {
+    observed: Vec<u64>,
+    max_pdf_err: f64,
+    bad: usize,
+    failures: Vec<String>,
+}
+
+/// Draws `cfg.samples` samples and bins them; a sample that is not a unit vector, has a bad pdf
+/// or weight, disagrees with `pdf()` or falls below the domain is counted as bad (the first 8
+/// are described) and not binned.
+fn histogram(brdf: &dyn Brdf, wi: Vec3, cfg: &Chi2Config, grid: &Grid) -> Histogram {
+    let mut h = Histogram {
+        observed: vec![0u64; grid.none_cell() + 1],
+        max_pdf_err: 0.0,
+        bad: 0,
+        failures: Vec::new(),
+    };
+    if brdf.is_delta() {
+        h.failures
+            .push("a delta BRDF has no density to test".into());
+    }
     let mut rng = Pcg32::new(cfg.seed, 0x5851_f42d);
-    let mut max_pdf_err = 0.0f64;
     for i in 0..cfg.samples {
         let u = rng.next_2d();
         let Some(s) = brdf.sample(wi, u, UV) else {
-            observed[none_cell] += 1;
+            h.observed[grid.none_cell()] += 1;
             continue;
         };
-        let wo = s.wo;
-        let len = wo.length();
-        if !wo.is_finite() || (len - 1.0).abs() > 1e-3 {
-            fail(
-                format!("sample {i} (u = {u}): direction {wo} is not a unit vector"),
-                &mut failures,
-            );
-            continue;
+        match check_sample(brdf, wi, &s, cfg, grid, &mut h.max_pdf_err) {
+            Ok(()) => h.observed[grid.cell(s.wo)] += 1,
+            Err(why) => {
+                h.bad += 1;
+                if h.failures.len() < 8 {
+                    h.failures.push(format!("sample {i} (u = {u}): {why}"));
+                }
+            }
         }
-        if !(s.pdf > 0.0 && s.pdf.is_finite()) {
-            fail(
-                format!("sample {i} (u = {u}): wo = {wo}, reported pdf {}", s.pdf),
-                &mut failures,
-            );
-            continue;
-        }
-        if !s.weight.is_finite() || s.weight.min_element() < 0.0 {
-            fail(
-                format!("sample {i} (u = {u}): wo = {wo}, weight {}", s.weight),
-                &mut failures,
-            );
-            continue;
-        }
-        let p = brdf.pdf(wi, wo, UV);
-        if !(p > 0.0 && p.is_finite()) {
-            fail(
-                format!("sample {i} (u = {u}): wo = {wo}, pdf() = {p} at a sampled direction"),
-                &mut failures,
-            );
-            continue;
-        }
-        let err = (s.pdf as f64 - p as f64).abs() / (s.pdf.max(p) as f64);
-        max_pdf_err = max_pdf_err.max(err);
-        if err > cfg.pdf_tolerance {
-            fail(
-                format!(
-                    "sample {i} (u = {u}): wo = {wo}, reported pdf {} but pdf() = {p}",
-                    s.pdf
-                ),
-                &mut failures,
-            );
-            continue;
-        }
-        let z = wo.z as f64;
-        if z < zmin {
-            fail(
-                format!("sample {i} (u = {u}): wo = {wo} is below the binned domain"),
-                &mut failures,
-            );
-            continue;
-        }
-        let iz = (((z - zmin) / (zmax - zmin) * nz as f64) as usize).min(nz - 1);
-        let phi = (wo.y as f64).atan2(wo.x as f64).rem_euclid(2.0 * PI);
-        let ip = ((phi / (2.0 * PI) * nphi as f64) as usize).min(nphi - 1);
-        observed[iz * nphi + ip] += 1;
     }
+    h
+}
 
-    // Expected counts from the integrated density.
-    let n = cfg.samples as f64;
+/// Why a sample is bad, if it is; tracks the largest relative pdf disagreement.
+fn check_sample(
+    brdf: &dyn Brdf,
+    wi: Vec3,
+    s: &super::BrdfSample,
+    cfg: &Chi2Config,
+    grid: &Grid,
+    max_pdf_err: &mut f64,
+) -> Result<(), String> {
+    let wo = s.wo;
+    if !wo.is_finite() || (wo.length() - 1.0).abs() > 1e-3 {
+        return Err(format!("direction {wo} is not a unit vector"));
+    }
+    if !(s.pdf > 0.0 && s.pdf.is_finite()) {
+        return Err(format!("wo = {wo}, reported pdf {}", s.pdf));
+    }
+    if !s.weight.is_finite() || s.weight.min_element() < 0.0 {
+        return Err(format!("wo = {wo}, weight {}", s.weight));
+    }
+    let p = brdf.pdf(wi, wo, UV);
+    if !(p > 0.0 && p.is_finite()) {
+        return Err(format!("wo = {wo}, pdf() = {p} at a sampled direction"));
+    }
+    let err = (s.pdf as f64 - p as f64).abs() / (s.pdf.max(p) as f64);
+    *max_pdf_err = max_pdf_err.max(err);
+    if err > cfg.pdf_tolerance {
+        return Err(format!("wo = {wo}, reported pdf {} but pdf() = {p}", s.pdf));
+    }
+    if (wo.z as f64) < grid.zmin {
+        return Err(format!("wo = {wo} is below the binned domain"));
+    }
+    Ok(())
+}
+
+/// Each bin's probability from the integrated pdf (to `tol`); the "no sample" cell gets what
+/// the bins leave of 1.
+fn expected_mass(brdf: &dyn Brdf, wi: Vec3, grid: &Grid, tol: f64) -> Vec<f64> {
     let pdf = |w: Vec3| brdf.pdf(wi, w, UV) as f64;
-    let tol = 0.01 / n.max(1.0);
-    let dz = (zmax - zmin) / nz as f64;
-    let dphi = 2.0 * PI / nphi as f64;
-    let mut mass = vec![0.0f64; nz * nphi + 1];
-    for iz in 0..nz {
-        let (z0, z1) = (zmin + iz as f64 * dz, zmin + (iz + 1) as f64 * dz);
-        for ip in 0..nphi {
+    let dz = (grid.zmax - grid.zmin) / grid.nz as f64;
+    let dphi = 2.0 * PI / grid.nphi as f64;
+    let mut mass = vec![0.0f64; grid.none_cell() + 1];
+    for iz in 0..grid.nz {
+        let (z0, z1) = (grid.zmin + iz as f64 * dz, grid.zmin + (iz + 1) as f64 * dz);
+        for ip in 0..grid.nphi {
             let (p0, p1) = (ip as f64 * dphi, (ip + 1) as f64 * dphi);
-            mass[iz * nphi + ip] = integrate_bin(&pdf, z0, z1, p0, p1, tol);
+            mass[iz * grid.nphi + ip] = integrate_bin(&pdf, z0, z1, p0, p1, tol);
         }
     }
-    let integral: f64 = mass[..none_cell].iter().sum();
-    mass[none_cell] = (1.0 - integral).max(0.0);
+    let integral: f64 = mass[..grid.none_cell()].iter().sum();
+    mass[grid.none_cell()] = (1.0 - integral).max(0.0);
+    mass
+}
 
-    // Pool the cells with small expected counts, then the statistic.
+/// (expected, observed) per cell, with the cells expected below `min_expected` pooled into one
+/// (merged into the smallest regular cell when the pool is itself too small).
+fn pool(mass: &[f64], observed: &[u64], n: f64, min_expected: f64) -> Vec<(f64, u64)> {
     let mut cells: Vec<(f64, u64)> = mass
         .iter()
         .map(|m| m * n)
@@ -337,7 +390,7 @@ pub fn chi2_test_with(brdf: &dyn Brdf, wi: Vec3, cfg: &Chi2Config) -> Chi2Result
     let mut pooled: Vec<(f64, u64)> = Vec::new();
     let (mut pool_e, mut pool_o) = (0.0f64, 0u64);
     for &(e, o) in &cells {
-        if e < cfg.min_expected {
+        if e < min_expected {
             pool_e += e;
             pool_o += o;
         } else {
@@ -345,16 +398,21 @@ pub fn chi2_test_with(brdf: &dyn Brdf, wi: Vec3, cfg: &Chi2Config) -> Chi2Result
         }
     }
     if pool_e > 0.0 || pool_o > 0 {
-        if pool_e < cfg.min_expected && !pooled.is_empty() {
-            // Too small on its own: merge with the smallest regular cell.
+        if pool_e < min_expected && !pooled.is_empty() {
             pooled[0].0 += pool_e;
             pooled[0].1 += pool_o;
         } else {
             pooled.push((pool_e, pool_o));
         }
     }
+    pooled
+}
+
+/// The χ² statistic, its degrees of freedom and p-value; samples where the integrated pdf is
+/// zero make it infinite (and are described).
+fn statistic(pooled: &[(f64, u64)], failures: &mut Vec<String>) -> (f64, usize, f64) {
     let mut chi2 = 0.0;
-    for &(e, o) in &pooled {
+    for &(e, o) in pooled {
         let d = o as f64 - e;
         if e > 0.0 {
             chi2 += d * d / e;
@@ -371,17 +429,7 @@ pub fn chi2_test_with(brdf: &dyn Brdf, wi: Vec3, cfg: &Chi2Config) -> Chi2Result
     } else {
         checked_gamma_ur(dof as f64 / 2.0, chi2 / 2.0).unwrap_or(0.0)
     };
-    Chi2Result {
-        chi2,
-        dof,
-        p_value,
-        samples: cfg.samples,
-        none_fraction: observed[none_cell] as f64 / n.max(1.0),
-        pdf_integral: integral,
-        max_pdf_rel_error: max_pdf_err,
-        bad_samples: bad,
-        failures,
-    }
+    (chi2, dof, p_value)
 }
 
 /// 5-point Gauss–Legendre nodes and weights on [−1, 1].
