@@ -3,9 +3,11 @@
 //! `.ci/slurm-setup.sh` starts: its outputs (images and the contact sheet, composed by whichever
 //! task finished last) equal a one-machine run byte for byte.
 //!
-//! Skipped, with the reason printed, when `sbatch` or a reachable cluster is missing, unless
-//! `LUSTRE_SLURM_TESTS=required` (which `.ci/run` exports once the setup succeeded): then it
-//! fails. The wait for the array is bounded; on timeout the array is cancelled.
+//! It needs `sbatch` and a cluster that answers, which a plain machine lacks, so it is
+//! `#[ignore]`d: `cargo test` lists it as ignored with what it needs, instead of passing without
+//! running. `.ci/run` starts the cluster and then runs it (`cargo test --release --tests --
+//! --ignored slurm_`); run that way, a missing `sbatch` or cluster is a failure, not a skip.
+//! The wait for the array is bounded; on timeout the array is cancelled.
 
 use std::path::Path;
 use std::process::{Command, Output, Stdio};
@@ -110,12 +112,10 @@ fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
 }
 
 #[test]
-fn a_sharded_batch_runs_as_a_slurm_job_array_and_matches_one_machine() {
-    let required = std::env::var("LUSTRE_SLURM_TESTS").is_ok_and(|v| v == "required");
+#[ignore = "needs sbatch and a Slurm cluster (.ci/slurm-setup.sh starts one; .ci/run then runs this with --ignored)"]
+fn slurm_job_array_of_a_sharded_batch_matches_one_machine() {
     if let Some(why) = unavailable() {
-        assert!(!required, "LUSTRE_SLURM_TESTS=required but {why}");
-        eprintln!("skipping the Slurm test: {why} (run .ci/slurm-setup.sh to start a cluster)");
-        return;
+        panic!("the Slurm test cannot run: {why} (start a cluster with .ci/slurm-setup.sh)");
     }
     let bin = env!("CARGO_BIN_EXE_lustre");
 

@@ -326,18 +326,18 @@ fn text(dom: &str, id: &str) -> String {
     dom[open..open + dom[open..].find('<').unwrap()].to_string()
 }
 
+/// Needs Chromium, which a plain machine lacks: ignored, so that `cargo test` lists it as such
+/// instead of passing without running. `.ci/run` installs Chromium and then runs it with
+/// `--ignored`, where a missing browser is a failure.
 #[test]
-fn the_preview_page_updates_in_a_real_browser() {
+#[ignore = "needs Chromium (apt-get install chromium; .ci/run installs it, then runs this with --ignored)"]
+fn browser_shows_the_preview_page_updating() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    if browser_dom("about:blank", &d.join("probe")).is_none() {
-        assert!(
-            std::env::var("LUSTRE_BROWSER_TESTS").as_deref() != Ok("required"),
-            "Chromium is required (LUSTRE_BROWSER_TESTS=required) but not installed"
-        );
-        eprintln!("skipped: no Chromium (apt-get install chromium; .ci/run installs it)");
-        return;
-    }
+    assert!(
+        browser_dom("about:blank", &d.join("probe")).is_some(),
+        "the browser test cannot run: no /usr/bin/chromium or /usr/bin/chromium-browser"
+    );
     write(d, "look.lua", "return { color = {0.8, 0.2, 0.2} }");
     let scene = write(d, "scene.lua", &SCENE.replace("FOV", "40"));
     let out = d.join("out.png");
