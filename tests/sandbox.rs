@@ -259,7 +259,8 @@ fn limits_give_clear_messages_in_every_context() {
         ("endless loop", "time limit"),
         ("endless loop in coroutine", "time limit"),
         ("endless pcall", "time limit"),
-        ("string.rep bomb", ""),
+        // Lua's string.rep refuses results over 2 GiB before allocating anything.
+        ("string.rep bomb", "resulting string too large"),
         // One VM instruction here copies a megabyte, so the time limit may come first.
         ("table bomb", " limit"),
         ("string doubling", "memory limit"),
