@@ -271,7 +271,9 @@ fn missing_script_is_an_io_error() {
     assert_contains(err.message(), "nope.lua: cannot read the script");
 }
 
-/// Asserts that `err` is a time-limit error raised within `start + 2 s`.
+/// Asserts that `err` is the 0.5 s time-limit error at `place`, raised no earlier than the
+/// limit after `start` (a loaded machine can only make it later). How soon after the limit it
+/// comes is measured by `cargo bench --bench limits`, not here, where a bound was flaky.
 fn assert_time_limit(err: &ScriptError, start: Instant, place: &str) {
     let elapsed = start.elapsed();
     assert_eq!(err.kind(), ErrorKind::TimeLimit, "{err}");
@@ -281,7 +283,6 @@ fn assert_time_limit(err: &ScriptError, start: Instant, place: &str) {
         elapsed >= Duration::from_millis(450),
         "stopped too early: {elapsed:?}"
     );
-    assert!(elapsed < Duration::from_secs(2), "took {elapsed:?}");
 }
 
 #[test]
@@ -351,7 +352,9 @@ fn memory_bombs_hit_memory_limit() {
         "local t = {} for i = 1, 1e9 do t[i] = string.rep('x', 1000) .. i end",
         "local t = {} for i = 1, 1e9 do t[i] = {i} end",
     ] {
-        // A generous time limit, so only the memory limit can stop the bomb on a loaded machine.
+        // A generous time limit, so only the memory limit can stop the bomb on a loaded machine:
+        // the error's kind says which limit did. (How long it takes is measured by
+        // `cargo bench --bench limits`.)
         let dir = scene_dir(&[("scene.lua", src)]);
         let o = SandboxOptions {
             memory_limit: 32 << 20,
@@ -359,17 +362,11 @@ fn memory_bombs_hit_memory_limit() {
             ..opts(dir.path(), &[])
         };
         let sb = Sandbox::new(o).unwrap();
-        let start = Instant::now();
         let err = sb.run_file(&dir.path().join("scene.lua")).unwrap_err();
         assert_eq!(err.kind(), ErrorKind::Memory, "{src}: {err}");
         assert_contains(
             err.message(),
             "scene.lua: script exceeded the memory limit of 32 MiB",
-        );
-        assert!(
-            start.elapsed() < Duration::from_secs(10),
-            "{src}: {:?}",
-            start.elapsed()
         );
     }
 }
