@@ -185,10 +185,12 @@ fn light_brdf_and_mis_sampling_converge_to_the_same_image() {
     // Three unbiased estimators of the same integral: their 8 × 8 block means must agree within
     // the noise, and MIS must be no noisier than either (it is ten times less noisy here, where
     // the glossy sphere suits BRDF sampling and the floor light sampling). Each strategy renders
-    // twice (256 spp, seeds 3 and 4): the pair's mean is the estimate, and its difference gives
+    // twice (512 spp, seeds 3 and 4): the pair's mean is the estimate, and its difference gives
     // the noise, per pixel E[(a − b)²] = 2σ², so a block mean of the pair has variance
-    // Σ (a − b)² / 4 / 64². A block agrees when |light − MIS| ≤ 5 σ of that difference (plus
-    // 1e-5 for blocks of sky, which are exact); the largest seen is 2.1 σ.
+    // Σ (a − b)² / 4 / 64². A block agrees when |light − MIS| ≤ 5σ of that difference (plus
+    // 1e-5 for blocks of sky, which are exact); the largest seen is 3.0σ. Area-light samples
+    // with 3% too much radiance (tried as a mutation) put the BRDF strategy's floor blocks 5.6σ
+    // from MIS's, and fail; at 256 spp they were only 3.3σ away, which is why it is 512.
     use lustre::math::Rgb;
     let dir = tempfile::tempdir().unwrap();
     for integrator in ["path", "direct"] {
@@ -198,8 +200,8 @@ fn light_brdf_and_mis_sampling_converge_to_the_same_image() {
                 .replace("INTEGRATOR", integrator)
                 .replace("STRATEGY", strategy);
             let path = write(dir.path(), "strategies.lua", &text);
-            let (a, sa) = render_file(&path, 256, 3, 2);
-            let (b, sb) = render_file(&path, 256, 4, 2);
+            let (a, sa) = render_file(&path, 512, 3, 2);
+            let (b, sb) = render_file(&path, 512, 4, 2);
             assert_eq!(sa.nan_samples + sb.nan_samples, 0);
             let mean: Vec<Rgb> = block_means(&a)
                 .iter()
@@ -232,18 +234,19 @@ fn light_brdf_and_mis_sampling_converge_to_the_same_image() {
         for (name, blocks, var, noise) in &runs[1..] {
             let bad = disagree(blocks, var, 1.0);
             assert!(bad.is_empty(), "{integrator}, {name}:\n{}", bad.join("\n"));
-            // The noise is low enough for that to mean something: 5σ is under 6% of every
-            // block, so a bias of 6% anywhere fails; a 3% bias fails in some block.
+            // The noise is low enough for that to mean something: 5σ is under 4% of every
+            // block's mean (2.5% at most, measured), so a 4% bias anywhere fails, and a 2% bias
+            // of the whole estimate fails in some block.
             for (i, (v, r)) in var.iter().zip(mis).enumerate() {
                 let rel = 5.0 * (*v + mis_var[i]).x.sqrt() / r.x.max(1e-3);
                 assert!(
-                    rel < 0.06,
+                    rel < 0.04,
                     "{integrator}, {name}, block {i}: 5σ is {rel} of the mean"
                 );
             }
             assert!(
-                !disagree(blocks, var, 1.03).is_empty(),
-                "{integrator}, {name}: a 3% bias would pass"
+                !disagree(blocks, var, 1.02).is_empty(),
+                "{integrator}, {name}: a 2% bias would pass"
             );
             assert!(
                 mis_noise <= noise,
