@@ -1,6 +1,8 @@
 //! The docs come from the declarations and their examples run: `docs/lua-api.md` and
 //! `types/lustre.lua` equal what the registry generates, every ```lua block of the README and
-//! of `docs/` renders at a tiny size, and the tutorial's commands make its images.
+//! of `docs/` renders at a tiny size, and the tutorial's commands write into `out/` and make
+//! its images: rendered here with few samples, each matches its committed illustration in
+//! 16 × 16 block means within the measured noise.
 
 mod common;
 use common::write;
@@ -148,10 +150,7 @@ fn markdown_files() -> Vec<PathBuf> {
 
 #[test]
 fn every_lua_example_in_the_docs_runs() {
-    // One test touches the cache variable in this binary (the tutorial test runs scene files
-    // whose tables are small), so the tables the examples tabulate stay out of the user's cache.
-    let cache = tempfile::tempdir().unwrap();
-    std::env::set_var("LUSTRE_CACHE", cache.path());
+    private_cache();
     let dir = example_dir();
     let mut ran = 0;
     let mut contexts = std::collections::BTreeSet::new();
@@ -205,10 +204,22 @@ fn every_lua_example_in_the_docs_runs() {
         );
     }
 }
-/// `(scene, output, width, height)` of every `lustre render` command in the tutorial.
-fn tutorial_commands(text: &str) -> Vec<(String, String, u32, u32)> {
+/// One `lustre render` command of the tutorial and the image shown after it.
+#[derive(Debug)]
+struct TutorialStep {
+    scene: String,
+    output: String,
+    width: u32,
+    height: u32,
+    /// The committed illustration (`docs/images/tutorial/…`) shown after the command.
+    shown: String,
+}
+
+/// Every `lustre render` command in the tutorial, with the first image shown after it.
+fn tutorial_steps(text: &str) -> Vec<TutorialStep> {
+    let lines: Vec<&str> = text.lines().collect();
     let mut out = Vec::new();
-    for line in text.lines() {
+    for (n, line) in lines.iter().enumerate() {
         let Some(rest) = line.trim().strip_prefix("lustre render ") else {
             continue;
         };
@@ -218,34 +229,232 @@ fn tutorial_commands(text: &str) -> Vec<(String, String, u32, u32)> {
                 .position(|a| *a == flag)
                 .and_then(|i| args.get(i + 1))
                 .map(|s| s.to_string())
+                .unwrap_or_else(|| panic!("docs/tutorial.md:{}: no {flag}", n + 1))
         };
-        out.push((
-            args[0].to_string(),
-            after("-o").expect("the tutorial's commands name their output"),
-            after("--width").expect("--width").parse().unwrap(),
-            after("--height").expect("--height").parse().unwrap(),
-        ));
+        let shown = lines[n..]
+            .iter()
+            .find_map(|l| {
+                l.trim()
+                    .strip_prefix("![")?
+                    .split_once("](")?
+                    .1
+                    .strip_suffix(')')
+            })
+            .unwrap_or_else(|| panic!("docs/tutorial.md:{}: no image after the command", n + 1));
+        out.push(TutorialStep {
+            scene: args[0].to_string(),
+            output: after("-o"),
+            width: after("--width").parse().unwrap(),
+            height: after("--height").parse().unwrap(),
+            shown: format!("docs/{shown}"),
+        });
     }
     out
 }
 
+/// Points `LUSTRE_CACHE` at a folder of this build's (once for the binary, before any test here
+/// loads a scene), so that tables the tests tabulate stay out of the user's cache.
+fn private_cache() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        std::env::set_var(
+            "LUSTRE_CACHE",
+            Path::new(env!("CARGO_TARGET_TMPDIR")).join("docs-cache"),
+        )
+    });
+}
+
+/// The mean of each 16 × 16 block of `img` (whole blocks only), per channel.
+fn blocks(img: &Image) -> Vec<Rgb> {
+    const B: u32 = 16;
+    let mut out = Vec::new();
+    for by in 0..img.height / B {
+        for bx in 0..img.width / B {
+            let mut s = Rgb::ZERO;
+            for y in by * B..by * B + B {
+                for x in bx * B..bx * B + B {
+                    s += img.get(x, y);
+                }
+            }
+            out.push(s / (B * B) as f32);
+        }
+    }
+    out
+}
+
+/// Samples per pixel of the test's renders of the tutorial (its commands use 64).
+const TUTORIAL_SPP: u32 = 8;
+/// A block that differs from the illustration by more than this many σ fails.
+const TUTORIAL_Z: f32 = 8.0;
+
+/// A tutorial step rendered twice at [`TUTORIAL_SPP`] and passed through PNG: its block means,
+/// the σ of their difference from an illustration's, and which blocks to leave out.
+struct TutorialRender {
+    mean: Vec<Rgb>,
+    sigma: Vec<Rgb>,
+    /// Blocks with a pixel at 1 (white after the PNG's clamp) in a render or the illustration:
+    /// the mean of clamped pixels depends on the sample count, so these are not compared.
+    clamped: Vec<bool>,
+}
+
+impl TutorialRender {
+    /// Renders `l` twice (seeds 1 and 2) through PNG files in `tmp`, against `committed`.
+    fn new(l: &lustre::scene::Loaded, committed: &Image, tmp: &Path) -> TutorialRender {
+        let (w, h) = (committed.width, committed.height);
+        let pair: Vec<Image> = [1, 2]
+            .map(|seed| {
+                let ro = RenderOptions {
+                    spp: TUTORIAL_SPP,
+                    seed,
+                    filter: l.film.filter,
+                    progress: false,
+                };
+                let (img, _) = render(&l.scene, &l.camera, &l.integrator, w, h, &ro);
+                let png = tmp.join(format!("{seed}.png"));
+                output::write(&img, &png).unwrap();
+                output::read(&png).unwrap()
+            })
+            .into();
+        let mut d2 = Image::new(w, h);
+        let mut white = Image::new(w, h);
+        for i in 0..d2.pixels.len() {
+            let (a, b) = (pair[0].pixels[i], pair[1].pixels[i]);
+            d2.pixels[i] = (a - b) * (a - b);
+            let top = a.max(b).max(committed.pixels[i]).max_element();
+            white.pixels[i] = Rgb::splat(f32::from(u8::from(top >= 0.999)));
+        }
+        let (a, b) = (blocks(&pair[0]), blocks(&pair[1]));
+        // Per pixel E[(a − b)²] = 2v, v the variance at TUTORIAL_SPP; the pair's block mean has
+        // variance v / 2 / 256 and the 64-spp illustration's v · TUTORIAL_SPP / 64 / 256.
+        let k = (0.25 + TUTORIAL_SPP as f32 / 128.0) / 256.0;
+        TutorialRender {
+            mean: a.iter().zip(&b).map(|(x, y)| (*x + *y) * 0.5).collect(),
+            sigma: blocks(&d2)
+                .iter()
+                .map(|v| (*v * k).to_array().map(f32::sqrt).into())
+                .collect(),
+            clamped: blocks(&white).iter().map(|v| v.x > 0.0).collect(),
+        }
+    }
+
+    /// The largest |difference| / σ from `reference`'s blocks over the compared blocks, and
+    /// where it is. σ has a floor of 1e-4 for blocks without noise (the sky), whose pixels are
+    /// equal but for rounding.
+    fn worst(&self, reference: &[Rgb]) -> (f32, String) {
+        let mut worst = (0.0, String::new());
+        for (i, (m, c)) in self.mean.iter().zip(reference).enumerate() {
+            if self.clamped[i] {
+                continue;
+            }
+            let (m, c, s) = (m.to_array(), c.to_array(), self.sigma[i].to_array());
+            for k in 0..3 {
+                let z = (m[k] - c[k]).abs() / (s[k] + 1e-4);
+                if z > worst.0 {
+                    worst = (z, format!("block {i}, channel {k}: {} vs {}", m[k], c[k]));
+                }
+            }
+        }
+        worst
+    }
+}
+
 #[test]
-fn the_tutorial_shows_each_step_with_the_image_its_command_makes() {
+fn the_tutorial_commands_write_to_out_and_make_the_images_it_shows() {
+    // The commands write into out/ (ignored by git), not over the illustrations. Each
+    // illustration is what its command makes: the test renders the step's scene at the
+    // command's size with TUTORIAL_SPP samples, twice, through the same 8-bit sRGB PNG encoding,
+    // and compares 16 × 16 block means with the illustration's, within TUTORIAL_Z σ of the noise
+    // measured from the pair. Over the six steps the largest difference is 4.6σ (of 5,300
+    // block-channels), and the nearest other step's illustration is 66σ away: the check tells
+    // the built-in stripes from the same stripes written in Lua. Blocks with clamped white
+    // pixels (the highlights: 2% of the blocks) are left out.
+    private_cache();
     let text = std::fs::read_to_string("docs/tutorial.md").unwrap();
-    let commands = tutorial_commands(&text);
-    assert!(commands.len() >= 5, "{commands:?}");
-    for (scene, image, w, h) in &commands {
+    let steps = tutorial_steps(&text);
+    assert!(steps.len() >= 5, "{steps:?}");
+    let tmp = tempfile::tempdir().unwrap();
+    let mut renders = Vec::new();
+    let mut references = Vec::new();
+    for step in &steps {
+        let TutorialStep {
+            scene,
+            output,
+            width: w,
+            height: h,
+            shown,
+        } = step;
         assert!(Path::new(scene).is_file(), "{scene}");
-        let shown = image.strip_prefix("docs/").unwrap_or(image);
-        assert!(
-            text.contains(&format!("]({shown})")),
-            "the tutorial does not show {image}"
-        );
-        let img = output::read(Path::new(image)).unwrap_or_else(|e| panic!("{image}: {e:#}"));
-        assert_eq!((img.width, img.height), (*w, *h), "{image}");
         assert!(
             text.contains(&format!("<!-- example: file {scene} -->")),
             "the tutorial does not show {scene}"
+        );
+        assert!(
+            output.starts_with("out/"),
+            "{scene}: the command writes {output}, not into out/"
+        );
+        let committed = output::read(Path::new(shown)).unwrap_or_else(|e| panic!("{shown}: {e:#}"));
+        assert_eq!((committed.width, committed.height), (*w, *h), "{shown}");
+        let opts = LoadOptions {
+            overrides: vec![format!("film.width={w}"), format!("film.height={h}")],
+            ..LoadOptions::default()
+        };
+        let l = load(Path::new(scene), &opts).unwrap_or_else(|e| panic!("{scene}: {e:#}"));
+        let r = TutorialRender::new(&l, &committed, tmp.path());
+        let left_out = r.clamped.iter().filter(|c| **c).count();
+        assert!(
+            left_out * 10 < r.clamped.len(),
+            "{scene}: {left_out} blocks clamped"
+        );
+        references.push(blocks(&committed));
+        renders.push(r);
+    }
+    for (i, (step, r)) in steps.iter().zip(&renders).enumerate() {
+        let (z, at) = r.worst(&references[i]);
+        assert!(
+            z <= TUTORIAL_Z,
+            "{} does not look like what `lustre render {}` makes: {z}σ at {at}; \
+             rerun the tutorial's command and copy {} over it",
+            step.shown,
+            step.scene,
+            step.output
+        );
+        // The check has power: every other step's illustration fails.
+        for (j, other) in steps.iter().enumerate().filter(|(j, _)| *j != i) {
+            let (z, _) = r.worst(&references[j]);
+            assert!(
+                z > TUTORIAL_Z,
+                "{} passes as {} ({z}σ)",
+                step.scene,
+                other.shown
+            );
+        }
+    }
+    // And so do small changes to the first step's scene (its load is quick), each of which
+    // would leave the illustration stale: the larger light 3% brighter, the smaller one 10%,
+    // the view half a degree narrower, the cloth 2.5% darker (10σ to 27σ, measured).
+    let first = &steps[0];
+    let committed = output::read(Path::new(&first.shown)).unwrap();
+    for change in [
+        "lights[1].radiance={9.27, 9.27, 9.27}",
+        "lights[2].intensity={5.5, 5.5, 5.5}",
+        "camera.fov=41.5",
+        "materials.cloth.reflectance=0.39",
+    ] {
+        let opts = LoadOptions {
+            overrides: vec![
+                format!("film.width={}", first.width),
+                format!("film.height={}", first.height),
+                change.to_string(),
+            ],
+            ..LoadOptions::default()
+        };
+        let l = load(Path::new(&first.scene), &opts).unwrap_or_else(|e| panic!("{change}: {e:#}"));
+        let r = TutorialRender::new(&l, &committed, tmp.path());
+        let (z, _) = r.worst(&references[0]);
+        assert!(
+            z > TUTORIAL_Z,
+            "{} with {change} passes ({z}σ)",
+            first.scene
         );
     }
 }
