@@ -6,9 +6,10 @@
 
 use super::{Brdf, BrdfRef, BrdfSample};
 use crate::math::{Rgb, Vec2, Vec3};
-use crate::plugin::{Entry, Param};
-use crate::scene::params::Params;
+use crate::params::Params;
+use crate::params::{Entry, Param};
 use crate::texture::Texture;
+use crate::texture::TextureParams;
 use anyhow::Result;
 use std::sync::Arc;
 

@@ -1,0 +1,214 @@
+//! The loader: Lua scene files are run in the sandbox, converted to plain
+//! [`Value`](crate::params::Value)s, overridden from the command line, validated through params
+//! bags, and built into a runtime [`Scene`] (reusing what earlier loads built).
+
+mod build;
+pub mod digest;
+pub mod lights;
+mod materials;
+pub mod reuse;
+pub mod shading;
+pub mod shapes;
+
+use crate::scene::Scene;
+
+use crate::camera::Camera;
+use crate::film::Filter;
+use crate::integrator::Integrator;
+use crate::params::Value;
+use crate::params::{Kind, Param, Params, Schema, Type};
+use crate::script::{Sandbox, SandboxOptions};
+use anyhow::{anyhow, Result};
+use reuse::{RebuildReport, Reuse};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+/// The table a scene file returns.
+pub static SCENE: Schema = Schema {
+    name: "scene",
+    title: "The scene table",
+    doc: "what a scene file returns",
+    params: &[
+        Param::new(
+            "film",
+            Type::Table(&crate::film::FILM),
+            crate::params::Default::Computed("{} (512 × 384, 16 spp)"),
+            "the image: size, samples per pixel, filter, output",
+        ),
+        Param::new(
+            "camera",
+            Type::Table(&crate::camera::CAMERA),
+            crate::params::Default::Computed("{} (at the origin, looking down −z)"),
+            "the camera",
+        ),
+        Param::new(
+            "integrator",
+            Type::Plugin(Kind::Integrator),
+            crate::params::Default::Computed("{ type = \"path\" }"),
+            "how light is transported",
+        ),
+        Param::optional(
+            "lights",
+            Type::List(&Type::Plugin(Kind::Light)),
+            "the emitters (none: only area lights' shapes would glow, and there are none)",
+        ),
+        Param::optional(
+            "materials",
+            Type::Dict(&Type::Plugin(Kind::Material)),
+            "named materials, referred to by the shapes' material keys",
+        ),
+        Param::optional(
+            "shapes",
+            Type::List(&Type::Plugin(Kind::Shape)),
+            "the geometry",
+        ),
+    ],
+    example: r#"{
+  film = { width = 320, height = 240, spp = 4 },
+  camera = { origin = {0, 1, 4}, target = {0, 0.5, 0} },
+  lights = { { type = "point", position = {2, 4, 3}, intensity = {20, 20, 20} } },
+  materials = { steel = { type = "microfacet", alpha_u = 0.05, alpha_v = 0.3 } },
+  shapes = { { type = "sphere", center = {0, 0.5, 0}, radius = 0.5, material = "steel" } },
+}"#,
+};
+
+/// Film settings from the scene's `film` table.
+#[derive(Clone, Debug)]
+pub struct FilmSettings {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Samples per pixel.
+    pub spp: u32,
+    /// Reconstruction filter.
+    pub filter: Filter,
+    /// Output file, if the scene names one.
+    pub output: Option<PathBuf>,
+}
+
+/// A loaded scene with everything needed to render it.
+pub struct Loaded {
+    /// The scene.
+    pub scene: Scene,
+    /// The camera.
+    pub camera: Camera,
+    /// The integrator.
+    pub integrator: Integrator,
+    /// The film.
+    pub film: FilmSettings,
+    /// Every file the scene depends on (the scene, required modules, meshes).
+    pub dependencies: Vec<PathBuf>,
+    /// Seconds spent running Lua and converting its result.
+    pub load_seconds: f64,
+    /// Seconds spent building (BVH, materials, baked maps).
+    pub build_seconds: f64,
+    /// Seconds of the build spent baking frame and color maps.
+    pub bake_seconds: f64,
+    /// Lua calls made while baking maps.
+    pub bake_lua_calls: u64,
+    /// What this load built and what it reused from earlier loads ([`load_with`]).
+    pub rebuild: RebuildReport,
+}
+
+/// How to load a scene.
+#[derive(Clone, Debug)]
+pub struct LoadOptions {
+    /// `key.path=value` overrides, applied in order after the script ran.
+    pub overrides: Vec<String>,
+    /// Wall-time limit for the script.
+    pub time_limit: Duration,
+}
+
+impl Default for LoadOptions {
+    fn default() -> Self {
+        LoadOptions {
+            overrides: vec![],
+            time_limit: Duration::from_secs(2),
+        }
+    }
+}
+
+/// Runs, validates and builds the scene at `path`.
+pub fn load(path: &Path, opts: &LoadOptions) -> Result<Loaded> {
+    load_with(path, opts, &Reuse::new())
+}
+
+/// Runs, validates and builds the scene at `path`, reusing the parts that an earlier load with
+/// the same `reuse` built and that did not change (see [`reuse`]).
+pub fn load_with(path: &Path, opts: &LoadOptions, reuse: &Reuse) -> Result<Loaded> {
+    let t0 = Instant::now();
+    let file = path.display().to_string();
+    if !path.is_file() {
+        return Err(anyhow!("{file}: scene file not found"));
+    }
+    let mut sopts = SandboxOptions::for_scene(path);
+    sopts.time_limit = opts.time_limit;
+    let sandbox = Sandbox::new(sopts)?;
+    let ret = sandbox.run_file(path)?;
+    let mut root = match Value::from_lua(ret, "").map_err(|e| anyhow!("{file}: {e}"))? {
+        Some(Value::Table(t)) => t,
+        Some(other) => {
+            return Err(anyhow!(
+                "{file}: the scene must return a table, got {}",
+                other.show()
+            ))
+        }
+        None => {
+            return Err(anyhow!(
+                "{file}: the scene must return a table (it returned nothing)"
+            ))
+        }
+    };
+    for o in &opts.overrides {
+        crate::params::overrides::apply(&mut root, o, &sandbox)
+            .map_err(|e| anyhow!("--set {o}: {e}"))?;
+    }
+    let mut dependencies = sandbox.dependencies();
+    if !dependencies.iter().any(|d| d == path) {
+        dependencies.insert(0, path.to_path_buf());
+    }
+    let load_seconds = t0.elapsed().as_secs_f64();
+    let t1 = Instant::now();
+    let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+    let origin = crate::params::lua_fn::Origin {
+        scene: path.to_path_buf(),
+        overrides: opts.overrides.clone(),
+        time_limit: opts.time_limit,
+        key_path: String::new(),
+    };
+    let lua = Arc::new(crate::params::lua_fn::LuaContext::new(
+        sandbox.clone(),
+        origin.clone(),
+    ));
+    let mut top = Params::new(&file, "", root)
+        .declare(SCENE.params)
+        .with_dir(&dir)
+        .with_lua(Some(lua.clone()));
+    let mut shading = shading::ShadingContext {
+        sandbox: &sandbox,
+        lua: lua.clone(),
+        origin,
+        bake_seconds: 0.0,
+        reuse,
+        report: RebuildReport::default(),
+    };
+    let built = build::build(&mut top, &mut dependencies, &mut shading)?;
+    top.finish()?;
+    reuse.commit();
+    let lua_bakes = lua.stats();
+    for f in lua.files() {
+        if !dependencies.contains(&f) {
+            dependencies.push(f);
+        }
+    }
+    Ok(Loaded {
+        bake_seconds: shading.bake_seconds + lua_bakes.seconds,
+        bake_lua_calls: lua_bakes.lua_calls,
+        build_seconds: t1.elapsed().as_secs_f64(),
+        load_seconds,
+        dependencies,
+        ..built
+    })
+}
