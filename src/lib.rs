@@ -1,8 +1,12 @@
 //! Lustre: a ray tracer for anisotropic materials after Kajiya's *Anisotropic Reflection Models* (1985).
 //!
-//! The crate is organised in two phases: Lua scene scripts are *described* into plain, validated
-//! values ([`scene`]), then *built* into render-ready objects (BVH, BRDFs, lights) and rendered
-//! ([`render`]). See `docs/` and the README for the scene language and the command line.
+//! The modules form layers that import only from below (a test checks the graph has no cycle;
+//! `docs/architecture.md` has the table): [`math`] and [`script`] (the sandboxed Lua VM) at the
+//! bottom; [`params`] (values, bags, declarations, registries, Lua function handles); the plugins
+//! ([`film`], [`geometry`], [`texture`], [`microsurface`], [`kirchhoff`], [`framemap`], [`brdf`],
+//! [`light`], [`camera`]); the runtime [`scene`]; [`integrator`] and [`render`]; the loader
+//! [`load`] (Lua → values → built scene, with reuse); [`docs`], generated from the declarations;
+//! the application layer ([`watch`], [`batch`]); and [`cli`] on top.
 
 // `!(x > 0.0)` is the idiom that also rejects NaN; clippy's suggested rewrite would hide that.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
