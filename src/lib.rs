@@ -7,6 +7,7 @@
 // `!(x > 0.0)` is the idiom that also rejects NaN; clippy's suggested rewrite would hide that.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod app;
 pub mod batch;
 pub mod brdf;
 pub mod camera;

@@ -7,10 +7,12 @@
 //! 1. the jobs of this shard are chosen ([`shard`]: job `id` goes to shard `id mod N`);
 //! 2. jobs whose output is up to date are skipped ([`stamp`]: the description hash, the input
 //!    files' and the output's SHA-256 in a sidecar), so a crashed batch resumes;
-//! 3. the rest are rendered one after another, each on all worker threads, every scene load
-//!    going through [`loader::Loader::load`] (built parts shared between jobs by content hash,
-//!    Kirchhoff tables through their cache); a failing job is recorded with its error and the
-//!    others go on;
+//! 3. the rest are rendered one after another in a worker process ([`crate::app::worker`]),
+//!    each on all its threads, every scene load going through the worker's one session (built
+//!    parts shared between jobs by content hash, Kirchhoff tables through their cache); a
+//!    failing job is recorded with its error and the others go on — also when its script ran
+//!    away inside a call no hook can interrupt: the watchdog ends the worker, the job fails
+//!    with the watchdog's message (file, line, limit) and a fresh worker takes the next job;
 //! 4. the manifest of the run is written ([`manifest`]), after every job;
 //! 5. each contact sheet whose cells are all present (rendered by this run or any other shard)
 //!    is composed ([`sheet`]), and once every job is present the reports run ([`report`]).
@@ -23,7 +25,6 @@ pub mod compare;
 pub mod font;
 pub mod job;
 pub mod literal;
-pub mod loader;
 pub mod manifest;
 pub mod report;
 pub mod script;
@@ -32,14 +33,17 @@ pub mod sheet;
 pub mod stamp;
 pub mod template;
 
+use crate::app::pipeline::Request;
+use crate::app::protocol::{self, FromWorker, ToWorker};
+use crate::app::worker::{Heard, Worker};
 use crate::film::output;
-use crate::kirchhoff::cache;
-use crate::render::{render, RenderOptions};
 use anyhow::{anyhow, Context, Result};
 use job::Job;
 use serde_json::json;
 use shard::Shard;
+use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
 /// How to run a batch.
@@ -138,13 +142,16 @@ pub fn run(opts: &Options) -> Result<Summary> {
     }
     let manifest_path = manifest::path_for(&plan.manifest, opts.shard);
     if opts.dry_run {
+        let mut out = std::io::stdout().lock();
         for e in &entries {
             let mut line = e.job.describe();
             line["shard"] = json!(opts.shard.of(e.job.id));
             line["hash"] = json!(e.hash);
             line["up_to_date"] = json!(e.status == Status::UpToDate);
-            println!("{line}");
+            // A closed pipe (`--dry-run | head -1`) is an error the caller ends quietly on.
+            writeln!(out, "{line}")?;
         }
+        out.flush()?;
         return Ok(Summary {
             jobs: entries.len(),
             up_to_date: entries
@@ -156,26 +163,22 @@ pub fn run(opts: &Options) -> Result<Summary> {
         });
     }
 
-    let mut pool = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = opts.threads {
-        if n == 0 {
-            return Err(anyhow!("--threads: expected at least 1"));
-        }
-        pool = pool.num_threads(n);
+    if opts.threads == Some(0) {
+        return Err(anyhow!("--threads: expected at least 1"));
     }
-    let pool = pool.build().context("cannot start worker threads")?;
-    let cache0 = cache::stats();
-    let mut loader = loader::Loader::new(opts.time_limit);
+    let mut runner = Runner::new(opts.threads);
+    let mut cache = CacheTotals::default();
     let say = |line: String| {
         if !opts.quiet {
             eprintln!("lustre batch: {line}");
         }
     };
     let total = entries.len();
-    let write_manifest = |entries: &[Entry], extra: serde_json::Value| -> Result<()> {
-        let m = manifest_json(&plan, opts, entries, t0, cache0, extra);
-        manifest::write(&manifest_path, &m)
-    };
+    let write_manifest =
+        |entries: &[Entry], cache: &CacheTotals, extra: serde_json::Value| -> Result<()> {
+            let m = manifest_json(&plan, opts, entries, t0, cache, extra);
+            manifest::write(&manifest_path, &m)
+        };
     for i in 0..entries.len() {
         let e = &entries[i];
         let tag = format!("[{}/{total}] job {} ({})", i + 1, e.job.id, e.job.name);
@@ -185,20 +188,16 @@ pub fn run(opts: &Options) -> Result<Summary> {
         }
         let job = e.job;
         let hash = e.hash.clone();
-        let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            render_job(job, &hash, &mut loader, &pool, &hasher)
-        }))
-        .unwrap_or_else(|p| {
-            let msg = p
-                .downcast_ref::<String>()
-                .cloned()
-                .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
-                .unwrap_or_else(|| "unknown".into());
-            Err(anyhow!("internal error (panic: {msg})"))
-        });
+        let result = runner
+            .render(job, opts.time_limit)
+            .and_then(|(record, deps)| {
+                stamp::write(&job.output, &hash, &deps, record.clone(), &hasher)?;
+                Ok(record)
+            });
         let e = &mut entries[i];
         match result {
             Ok(record) => {
+                cache.add(&record);
                 let secs = record["seconds"]["total"].as_f64().unwrap_or(0.0);
                 say(format!(
                     "{tag}: rendered {} in {secs:.2} s",
@@ -208,13 +207,14 @@ pub fn run(opts: &Options) -> Result<Summary> {
                 e.record = record;
             }
             Err(err) => {
-                let msg = crate::cli::describe(&err);
+                let msg = crate::app::describe(&err);
                 say(format!("{tag}: FAILED: {msg}"));
                 e.status = Status::Failed(msg);
             }
         }
-        write_manifest(&entries, json!(null))?;
+        write_manifest(&entries, &cache, json!(null))?;
     }
+    drop(runner);
 
     // What every job of the whole batch looks like now (other shards' outputs via their stamps).
     let done: Vec<Option<bool>> = plan
@@ -259,12 +259,15 @@ pub fn run(opts: &Options) -> Result<Summary> {
         let results = results_json(&plan.jobs, &entries, &hasher);
         let (csv, rows) = report::run(&plan.sandbox, r, &results)?;
         atomic::write(&r.output, csv.as_bytes())?;
-        println!("{}:\n{csv}", r.output.display());
+        let mut out = std::io::stdout().lock();
+        writeln!(out, "{}:\n{csv}", r.output.display())?;
+        out.flush()?;
         reports_json.push(json!({"output": r.output.display().to_string(),
             "status": "written", "rows": rows}));
     }
     write_manifest(
         &entries,
+        &cache,
         json!({"sheets": sheets_json, "reports": reports_json}),
     )?;
 
@@ -287,7 +290,7 @@ pub fn run(opts: &Options) -> Result<Summary> {
             .collect(),
         manifest: manifest_path,
     };
-    let c = cache::stats();
+    let c = &cache;
     say(format!(
         "{} jobs{}: {} rendered, {} up to date, {} failed in {:.2} s; Kirchhoff tables: {} computed, \
          {} from the cache ({} from memory); manifest {}",
@@ -297,75 +300,110 @@ pub fn run(opts: &Options) -> Result<Summary> {
         summary.up_to_date,
         summary.failed.len(),
         t0.elapsed().as_secs_f64(),
-        c.misses - cache0.misses,
-        c.hits - cache0.hits,
-        c.memory_hits - cache0.memory_hits,
+        c.misses,
+        c.hits,
+        c.memory_hits,
         summary.manifest.display()
     ));
     Ok(summary)
 }
 
-/// Loads, renders and writes one job and its stamp; returns what it measured.
-fn render_job(
-    job: &Job,
-    hash: &str,
-    loader: &mut loader::Loader,
-    pool: &rayon::ThreadPool,
-    hasher: &stamp::Hasher,
-) -> Result<serde_json::Value> {
-    let t0 = Instant::now();
-    let overrides = job.overrides()?;
-    let c0 = cache::stats();
-    let l = loader.load(&job.scene, &overrides)?;
-    let c1 = cache::stats();
-    let load_seconds = t0.elapsed().as_secs_f64();
-    let spp = job.spp.unwrap_or(l.film.spp);
-    let opts = RenderOptions {
-        spp,
-        seed: job.seed,
-        filter: l.film.filter,
-        progress: false,
-    };
-    let t1 = Instant::now();
-    let (image, stats) = pool.install(|| {
-        render(
-            &l.scene,
-            &l.camera,
-            &l.integrator,
-            l.film.width,
-            l.film.height,
-            &opts,
-        )
-    });
-    let render_seconds = t1.elapsed().as_secs_f64();
-    output::write(&image, &job.output)?;
-    let record = json!({
-        "seconds": {
-            "load": load_seconds,
-            "script": l.load_seconds,
-            "build": l.build_seconds,
-            "bake": l.bake_seconds,
-            "tabulate": c1.seconds - c0.seconds,
-            "render": render_seconds,
-            "total": t0.elapsed().as_secs_f64(),
-        },
-        "parts": loader::rebuild_json(&l.rebuild),
-        "samples": stats.samples,
-        "rays": stats.rays,
-        "nan_samples": stats.nan_samples,
-        "frame_fallbacks": stats.frame_fallbacks,
-        "cache": {
-            "hits": c1.hits - c0.hits,
-            "misses": c1.misses - c0.misses,
-            "memory_hits": c1.memory_hits - c0.memory_hits,
-        },
-        "width": l.film.width,
-        "height": l.film.height,
-        "spp": spp,
-        "threads": pool.current_num_threads(),
-    });
-    stamp::write(&job.output, hash, &l.dependencies, record.clone(), hasher)?;
-    Ok(record)
+/// Kirchhoff table counts summed over the jobs this run rendered (from their records).
+#[derive(Clone, Copy, Debug, Default)]
+struct CacheTotals {
+    hits: u64,
+    misses: u64,
+    memory_hits: u64,
+    seconds: f64,
+}
+
+impl CacheTotals {
+    fn add(&mut self, record: &serde_json::Value) {
+        let n = |k: &str| record["cache"][k].as_u64().unwrap_or(0);
+        self.hits += n("hits");
+        self.misses += n("misses");
+        self.memory_hits += n("memory_hits");
+        self.seconds += record["seconds"]["tabulate"].as_f64().unwrap_or(0.0);
+    }
+}
+
+/// Runs jobs in a worker process, one at a time, starting a fresh worker after one died.
+struct Runner {
+    threads: Option<usize>,
+    worker: Option<Worker>,
+    serial: u64,
+    next_id: u64,
+    tx: mpsc::Sender<(u64, Heard)>,
+    rx: mpsc::Receiver<(u64, Heard)>,
+}
+
+impl Runner {
+    fn new(threads: Option<usize>) -> Runner {
+        let (tx, rx) = mpsc::channel();
+        Runner {
+            threads,
+            worker: None,
+            serial: 0,
+            next_id: 0,
+            tx,
+            rx,
+        }
+    }
+
+    /// Loads, renders and writes one job; what it measured and the files it read.
+    fn render(
+        &mut self,
+        job: &Job,
+        time_limit: Duration,
+    ) -> Result<(serde_json::Value, Vec<PathBuf>)> {
+        let request = Request {
+            seed: job.seed,
+            spp: job.spp,
+            ..Request::new(&job.scene, job.overrides()?).with_time_limit(time_limit.as_secs_f64())
+        };
+        if self.worker.is_none() {
+            self.serial += 1;
+            let tx = self.tx.clone();
+            self.worker = Some(Worker::start(self.threads, self.serial, move |s, h| {
+                let _ = tx.send((s, h));
+            })?);
+        }
+        self.next_id += 1;
+        let id = self.next_id;
+        let worker = self.worker.as_mut().expect("started above");
+        worker.send(&ToWorker::Run(protocol::Job {
+            id,
+            request,
+            output: Some(job.output.clone()),
+            images: false,
+        }));
+        loop {
+            let (serial, heard) = self
+                .rx
+                .recv()
+                .map_err(|_| anyhow!("the worker process is gone"))?;
+            if serial != self.serial {
+                continue;
+            }
+            match heard {
+                Heard::Message(msg, _) if msg.id() == id => match msg {
+                    FromWorker::Done {
+                        record,
+                        dependencies,
+                        ..
+                    } => return Ok((record, dependencies)),
+                    FromWorker::Error { message, .. } => return Err(anyhow!(message)),
+                    FromWorker::Cancelled { .. } => return Err(anyhow!("cancelled")),
+                    FromWorker::Loaded { .. } | FromWorker::Pass { .. } => {}
+                },
+                Heard::Message(..) => {}
+                Heard::Died(why) => {
+                    self.worker = None;
+                    return Err(anyhow!(why));
+                }
+            }
+        }
+    }
 }
 
 /// Composes a sheet if all its cells are present; its status and layout as JSON.
@@ -463,10 +501,9 @@ fn manifest_json(
     opts: &Options,
     entries: &[Entry],
     t0: Instant,
-    cache0: cache::Stats,
+    c: &CacheTotals,
     extra: serde_json::Value,
 ) -> serde_json::Value {
-    let c = cache::stats();
     let count = |s: &str| entries.iter().filter(|e| e.status.name() == s).count();
     let mut m = json!({
         "lustre": env!("CARGO_PKG_VERSION"),
@@ -482,10 +519,10 @@ fn manifest_json(
             "pending": count("pending"),
         },
         "cache": {
-            "hits": c.hits - cache0.hits,
-            "misses": c.misses - cache0.misses,
-            "memory_hits": c.memory_hits - cache0.memory_hits,
-            "tabulate_seconds": c.seconds - cache0.seconds,
+            "hits": c.hits,
+            "misses": c.misses,
+            "memory_hits": c.memory_hits,
+            "tabulate_seconds": c.seconds,
         },
         "jobs": entries.iter().map(|e| {
             let mut j = e.job.describe();

@@ -911,7 +911,7 @@ mod tests {
     fn err(src: &str) -> String {
         match plan(src, &[]) {
             Ok(_) => panic!("expected an error"),
-            Err(e) => crate::cli::describe(&e),
+            Err(e) => crate::app::describe(&e),
         }
     }
 
@@ -961,7 +961,7 @@ for i = 1, n do batch.job{ scene = "s.lua", output = "o" .. i .. (batch.args.ext
         assert_eq!(plan(src, &[("n", "3")]).unwrap().jobs.len(), 3);
         assert_eq!(plan(src, &[]).unwrap().jobs.len(), 2);
         let e = match plan(src, &[("m", "3")]) {
-            Err(e) => crate::cli::describe(&e),
+            Err(e) => crate::app::describe(&e),
             Ok(_) => panic!(),
         };
         assert!(e.contains("--arg m") && e.contains("reads: ext, n"), "{e}");

@@ -8,9 +8,10 @@
 //! scene's contents and the settings, so reruns reuse it.
 
 use super::{FilmArgs, SceneArgs};
+use crate::app::pipeline::{self, Quiet, Request};
+use crate::app::session::Session;
 use crate::film::{output, Image};
-use crate::render::{render, RenderOptions};
-use crate::scene::{load, LoadOptions};
+use crate::scene::LoadOptions;
 use anyhow::{anyhow, bail, Context, Result};
 use sha2::{Digest, Sha256};
 use std::io::Write;
@@ -152,31 +153,24 @@ fn render_once(
     spp: u32,
     seed: u64,
 ) -> Result<(Image, f64, f64, f64, u64)> {
-    let t0 = Instant::now();
-    let l = load(scene, opts)?;
-    let load_s = t0.elapsed().as_secs_f64();
-    let ropts = RenderOptions {
-        spp,
+    let req = Request {
         seed,
-        filter: l.film.filter,
-        progress: false,
+        spp: Some(spp),
+        ..Request::new(scene, opts.overrides.clone()).with_time_limit(opts.time_limit.as_secs_f64())
     };
+    let t0 = Instant::now();
+    let (l, _) = pipeline::load(&Session::new(), &req, &mut Quiet)?;
+    let load_s = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
     let c1 = thread_cpu();
-    let (img, stats) = render(
-        &l.scene,
-        &l.camera,
-        &l.integrator,
-        l.film.width,
-        l.film.height,
-        &ropts,
-    );
+    let never = std::sync::atomic::AtomicBool::new(false);
+    let r = pipeline::render(&l, &req, &mut Quiet, &never)?.context("cancelled")?;
     let wall = t1.elapsed().as_secs_f64();
     let cpu = match (c1, thread_cpu()) {
         (Some(a), Some(b)) => cpu_between(&a, &b),
         _ => f64::NAN,
     };
-    Ok((img, load_s, wall, cpu, stats.nan_samples))
+    Ok((r.image, load_s, wall, cpu, r.stats.nan_samples))
 }
 
 /// The cached reference for these settings, rendered when missing.

@@ -7,6 +7,10 @@ mod brdf;
 mod plugins;
 mod render;
 mod tabulate;
+mod watch;
+mod worker;
+
+pub use crate::app::{describe, output_path};
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -28,7 +32,7 @@ enum Command {
     /// Tabulate a material's lighting model: the table as EXR and a PNG plot of its lobes.
     Tabulate(tabulate::TabulateArgs),
     /// Render progressively and re-render whenever a file the scene depends on changes.
-    Watch(crate::watch::WatchArgs),
+    Watch(watch::WatchArgs),
     /// Run a Lua batch script: sweeps, galleries and contact sheets, optionally one shard of it.
     Batch(batch::BatchArgs),
     /// Measure error against time: RMSE to a high-spp reference over a ladder of sample counts,
@@ -36,6 +40,9 @@ enum Command {
     Bench(bench::BenchArgs),
     /// List the plugins, or show one's parameters; generate the Lua API docs and editor types.
     Plugins(plugins::PluginsArgs),
+    /// Internal: run pipeline requests from stdin (used by watch and batch).
+    #[command(name = "__worker", hide = true)]
+    Worker(worker::WorkerArgs),
 }
 
 /// Options shared by every command that loads a scene.
@@ -98,42 +105,6 @@ impl FilmArgs {
     }
 }
 
-/// The output image: `-o`, else the scene's `film.output`, else `SCENE.png` in the current folder.
-pub fn output_path(
-    given: Option<&std::path::Path>,
-    film: Option<&std::path::Path>,
-    scene: &std::path::Path,
-) -> PathBuf {
-    given.or(film).map(PathBuf::from).unwrap_or_else(|| {
-        let stem = scene
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or("out".into());
-        PathBuf::from(format!("{stem}.png"))
-    })
-}
-
-/// An error and its causes, each shown once. A script error's message is complete (file, line,
-/// reason), so the raw Lua error and traceback beneath it are not shown.
-pub fn describe(e: &anyhow::Error) -> String {
-    let mut msg = String::new();
-    for cause in e.chain() {
-        let text = cause.to_string();
-        let is_script = cause.downcast_ref::<crate::script::ScriptError>().is_some();
-        if msg.contains(&text) {
-            continue;
-        }
-        if !msg.is_empty() {
-            msg.push_str(": ");
-        }
-        msg.push_str(&text);
-        if is_script {
-            break;
-        }
-    }
-    msg
-}
-
 /// Parses the arguments and runs the command; returns the process exit code.
 pub fn main() -> i32 {
     let cli = match Cli::try_parse() {
@@ -148,13 +119,16 @@ pub fn main() -> i32 {
         Command::Render(a) => render::run(a),
         Command::Brdf(a) => brdf::run(a),
         Command::Tabulate(a) => tabulate::run(a),
-        Command::Watch(a) => crate::watch::run(a),
+        Command::Watch(a) => watch::run(a),
         Command::Batch(a) => batch::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Plugins(a) => plugins::run(a),
+        Command::Worker(a) => worker::run(a),
     };
     match result {
         Ok(()) => 0,
+        // The reader of our output has gone (`lustre … | head -1`): end quietly.
+        Err(e) if crate::app::is_broken_pipe(&e) => 0,
         Err(e) => {
             eprintln!("lustre: {}", describe(&e));
             1

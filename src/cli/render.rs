@@ -1,11 +1,15 @@
 //! `lustre render`.
 
 use super::{FilmArgs, SceneArgs};
+use crate::app::output_path;
+use crate::app::pipeline::{self, Quiet, Request};
+use crate::app::session::Session;
 use crate::film::output::{self, Format};
 use crate::integrator::aov::Aov;
-use crate::render::{render, render_aovs, RenderOptions};
+use crate::render::{render_aovs, RenderOptions};
 use anyhow::{Context, Result};
 use std::path::PathBuf;
+use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 /// Arguments of `lustre render`.
@@ -36,16 +40,25 @@ pub struct RenderArgs {
     aov: Option<String>,
 }
 
-/// Runs `lustre render`.
+/// Runs `lustre render`: the pipeline in this process (a script that no hook can interrupt
+/// ends this one command, with the watchdog's message).
 pub fn run(a: RenderArgs) -> Result<()> {
     let t0 = Instant::now();
-    let extra = a.film.overrides();
     if let Some(out) = &a.output {
         Format::of(out)?;
     }
     let aovs = a.aov.as_deref().map(Aov::parse_list).transpose()?;
-    let loaded = crate::scene::load(&a.scene.scene, &a.scene.load_options(extra)?)?;
-    let out = super::output_path(
+    let mut overrides = a.scene.set.clone();
+    overrides.extend(a.film.overrides());
+    let req = Request {
+        seed: a.seed,
+        progress_bar: !a.quiet,
+        ..Request::new(&a.scene.scene, overrides).with_time_limit(a.scene.time_limit)
+    };
+    req.load_options()?;
+    let session = Session::new();
+    let (loaded, info) = pipeline::load(&session, &req, &mut Quiet)?;
+    let out = output_path(
         a.output.as_deref(),
         loaded.film.output.as_deref(),
         &a.scene.scene,
@@ -69,36 +82,19 @@ pub fn run(a: RenderArgs) -> Result<()> {
         pool = pool.num_threads(n);
     }
     let pool = pool.build().context("cannot start worker threads")?;
-    let opts = RenderOptions {
-        spp: loaded.film.spp,
-        seed: a.seed,
-        filter: loaded.film.filter,
-        progress: !a.quiet,
-    };
-    let exact_calls_before = crate::scene::exact::exact_calls();
-    crate::scene::exact::take_failures();
-    let t_render = Instant::now();
-    let (image, stats) = pool.install(|| {
-        render(
-            &loaded.scene,
-            &loaded.camera,
-            &loaded.integrator,
-            loaded.film.width,
-            loaded.film.height,
-            &opts,
-        )
-    });
-    let render_seconds = t_render.elapsed().as_secs_f64();
-    let exact_lua_calls = crate::scene::exact::exact_calls() - exact_calls_before;
-    // An exact-mode map that went over its time or memory limit fails the render (no image).
-    let exact_failure = || match crate::scene::exact::take_failures().into_iter().next() {
-        Some(e) => Err(anyhow::anyhow!("{e}")),
-        None => Ok(()),
-    };
-    exact_failure()?;
+    let never = AtomicBool::new(false);
+    let rendered = pool
+        .install(|| pipeline::render(&loaded, &req, &mut Quiet, &never))?
+        .context("the render was cancelled")?;
     let t_aov = Instant::now();
     let mut aov_files = Vec::new();
     if let Some(aovs) = &aovs {
+        let opts = RenderOptions {
+            spp: rendered.spp,
+            seed: a.seed,
+            filter: loaded.film.filter,
+            progress: !a.quiet,
+        };
         let images = pool.install(|| {
             render_aovs(
                 &loaded.scene,
@@ -109,7 +105,9 @@ pub fn run(a: RenderArgs) -> Result<()> {
                 aovs,
             )
         });
-        exact_failure()?;
+        if let Some(e) = crate::scene::exact::take_failures().into_iter().next() {
+            anyhow::bail!("{e}");
+        }
         for (aov, img) in aovs.iter().zip(images) {
             let path = aov_path(&out, aov.name());
             output::write(&img, &path)?;
@@ -117,7 +115,8 @@ pub fn run(a: RenderArgs) -> Result<()> {
         }
     }
     let aov_seconds = t_aov.elapsed().as_secs_f64();
-    output::write(&image, &out)?;
+    pipeline::write(&rendered.image, &out)?;
+    let stats = rendered.stats;
     if stats.nan_samples > 0 {
         eprintln!(
             "lustre: warning: dropped {} NaN/Inf samples",
@@ -125,14 +124,13 @@ pub fn run(a: RenderArgs) -> Result<()> {
         );
     }
     if let Some(path) = &a.stats {
-        let cache = crate::kirchhoff::cache::stats();
         let json = serde_json::json!({
             "seconds": {
-                "load": loaded.load_seconds,
-                "build": loaded.build_seconds,
-                "bake": loaded.bake_seconds,
-                "tabulate": cache.seconds,
-                "render": render_seconds,
+                "load": info.script_seconds,
+                "build": info.build_seconds,
+                "bake": info.bake_seconds,
+                "tabulate": info.tables.seconds,
+                "render": rendered.seconds,
                 "aov": aov_seconds,
                 "total": t0.elapsed().as_secs_f64(),
             },
@@ -140,18 +138,29 @@ pub fn run(a: RenderArgs) -> Result<()> {
             "rays": stats.rays,
             "nan_samples": stats.nan_samples,
             "frame_fallbacks": stats.frame_fallbacks,
-            "bake_lua_calls": loaded.bake_lua_calls,
-            "exact_lua_calls": exact_lua_calls,
-            "cache": { "hits": cache.hits, "misses": cache.misses, "rejected": cache.rejected },
+            "bake_lua_calls": info.bake_lua_calls,
+            "exact_lua_calls": rendered.exact_lua_calls,
+            "cache": { "hits": info.tables.reused, "misses": info.tables.computed, "rejected": info.tables.rejected },
             "width": loaded.film.width,
             "height": loaded.film.height,
-            "spp": loaded.film.spp,
+            "spp": rendered.spp,
             "threads": pool.current_num_threads(),
             "primitives": loaded.scene.geometry.primitive_count(),
             "output": out.display().to_string(),
             "aovs": aov_files,
         });
         write_atomic(path, &serde_json::to_string_pretty(&json)?)?;
+    }
+    if !a.quiet {
+        // The progress bar is gone (or never shown off a terminal): say what was written.
+        eprintln!(
+            "wrote {} ({}×{}, {} spp) in {:.2} s",
+            out.display(),
+            loaded.film.width,
+            loaded.film.height,
+            rendered.spp,
+            t0.elapsed().as_secs_f64()
+        );
     }
     Ok(())
 }

@@ -236,11 +236,19 @@ impl LuaContext {
     ) -> anyhow::Result<Vec<T>> {
         use rayon::prelude::*;
         let t0 = Instant::now();
+        // One deadline over the whole bake: the time limit bounds its total time.
+        let end = t0 + self.origin.time_limit;
+        let what = format!("the `{key_path}` bake");
         let uv = |i: usize, y: usize| {
             Vec2::new((i as f32 + 0.5) / res as f32, (y as f32 + 0.5) / res as f32)
         };
+        let on_scene_vm =
+            |g: &dyn Fn() -> anyhow::Result<()>| self.sandbox.with_deadline(end, &what, g);
         // The first texel on the scene's VM: a broken map fails fast, with its message.
-        eval(&self.sandbox, f, uv(0, 0))?;
+        let first = self
+            .sandbox
+            .with_deadline(end, &what, || eval(&self.sandbox, f, uv(0, 0)));
+        first?;
         let workers = ThreadFunction::new(self.origin_of(key_path));
         // After the first row that fails, the others are skipped and that row is redone first:
         // a map that loops forever somewhere must cost the time limit twice, not once per row.
@@ -253,10 +261,12 @@ impl LuaContext {
                 }
                 let row = workers
                     .with_uncounted(|sb, wf| {
-                        (0..res)
-                            .map(|x| eval(sb, wf, uv(x, y)))
-                            .collect::<anyhow::Result<Vec<T>>>()
-                            .ok()
+                        sb.with_deadline(end, &what, || {
+                            (0..res)
+                                .map(|x| eval(sb, wf, uv(x, y)))
+                                .collect::<anyhow::Result<Vec<T>>>()
+                                .ok()
+                        })
                     })
                     .flatten();
                 if row.is_none() {
@@ -267,18 +277,24 @@ impl LuaContext {
             .collect();
         let failed = first_failed.into_inner();
         if failed != usize::MAX {
-            for x in 0..res {
-                eval(&self.sandbox, f, uv(x, failed))?;
-            }
+            on_scene_vm(&|| {
+                for x in 0..res {
+                    eval(&self.sandbox, f, uv(x, failed))?;
+                }
+                Ok(())
+            })?;
         }
         let mut out = Vec::with_capacity(res * res);
         for (y, row) in rows.into_iter().enumerate() {
             match row {
                 Some(r) => out.extend(r),
                 None => {
-                    for x in 0..res {
-                        out.push(eval(&self.sandbox, f, uv(x, y))?);
-                    }
+                    let redo = self.sandbox.with_deadline(end, &what, || {
+                        (0..res)
+                            .map(|x| eval(&self.sandbox, f, uv(x, y)))
+                            .collect::<anyhow::Result<Vec<T>>>()
+                    });
+                    out.extend(redo?);
                 }
             }
         }

@@ -69,6 +69,12 @@ impl ScriptError {
         }
     }
 
+    /// The same error with another message (e.g. a corrected position).
+    pub fn with_message(mut self, message: String) -> Self {
+        self.message = message;
+        self
+    }
+
     /// The kind of failure.
     pub fn kind(&self) -> ErrorKind {
         self.kind

@@ -10,9 +10,16 @@
 //! a [`watchdog`] thread ends the process (status 1, with a message) when one overruns. The
 //! deadline is only armed while [`Deadline::arm`]'s guard lives; Lua code run outside it is not
 //! time-limited.
+//!
+//! So that the watchdog's message can name the file and line, the deadline carries *what* is
+//! running (`scene.lua`, or `` `shapes[1].frame_map` bake ``) and the last place Lua code was
+//! seen: the hook records it every [`HOOK_INTERVAL`] instructions, and the pattern functions
+//! (`string.find`, `match`, `gmatch`, `gsub`, the only library calls that can run for ever on
+//! small inputs) record their caller's line before they start ([`PATTERN_GUARD`]).
 
 use std::fmt;
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::RwLock;
 use std::sync::{Arc, Mutex, Once, Weak};
 use std::time::{Duration, Instant};
 
@@ -45,6 +52,10 @@ pub struct Deadline {
     at: AtomicU64,
     /// Time allowed per armed run.
     limit: Duration,
+    /// What the armed run is (`scene.lua`, `` `shapes[1].frame_map` bake ``), for messages.
+    what: Mutex<String>,
+    /// The last place Lua code was seen running (`scene.lua:12`), for the watchdog's message.
+    site: Mutex<Option<String>>,
 }
 
 impl Deadline {
@@ -54,6 +65,8 @@ impl Deadline {
             epoch: Instant::now(),
             at: AtomicU64::new(0),
             limit,
+            what: Mutex::new(String::new()),
+            site: Mutex::new(None),
         });
         watch(&d);
         d
@@ -82,7 +95,64 @@ impl Deadline {
         DeadlineGuard {
             deadline: self,
             prev,
+            prev_what: None,
         }
+    }
+
+    /// Arms the deadline at `end` (never later than an already armed one), e.g. one deadline
+    /// over a whole bake; `what` names the run in messages while it is armed.
+    pub fn arm_until(&self, end: Instant, what: &str) -> DeadlineGuard<'_> {
+        let at = end.saturating_duration_since(self.epoch);
+        let new = u64::try_from(at.as_nanos()).unwrap_or(u64::MAX).max(1);
+        let prev = self.at.load(Ordering::Relaxed);
+        let armed = if prev == 0 { new } else { prev.min(new) };
+        self.at.store(armed, Ordering::Relaxed);
+        let prev_what = Some(self.what());
+        self.set_what(what);
+        DeadlineGuard {
+            deadline: self,
+            prev,
+            prev_what,
+        }
+    }
+
+    /// Names what is running (for the watchdog's message).
+    pub fn set_what(&self, what: &str) {
+        let mut w = self.what.lock().unwrap_or_else(|e| e.into_inner());
+        if *w != what {
+            *w = what.to_string();
+        }
+        *self.site.lock().unwrap_or_else(|e| e.into_inner()) = None;
+    }
+
+    /// Records where Lua code is running (`file.lua:12`).
+    pub fn note_site(&self, site: String) {
+        *self.site.lock().unwrap_or_else(|e| e.into_inner()) = Some(site);
+    }
+
+    /// The last recorded place (`file.lua:12`), if any.
+    pub fn site(&self) -> Option<String> {
+        self.site.lock().unwrap_or_else(|e| e.into_inner()).clone()
+    }
+
+    /// What is running, as named by [`Deadline::arm_until`] or [`Deadline::set_what`].
+    pub fn what(&self) -> String {
+        self.what.lock().unwrap_or_else(|e| e.into_inner()).clone()
+    }
+
+    /// The watchdog's message for a call that overran this deadline and cannot be interrupted.
+    pub fn overrun_message(&self) -> String {
+        let what = self.what();
+        let place = self.site().unwrap_or_else(|| what.clone());
+        let during = if what.is_empty() || place.starts_with(&what) {
+            String::new()
+        } else {
+            format!(" (in {what})")
+        };
+        format!(
+            "{place}: script ran longer than {} (time limit){during} inside a single library call that cannot be interrupted (e.g. string.find with a pattern that backtracks without end)",
+            format_duration(self.limit)
+        )
     }
 
     /// True if a deadline is armed and has passed.
@@ -94,6 +164,26 @@ impl Deadline {
 
 /// Deadlines that may be armed, for the [`watchdog`].
 static WATCHED: Mutex<Vec<Weak<Deadline>>> = Mutex::new(Vec::new());
+
+/// How long past a deadline the watchdog waits before it ends the process (`None`: the
+/// default, ten times the limit and at least 10 s).
+static GRACE: RwLock<Option<Duration>> = RwLock::new(None);
+
+/// Sets how long the watchdog waits past an overdue deadline before it ends the process (at
+/// least the deadline's own limit). A worker process that can be restarted sets a short grace
+/// (the process is disposable: the script fails either way); `None` restores the default.
+pub fn set_watchdog_grace(grace: Option<Duration>) {
+    *GRACE.write().unwrap_or_else(|e| e.into_inner()) = grace;
+}
+
+/// The grace the watchdog gives a deadline with time limit `limit`.
+fn grace_for(limit: Duration) -> Duration {
+    GRACE
+        .read()
+        .unwrap_or_else(|e| e.into_inner())
+        .map(|g| g.max(limit))
+        .unwrap_or_else(|| (limit * 10).max(Duration::from_secs(10)))
+}
 
 fn watch(d: &Arc<Deadline>) {
     let mut w = WATCHED.lock().unwrap_or_else(|e| e.into_inner());
@@ -112,7 +202,8 @@ fn watch(d: &Arc<Deadline>) {
 /// backtracks exponentially, such as `("a*"):rep(30) .. "b"` on 40 `a`s) would hang the process.
 /// When an armed deadline has been overdue for ten times its limit (at least 10 s: the hook
 /// checks only every [`HOOK_INTERVAL`] instructions, and instructions that copy megabytes can
-/// make that seconds), the process prints a message and exits with status 1.
+/// make that seconds; see [`set_watchdog_grace`]), the process prints a message naming the
+/// file and line and the limit, and exits with status 1.
 fn watchdog() {
     loop {
         std::thread::sleep(Duration::from_millis(100));
@@ -123,13 +214,8 @@ fn watchdog() {
             .filter_map(Weak::upgrade)
             .collect();
         for d in list {
-            if d.overdue()
-                .is_some_and(|o| o > (d.limit * 10).max(Duration::from_secs(10)))
-            {
-                eprintln!(
-                    "lustre: a script ran longer than {} (time limit) inside a single library call that cannot be interrupted (e.g. string.find with a pattern that backtracks without end); exiting",
-                    format_duration(d.limit)
-                );
+            if d.overdue().is_some_and(|o| o > grace_for(d.limit)) {
+                eprintln!("lustre: {}; exiting", d.overrun_message());
                 std::process::exit(1);
             }
         }
@@ -142,11 +228,16 @@ pub struct DeadlineGuard<'a> {
     deadline: &'a Deadline,
     /// Its value before arming.
     prev: u64,
+    /// What was running before [`Deadline::arm_until`] named another run.
+    prev_what: Option<String>,
 }
 
 impl Drop for DeadlineGuard<'_> {
     fn drop(&mut self) {
         self.deadline.at.store(self.prev, Ordering::Relaxed);
+        if let Some(w) = self.prev_what.take() {
+            *self.deadline.what.lock().unwrap_or_else(|e| e.into_inner()) = w;
+        }
     }
 }
 
@@ -181,6 +272,30 @@ setmetatable = function(t, mt)
 end
 "#;
 
+/// The chunk name of [`PATTERN_GUARD`]: errors the pattern functions raise carry it as their
+/// position, which [`fix_pattern_position`] replaces by the caller's.
+pub const PATTERN_CHUNK: &str = "lustre strings";
+
+/// Wraps the pattern functions so that each records its caller's line (through `note`) before
+/// the one C call that no hook can interrupt.
+pub const PATTERN_GUARD: &str = r#"
+local note = ...
+local find, match, gmatch, gsub = string.find, string.match, string.gmatch, string.gsub
+string.find = function(...) note() return find(...) end
+string.match = function(...) note() return match(...) end
+string.gmatch = function(...) note() return gmatch(...) end
+string.gsub = function(...) note() return gsub(...) end
+"#;
+
+/// Replaces the position of [`PATTERN_GUARD`] at the start of an error message
+/// (`lustre strings:4: malformed pattern`) by the caller's line recorded in `deadline`.
+pub fn fix_pattern_position(message: &str, deadline: &Deadline) -> Option<String> {
+    let rest = message.strip_prefix(PATTERN_CHUNK)?.strip_prefix(':')?;
+    let (line, tail) = rest.split_once(':')?;
+    line.parse::<u32>().ok()?;
+    Some(format!("{}:{tail}", deadline.site()?))
+}
+
 /// Installs the instruction-count hook that enforces `deadline` on every thread of `lua`, and
 /// the guards that keep `pcall` and friends from catching a time-limit error.
 pub fn install(lua: &Lua, deadline: Arc<Deadline>) -> mlua::Result<()> {
@@ -189,21 +304,54 @@ pub fn install(lua: &Lua, deadline: Arc<Deadline>) -> mlua::Result<()> {
     lua.load(CATCH_GUARD)
         .set_name("=lustre limits")
         .call::<()>(expired)?;
+    let d = deadline.clone();
+    let note = lua.create_function(move |lua, ()| {
+        // Level 1 is the wrapper in PATTERN_GUARD; level 2 its caller.
+        let site = lua.inspect_stack(2, |dbg| {
+            let src = dbg.source().short_src.map(|s| s.into_owned())?;
+            Some(match dbg.current_line() {
+                Some(l) => format!("{src}:{l}"),
+                None => src,
+            })
+        });
+        if let Some(Some(site)) = site {
+            d.note_site(site);
+        }
+        Ok(())
+    })?;
+    lua.load(PATTERN_GUARD)
+        .set_name(format!("={PATTERN_CHUNK}"))
+        .call::<()>(note)?;
     let triggers = HookTriggers::new().every_nth_instruction(HOOK_INTERVAL);
     lua.set_global_hook(triggers, move |_lua, debug| {
+        let src = debug.source().short_src.map(|s| s.into_owned());
+        let line = debug.current_line();
         if !deadline.expired() {
+            if let Some(s) = src.filter(|s| !s.starts_with("lustre ")) {
+                deadline.note_site(match line {
+                    Some(l) => format!("{s}:{l}"),
+                    None => s,
+                });
+            }
             return Ok(VmState::Continue);
         }
-        let src = debug.source().short_src.map(|s| s.into_owned());
-        let place = match (src, debug.current_line()) {
+        let place = match (src, line) {
             (Some(s), Some(line)) => format!("{s}:{line}: "),
             (Some(s), None) => format!("{s}: "),
             _ => String::new(),
         };
-        let message = format!(
-            "{place}script ran longer than {} (time limit; an endless loop?)",
-            format_duration(deadline.limit())
-        );
+        let what = deadline.what();
+        let message = if what.ends_with(" bake") {
+            format!(
+                "{place}script ran longer than {} (time limit of {what}, over all its calls; an endless loop or too slow a map?)",
+                format_duration(deadline.limit())
+            )
+        } else {
+            format!(
+                "{place}script ran longer than {} (time limit; an endless loop?)",
+                format_duration(deadline.limit())
+            )
+        };
         Err(mlua::Error::external(TimeLimitExceeded { message }))
     })
 }

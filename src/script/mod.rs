@@ -94,6 +94,7 @@ impl Sandbox {
             )
         })?;
         lock(&self.modules).loading.push(canon);
+        self.deadline.set_what(&shown);
         let result = self.with_time_limit(|| {
             self.lua
                 .load(require::skip_shebang(src))
@@ -135,9 +136,25 @@ impl Sandbox {
         f()
     }
 
+    /// Runs `f` with the deadline armed at `end` at the latest (one deadline over many calls,
+    /// e.g. a whole bake); `what` names the run in time-limit messages.
+    pub fn with_deadline<R>(
+        &self,
+        end: std::time::Instant,
+        what: &str,
+        f: impl FnOnce() -> R,
+    ) -> R {
+        let _armed = self.deadline.arm_until(end, what);
+        f()
+    }
+
     /// Converts a Lua error raised while running `script` into a user-facing [`ScriptError`].
     pub fn error(&self, err: mlua::Error, script: &str) -> ScriptError {
-        ScriptError::from_lua(err, script, self.opts.memory_limit)
+        let e = ScriptError::from_lua(err, script, self.opts.memory_limit);
+        match limits::fix_pattern_position(e.message(), &self.deadline) {
+            Some(m) => e.with_message(m),
+            None => e,
+        }
     }
 
     /// The underlying Lua state.

@@ -16,6 +16,12 @@
 //! 4 × 4 block: the fast first look), `pass 3: 4/16 spp in 0.21 s`, `done: 16 spp in 0.9 s`,
 //! `error: scene.lua:3: …`.
 //!
+//! The scene runs in a [`Worker`] process, which keeps one session (so reloads stay
+//! incremental) and is cancelled when a new save arrives. A script that no hook can interrupt
+//! ends the worker, not the watch: its message (naming the file, line and limit) is shown in
+//! the terminal and on the page, the last image stays, and a fresh worker takes the next save.
+//! Exact-mode maps that go over their limits while rendering are reported the same way.
+//!
 //! Reloads rebuild only what changed ([`crate::scene::reuse`]): meshes with their BVHs, baked
 //! frame maps, materials and the top-level BVH are kept by content hash between reloads, so a
 //! camera edit rebuilds nothing, a frame-map edit re-bakes that map alone, a material edit
@@ -26,221 +32,44 @@
 pub mod serve;
 pub mod tev;
 
-use crate::cli::{describe, FilmArgs, SceneArgs};
+use crate::app::pipeline::Request;
+use crate::app::protocol::{FromWorker, Job, ToWorker};
+use crate::app::worker::{Heard, Worker};
+use crate::app::{describe, output_path};
 use crate::film::output::{self, Format};
-use crate::render::{render_samples, RenderOptions};
-use crate::scene::reuse::Reuse;
-use crate::scene::{load_with, Loaded};
 use anyhow::{Context, Result};
 use notify::{RecursiveMode, Watcher};
-use std::collections::HashSet;
-use std::io::Write;
+use std::collections::{HashSet, VecDeque};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-/// Arguments of `lustre watch`.
-#[derive(clap::Args, Debug)]
-pub struct WatchArgs {
-    #[command(flatten)]
-    scene: SceneArgs,
-    /// Output image (.png or .exr), rewritten after every pass; default: film.output, else
-    /// SCENE.png.
-    #[arg(short, long)]
-    output: Option<PathBuf>,
-    #[command(flatten)]
-    film: FilmArgs,
+/// How to watch.
+#[derive(Clone, Debug)]
+pub struct Options {
+    /// The scene file.
+    pub scene: PathBuf,
+    /// `key.path=value` overrides (`--set`, then `--spp`, `--width`, `--height`).
+    pub overrides: Vec<String>,
+    /// Time limit of the scene script, in seconds.
+    pub time_limit: f64,
+    /// Output image (`-o`); default: film.output, else SCENE.png.
+    pub output: Option<PathBuf>,
     /// Seed of the sample streams.
-    #[arg(long, default_value_t = 0)]
-    seed: u64,
-    /// Serve a live preview page at this address (a bare port binds 127.0.0.1).
-    #[arg(long, value_name = "ADDR")]
-    serve: Option<String>,
-    /// Also send every pass to the tev viewer listening at this address (`HOST:PORT`; a bare
-    /// port means 127.0.0.1; tev listens on 127.0.0.1:14158 by default).
-    #[arg(long, value_name = "ADDR")]
-    tev: Option<String>,
-    /// Quiet period after a change before reloading, in milliseconds (editors write in bursts).
-    #[arg(long, default_value_t = 20)]
-    debounce_ms: u64,
+    pub seed: u64,
+    /// Serve a live preview page at this address.
+    pub serve: Option<String>,
+    /// Send every pass to tev at this address.
+    pub tev: Option<String>,
+    /// Quiet period after a change before reloading.
+    pub debounce: Duration,
 }
 
-/// A render in progress on its own thread.
-struct Job {
-    cancel: Arc<AtomicBool>,
-    handle: std::thread::JoinHandle<()>,
-}
-
-impl Job {
-    fn stop(self) {
-        self.cancel.store(true, Ordering::Relaxed);
-        let _ = self.handle.join();
-    }
-}
-
-/// Prints one progress line and flushes (stdout may be a pipe).
-fn say(line: &str) {
-    let mut out = std::io::stdout().lock();
-    let _ = writeln!(out, "{line}");
-    let _ = out.flush();
-}
-
-/// Renders `loaded` in passes of 1, 1, 2, 4, … samples per pixel until `spp`, writing the running
-/// average to `out` after each pass.
-fn progressive(
-    loaded: Arc<Loaded>,
-    out: PathBuf,
-    seed: u64,
-    cancel: Arc<AtomicBool>,
-    live: Option<serve::Shared>,
-    tev: Option<Arc<std::sync::Mutex<tev::Tev>>>,
-) {
-    let publish = |img: &crate::film::Image, pass: u32, spp: u32, secs: f64| {
-        if let Some(t) = &tev {
-            if let Some(w) = t.lock().unwrap_or_else(|e| e.into_inner()).send(img) {
-                say(&w);
-            }
-        }
-        if let Some(live) = &live {
-            if let Ok(png) = output::png_bytes(img) {
-                serve::update(live, |p| {
-                    p.png = png;
-                    p.pass = pass;
-                    p.spp = spp;
-                    p.total_spp = loaded.film.spp.max(1);
-                    p.seconds = secs;
-                    p.error = None;
-                });
-            }
-        }
-    };
-    let t0 = Instant::now();
-    let (w, h) = (loaded.film.width, loaded.film.height);
-    let total = loaded.film.spp.max(1);
-    let opts = RenderOptions {
-        spp: total,
-        seed,
-        filter: loaded.film.filter,
-        progress: false,
-    };
-    // A fast first look: one sample per 4 × 4 block of pixels, shown blocky.
-    if let Some(img) = preview(&loaded, 4, seed, &cancel) {
-        publish(&img, 0, 0, t0.elapsed().as_secs_f64());
-        if output::write(&img, &out).is_ok() {
-            say(&format!(
-                "preview in {:.0} ms",
-                t0.elapsed().as_secs_f64() * 1e3
-            ));
-        }
-    }
-    let mut sum: Option<crate::film::Image> = None;
-    let (mut done, mut pass, mut nans) = (0u32, 0u32, 0u64);
-    while done < total {
-        let n = if done == 0 { 1 } else { done.min(total - done) };
-        let Some((part, stats)) = render_samples(
-            &loaded.scene,
-            &loaded.camera,
-            &loaded.integrator,
-            (w, h),
-            &opts,
-            done..done + n,
-            &cancel,
-        ) else {
-            return;
-        };
-        nans += stats.nan_samples;
-        done += n;
-        pass += 1;
-        let acc = match sum.take() {
-            None => part,
-            Some(mut s) => {
-                s.pixels
-                    .iter_mut()
-                    .zip(&part.pixels)
-                    .for_each(|(a, b)| *a += *b);
-                s
-            }
-        };
-        let mut avg = acc.clone();
-        let inv = 1.0 / done as f32;
-        avg.pixels.iter_mut().for_each(|p| *p *= inv);
-        sum = Some(acc);
-        if cancel.load(Ordering::Relaxed) {
-            return;
-        }
-        publish(&avg, pass, done, t0.elapsed().as_secs_f64());
-        if let Err(e) = output::write(&avg, &out) {
-            say(&format!("error: {}", describe(&e)));
-            return;
-        }
-        say(&format!(
-            "pass {pass}: {done}/{total} spp in {:.3} s",
-            t0.elapsed().as_secs_f64()
-        ));
-    }
-    if nans > 0 {
-        say(&format!("warning: dropped {nans} NaN/Inf samples"));
-    }
-    say(&format!(
-        "done: {total} spp in {:.3} s",
-        t0.elapsed().as_secs_f64()
-    ));
-}
-
-/// One sample at the centre of every `block` × `block` block of pixels, replicated over the block;
-/// `None` if cancelled.
-fn preview(
-    loaded: &Loaded,
-    block: u32,
-    seed: u64,
-    cancel: &AtomicBool,
-) -> Option<crate::film::Image> {
-    use rayon::prelude::*;
-    let (w, h) = (loaded.film.width, loaded.film.height);
-    let (bw, bh) = (w.div_ceil(block), h.div_ceil(block));
-    let rows: Vec<Option<Vec<crate::math::Rgb>>> = (0..bh)
-        .into_par_iter()
-        .map(|by| {
-            if cancel.load(Ordering::Relaxed) {
-                return None;
-            }
-            let mut c = crate::integrator::Counters::default();
-            Some(
-                (0..bw)
-                    .map(|bx| {
-                        let (x, y) = ((bx * block).min(w - 1), (by * block).min(h - 1));
-                        let mut sampler = crate::math::sampler::Sampler::new(seed, x, y, 0);
-                        let _ = sampler.next_2d();
-                        let film = crate::math::Vec2::new(
-                            (bx * block) as f32 + block as f32 * 0.5,
-                            (by * block) as f32 + block as f32 * 0.5,
-                        );
-                        let l = loaded.integrator.li(
-                            &loaded.scene,
-                            loaded.camera.ray(film),
-                            &mut sampler,
-                            &mut c,
-                        );
-                        if l.is_finite() {
-                            l.max(crate::math::Rgb::ZERO)
-                        } else {
-                            crate::math::Rgb::ZERO
-                        }
-                    })
-                    .collect(),
-            )
-        })
-        .collect();
-    let rows: Vec<Vec<crate::math::Rgb>> = rows.into_iter().collect::<Option<_>>()?;
-    let mut img = crate::film::Image::new(w, h);
-    for y in 0..h {
-        for x in 0..w {
-            img.pixels[(y * w + x) as usize] = rows[(y / block) as usize][(x / block) as usize];
-        }
-    }
-    Some(img)
+/// Prints one progress line and flushes (stdout may be a pipe; a closed one ends the watch).
+fn say(line: &str) -> Result<()> {
+    crate::app::say(line)?;
+    Ok(())
 }
 
 /// The canonical form of a path (or the path itself if it does not exist).
@@ -248,18 +77,200 @@ fn canonical(p: &Path) -> PathBuf {
     std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf())
 }
 
+/// What the supervisor waits for.
+enum Input {
+    /// A file changed.
+    Changed(PathBuf),
+    /// The worker with this serial said something (or died).
+    Worker(u64, Heard),
+}
+
+/// The watch's state between events.
+struct Supervisor {
+    opts: Options,
+    worker: Worker,
+    tx: mpsc::Sender<Input>,
+    /// Requests sent to the current worker and not finished, oldest first.
+    open: VecDeque<u64>,
+    /// The id of the newest request.
+    latest: u64,
+    /// Where passes go (from the latest load).
+    out: Option<PathBuf>,
+    last_good: bool,
+    deps: HashSet<PathBuf>,
+    live: Option<serve::Shared>,
+    tev: Option<Arc<std::sync::Mutex<tev::Tev>>>,
+}
+
+impl Supervisor {
+    fn start_worker(tx: &mpsc::Sender<Input>, serial: u64) -> Result<Worker> {
+        let tx = tx.clone();
+        Worker::start(None, serial, move |s, h| {
+            let _ = tx.send(Input::Worker(s, h));
+        })
+    }
+
+    /// Sends a new request (cancelling the ones before it).
+    fn reload(&mut self) {
+        if let Some(&id) = self.open.back() {
+            self.worker.send(&ToWorker::Cancel(id));
+        }
+        self.latest += 1;
+        self.submit(self.latest);
+    }
+
+    fn submit(&mut self, id: u64) {
+        let request = Request {
+            scene: self.opts.scene.clone(),
+            overrides: self.opts.overrides.clone(),
+            time_limit: self.opts.time_limit,
+            seed: self.opts.seed,
+            spp: None,
+            progressive: true,
+            progress_bar: false,
+        };
+        self.open.push_back(id);
+        // A worker that is gone reports its death, which resends the newest request.
+        self.worker.send(&ToWorker::Run(Job {
+            id,
+            request,
+            output: None,
+            images: true,
+        }));
+    }
+
+    /// Shows an error of the newest request in the terminal and on the page.
+    fn error(&mut self, msg: &str) -> Result<()> {
+        // Publish before printing: whoever reads the line may look at the page next.
+        if let Some(live) = &self.live {
+            serve::update(live, |p| p.error = Some(msg.to_string()));
+        }
+        say(&format!("error: {msg}"))?;
+        if self.last_good {
+            say("keeping the last good image; fix the scene and save again")?;
+        }
+        Ok(())
+    }
+
+    fn close(&mut self, id: u64) {
+        self.open.retain(|&i| i != id);
+    }
+
+    fn message(&mut self, msg: FromWorker, image: Option<crate::film::Image>) -> Result<()> {
+        let current = msg.id() == self.latest;
+        match msg {
+            FromWorker::Loaded { info, .. } => {
+                self.deps = info.dependencies.iter().map(|d| canonical(d)).collect();
+                self.deps.insert(canonical(&self.opts.scene));
+                say(&info.line())?;
+                if let Some(live) = &self.live {
+                    let (r, ms) = (info.rebuild.clone(), info.seconds * 1e3);
+                    serve::update(live, |p| {
+                        p.reload = Some(r);
+                        p.reload_ms = ms;
+                    });
+                }
+                say(&info.rebuild_line)?;
+                self.out = Some(output_path(
+                    self.opts.output.as_deref(),
+                    info.film.output.as_deref(),
+                    &self.opts.scene,
+                ));
+                self.last_good = true;
+            }
+            FromWorker::Pass {
+                pass,
+                spp,
+                total_spp,
+                seconds,
+                ..
+            } => {
+                let (Some(img), Some(out), true) = (image, self.out.clone(), current) else {
+                    return Ok(());
+                };
+                if let Some(t) = &self.tev {
+                    if let Some(w) = t.lock().unwrap_or_else(|e| e.into_inner()).send(&img) {
+                        say(&w)?;
+                    }
+                }
+                if let Some(live) = &self.live {
+                    if let Ok(png) = output::png_bytes(&img) {
+                        serve::update(live, |p| {
+                            p.png = png;
+                            p.pass = pass;
+                            p.spp = spp;
+                            p.total_spp = total_spp;
+                            p.seconds = seconds;
+                            p.error = None;
+                        });
+                    }
+                }
+                if let Err(e) = output::write(&img, &out) {
+                    return say(&format!("error: {}", describe(&e)));
+                }
+                if pass == 0 {
+                    say(&format!("preview in {:.0} ms", seconds * 1e3))?;
+                } else {
+                    say(&format!(
+                        "pass {pass}: {spp}/{total_spp} spp in {seconds:.3} s"
+                    ))?;
+                }
+            }
+            FromWorker::Done { id, record, .. } => {
+                self.close(id);
+                if current {
+                    let nans = record["nan_samples"].as_u64().unwrap_or(0);
+                    if nans > 0 {
+                        say(&format!("warning: dropped {nans} NaN/Inf samples"))?;
+                    }
+                    say(&format!(
+                        "done: {} spp in {:.3} s",
+                        record["spp"].as_u64().unwrap_or(0),
+                        record["seconds"]["render"].as_f64().unwrap_or(0.0)
+                    ))?;
+                }
+            }
+            FromWorker::Error { id, message } => {
+                self.close(id);
+                self.error(&message)?;
+            }
+            FromWorker::Cancelled { id } => self.close(id),
+        }
+        Ok(())
+    }
+
+    /// The worker ended: the request it was on failed with `why`; a fresh worker takes the
+    /// newest request if that one is still waiting.
+    fn died(&mut self, why: &str) -> Result<()> {
+        let culprit = self.open.pop_front();
+        if culprit.is_some() {
+            self.error(why)?;
+        }
+        let resend = self.open.back().copied().filter(|&id| id == self.latest);
+        self.open.clear();
+        let serial = self.worker.serial + 1;
+        self.worker = Self::start_worker(&self.tx, serial)?;
+        if let Some(id) = resend {
+            self.submit(id);
+        }
+        Ok(())
+    }
+}
+
 /// Runs `lustre watch` (until interrupted).
-pub fn run(a: WatchArgs) -> Result<()> {
-    let extra = a.film.overrides();
-    let opts = a.scene.load_options(extra)?;
-    if let Some(out) = &a.output {
+pub fn run(opts: Options) -> Result<()> {
+    if let Some(out) = &opts.output {
         Format::of(out)?;
     }
-    let scene_path = a.scene.scene.clone();
+    Request::new(&opts.scene, vec![])
+        .with_time_limit(opts.time_limit)
+        .load_options()?;
+    let scene_path = opts.scene.clone();
     if !scene_path.is_file() {
         anyhow::bail!("{}: scene file not found", scene_path.display());
     }
-    let (tx, rx) = mpsc::channel::<PathBuf>();
+    let (tx, rx) = mpsc::channel::<Input>();
+    let files = tx.clone();
     let mut watcher = notify::recommended_watcher(move |res: notify::Result<notify::Event>| {
         if let Ok(ev) = res {
             // Reading a file (as every reload does) is an access event: only changes count.
@@ -270,117 +281,86 @@ pub fn run(a: WatchArgs) -> Result<()> {
                 return;
             }
             for p in ev.paths {
-                let _ = tx.send(p);
+                let _ = files.send(Input::Changed(p));
             }
         }
     })
     .context("cannot start watching files")?;
-    let mut watched_dirs: HashSet<PathBuf> = HashSet::new();
-    let mut deps: HashSet<PathBuf> = HashSet::from([canonical(&scene_path)]);
-    let mut job: Option<Job> = None;
-    let mut last_good = false;
-    let reuse = Reuse::new();
-    let tev = a.tev.as_deref().map(|addr| {
+    let tev = opts.tev.as_deref().map(|addr| {
         let name = scene_path.display().to_string();
         Arc::new(std::sync::Mutex::new(tev::Tev::new(addr, &name)))
     });
-    let live: Option<serve::Shared> = match &a.serve {
+    let live: Option<serve::Shared> = match &opts.serve {
         None => None,
         Some(spec) => {
             let shared: serve::Shared = Default::default();
             serve::update(&shared, |p| p.scene = scene_path.display().to_string());
             let bound = serve::start(&serve::address(spec), shared.clone())?;
-            say(&format!("serving the preview at http://{bound}/"));
+            say(&format!("serving the preview at http://{bound}/"))?;
             Some(shared)
         }
     };
+    let debounce = opts.debounce;
+    let mut sup = Supervisor {
+        worker: Supervisor::start_worker(&tx, 1)?,
+        tx,
+        opts,
+        open: VecDeque::new(),
+        latest: 0,
+        out: None,
+        last_good: false,
+        deps: HashSet::from([canonical(&scene_path)]),
+        live,
+        tev,
+    };
+    sup.reload();
+    let mut watched_dirs: HashSet<PathBuf> = HashSet::new();
+    let mut reload_at: Option<Instant> = None;
     loop {
-        // (Re)load.
-        let t0 = Instant::now();
-        let before = crate::kirchhoff::cache::stats();
-        match load_with(&scene_path, &opts, &reuse) {
-            Ok(loaded) => {
-                deps = loaded.dependencies.iter().map(|d| canonical(d)).collect();
-                deps.insert(canonical(&scene_path));
-                let after = crate::kirchhoff::cache::stats();
-                say(&format!(
-                    "loaded in {:.0} ms (script {:.0} ms, build {:.0} ms; tables: {} computed in {:.2} s, {} reused; maps: {} Lua calls baked in {:.0} ms)",
-                    t0.elapsed().as_secs_f64() * 1e3,
-                    loaded.load_seconds * 1e3,
-                    loaded.build_seconds * 1e3,
-                    after.misses - before.misses,
-                    after.seconds - before.seconds,
-                    after.hits - before.hits,
-                    loaded.bake_lua_calls,
-                    loaded.bake_seconds * 1e3,
-                ));
-                if let Some(live) = &live {
-                    let (r, ms) = (loaded.rebuild.clone(), t0.elapsed().as_secs_f64() * 1e3);
-                    serve::update(live, |p| {
-                        p.reload = Some(r);
-                        p.reload_ms = ms;
-                    });
-                }
-                say(&loaded.rebuild.line());
-                let out = crate::cli::output_path(
-                    a.output.as_deref(),
-                    loaded.film.output.as_deref(),
-                    &scene_path,
-                );
-                if let Some(j) = job.take() {
-                    j.stop();
-                }
-                let cancel = Arc::new(AtomicBool::new(false));
-                let loaded = Arc::new(loaded);
-                let c = cancel.clone();
-                let seed = a.seed;
-                let (l2, t2) = (live.clone(), tev.clone());
-                let handle = std::thread::spawn(move || progressive(loaded, out, seed, c, l2, t2));
-                job = Some(Job { cancel, handle });
-                last_good = true;
-            }
-            Err(e) => {
-                let msg = describe(&e);
-                // Publish before printing: whoever reads the line may look at the page next.
-                if let Some(live) = &live {
-                    serve::update(live, |p| p.error = Some(msg.clone()));
-                }
-                say(&format!("error: {msg}"));
-                if last_good {
-                    say("keeping the last good image; fix the scene and save again");
-                }
-            }
-        }
         // Watch the folders of every dependency (files can be replaced by rename).
-        for d in &deps {
+        for d in &sup.deps {
             if let Some(dir) = d.parent() {
                 if watched_dirs.insert(dir.to_path_buf()) {
                     if let Err(e) = watcher.watch(dir, RecursiveMode::NonRecursive) {
-                        say(&format!("warning: cannot watch {}: {e}", dir.display()));
+                        say(&format!("warning: cannot watch {}: {e}", dir.display()))?;
                     }
                 }
             }
         }
-        // Wait for a change to a dependency (or any Lua file next to one: a new module).
-        let relevant = |p: &Path| {
-            let c = canonical(p);
-            deps.contains(&c)
-                || (p.extension().is_some_and(|e| e == "lua")
-                    && c.parent().is_some_and(|d| watched_dirs.contains(d)))
-        };
-        loop {
-            let p = match rx.recv() {
-                Ok(p) => p,
+        let input = match reload_at {
+            Some(at) => match rx.recv_timeout(at.saturating_duration_since(Instant::now())) {
+                Ok(i) => Some(i),
+                Err(mpsc::RecvTimeoutError::Timeout) => None,
+                Err(mpsc::RecvTimeoutError::Disconnected) => return Ok(()),
+            },
+            None => match rx.recv() {
+                Ok(i) => Some(i),
                 Err(_) => return Ok(()),
-            };
-            if relevant(&p) {
-                break;
+            },
+        };
+        match input {
+            // The burst of changes is over: reload.
+            None => {
+                reload_at = None;
+                sup.reload();
             }
+            Some(Input::Changed(p)) => {
+                // A change to a dependency (or any Lua file next to one: a new module); the
+                // burst an editor writes is debounced.
+                let c = canonical(&p);
+                let relevant = sup.deps.contains(&c)
+                    || (p.extension().is_some_and(|e| e == "lua")
+                        && c.parent().is_some_and(|d| watched_dirs.contains(d)));
+                if relevant || reload_at.is_some() {
+                    reload_at = Some(Instant::now() + debounce);
+                }
+            }
+            Some(Input::Worker(serial, heard)) if serial == sup.worker.serial => match heard {
+                Heard::Message(msg, image) => sup.message(msg, image)?,
+                Heard::Died(why) => sup.died(&why)?,
+            },
+            // A worker that was replaced.
+            Some(Input::Worker(..)) => {}
         }
-        // Debounce: wait until the burst is over.
-        while rx
-            .recv_timeout(Duration::from_millis(a.debounce_ms))
-            .is_ok()
-        {}
     }
 }

@@ -29,7 +29,7 @@ pub struct Preview {
     /// The scene file.
     pub scene: String,
     /// What the last good reload rebuilt and reused, with timings.
-    pub reload: Option<crate::scene::reuse::RebuildReport>,
+    pub reload: Option<serde_json::Value>,
     /// Milliseconds the last good reload took.
     pub reload_ms: f64,
 }
