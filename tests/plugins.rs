@@ -4,9 +4,9 @@
 
 mod common;
 use common::write;
-use lustre::plugin::catalog::{self, Section};
-use lustre::plugin::{doc, Bound, Default, Info, Kind, Param, Range, Type};
-use lustre::scene::{load, LoadOptions};
+use lustre::docs::catalog::{self, Section};
+use lustre::load::{load, LoadOptions};
+use lustre::params::{doc, Bound, Default, Info, Kind, Param, Range, Type};
 use std::collections::BTreeSet;
 use std::process::Command;
 
@@ -197,7 +197,7 @@ fn source_headers_list_every_declared_parameter_with_its_default() {
             declared_in_file
                 .entry(common_source(s.kind))
                 .or_default()
-                .extend(lustre::scene::shapes::ENTRY_KEYS.iter().map(|q| q.name));
+                .extend(lustre::load::shapes::ENTRY_KEYS.iter().map(|q| q.name));
         }
         let common = common_source(s.kind);
         if !common.is_empty() {
@@ -316,7 +316,7 @@ fn out_of_range_values_are_errors_that_quote_the_meaning_and_range() {
                 }
                 Err(e) => format!("{e:#}"),
             };
-            let shown = lustre::scene::value::show_number(bad);
+            let shown = lustre::params::value::show_number(bad);
             let expected = format!("scene.lua: {key}: {}; got {shown}", param.expects());
             let alternative = combined
                 .iter()

@@ -10,7 +10,7 @@
 use super::session::{LoadInfo, Session};
 use crate::film::{output, Image};
 use crate::render::{render_samples, RenderOptions, RenderStats};
-use crate::scene::{LoadOptions, Loaded};
+use crate::load::{LoadOptions, Loaded};
 use anyhow::{anyhow, Result};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -125,7 +125,7 @@ pub fn load(session: &Session, req: &Request, sink: &mut dyn Sink) -> Result<(Lo
 
 /// The first exact-mode limit failure since the last call, as an error.
 fn exact_failure() -> Result<()> {
-    match crate::scene::exact::take_failures().into_iter().next() {
+    match crate::params::lua_fn::take_failures().into_iter().next() {
         Some(e) => Err(anyhow!("{e}")),
         None => Ok(()),
     }
@@ -145,8 +145,8 @@ pub fn render(
         filter: loaded.film.filter,
         progress: req.progress_bar,
     };
-    let exact0 = crate::scene::exact::exact_calls();
-    crate::scene::exact::take_failures();
+    let exact0 = crate::params::lua_fn::exact_calls();
+    crate::params::lua_fn::take_failures();
     let t0 = Instant::now();
     let (w, h) = (loaded.film.width, loaded.film.height);
     let rendered = |image, stats| Rendered {
@@ -154,7 +154,7 @@ pub fn render(
         stats,
         spp,
         seconds: t0.elapsed().as_secs_f64(),
-        exact_lua_calls: crate::scene::exact::exact_calls() - exact0,
+        exact_lua_calls: crate::params::lua_fn::exact_calls() - exact0,
     };
     if !req.progressive {
         let Some((mut image, stats)) = render_samples(

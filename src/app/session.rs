@@ -7,8 +7,8 @@
 //! them into per-load counts by reading them around its own load (one load runs at a time in a
 //! session's process), so callers never see the process totals.
 
-use crate::scene::reuse::Reuse;
-use crate::scene::{LoadOptions, Loaded};
+use crate::load::reuse::Reuse;
+use crate::load::{LoadOptions, Loaded};
 use anyhow::Result;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -112,7 +112,7 @@ impl Session {
     pub fn load(&self, scene: &Path, opts: &LoadOptions) -> Result<(Loaded, LoadInfo)> {
         let t0 = Instant::now();
         let c0 = crate::kirchhoff::cache::stats();
-        let loaded = crate::scene::load_with(scene, opts, &self.reuse)?;
+        let loaded = crate::load::load_with(scene, opts, &self.reuse)?;
         let c1 = crate::kirchhoff::cache::stats();
         let info = LoadInfo {
             seconds: t0.elapsed().as_secs_f64(),

@@ -7,9 +7,10 @@
 use super::{same_hemisphere_up, Brdf, BrdfRef, BrdfSample};
 use crate::math::sampling::{cosine_hemisphere, cosine_hemisphere_pdf};
 use crate::math::{Rgb, Vec2, Vec3, INV_PI};
-use crate::plugin::{Entry, Param};
-use crate::scene::params::Params;
+use crate::params::Params;
+use crate::params::{Entry, Param};
 use crate::texture::Texture;
+use crate::texture::TextureParams;
 use anyhow::Result;
 use std::sync::Arc;
 

@@ -11,7 +11,7 @@ use super::{FilmArgs, SceneArgs};
 use crate::app::pipeline::{self, Quiet, Request};
 use crate::app::session::Session;
 use crate::film::{output, Image};
-use crate::scene::LoadOptions;
+use crate::load::LoadOptions;
 use anyhow::{anyhow, bail, Context, Result};
 use sha2::{Digest, Sha256};
 use std::io::Write;

@@ -3,7 +3,7 @@
 use super::SceneArgs;
 use crate::math::sampler::Sampler;
 use crate::math::{Vec2, Vec3};
-use crate::plugin::suggest;
+use crate::params::suggest;
 use anyhow::{anyhow, bail, Result};
 use std::io::{BufRead, Write};
 
@@ -74,7 +74,7 @@ fn finite(x: f32) -> f64 {
 
 /// Runs `lustre brdf`.
 pub fn run(a: BrdfArgs) -> Result<()> {
-    let loaded = crate::scene::load(&a.scene.scene, &a.scene.load_options(vec![])?)?;
+    let loaded = crate::load::load(&a.scene.scene, &a.scene.load_options(vec![])?)?;
     let scene = &loaded.scene;
     let brdf = &*find_material(scene, &a.scene.scene, &a.material)?;
     let uv = parse_floats(&a.uv, 2, "--uv")?;

@@ -22,7 +22,7 @@
 //! the terminal and on the page, the last image stays, and a fresh worker takes the next save.
 //! Exact-mode maps that go over their limits while rendering are reported the same way.
 //!
-//! Reloads rebuild only what changed ([`crate::scene::reuse`]): meshes with their BVHs, baked
+//! Reloads rebuild only what changed ([`crate::load::reuse`]): meshes with their BVHs, baked
 //! frame maps, materials and the top-level BVH are kept by content hash between reloads, so a
 //! camera edit rebuilds nothing, a frame-map edit re-bakes that map alone, a material edit
 //! rebuilds that material alone (and Kirchhoff tables come from the memory or disk cache when
