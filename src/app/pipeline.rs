@@ -9,8 +9,8 @@
 
 use super::session::{LoadInfo, Session};
 use crate::film::{output, Image};
-use crate::render::{render_samples, RenderOptions, RenderStats};
 use crate::load::{LoadOptions, Loaded};
+use crate::render::{render_samples, RenderOptions, RenderStats};
 use anyhow::{anyhow, Result};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
