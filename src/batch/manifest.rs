@@ -29,6 +29,30 @@ pub fn write(path: &Path, manifest: &serde_json::Value) -> anyhow::Result<()> {
     super::atomic::write(path, text.as_bytes())
 }
 
+/// Writes `manifest` (whose `jobs` field is left out) with the job entries `jobs` made one at a
+/// time, so a manifest of thousands of jobs never exists as one JSON tree in memory.
+pub fn write_streamed(
+    path: &Path,
+    manifest: &serde_json::Value,
+    jobs: impl Iterator<Item = serde_json::Value>,
+) -> anyhow::Result<()> {
+    let mut head = serde_json::to_string_pretty(manifest)?;
+    // Reopen the top-level object to append the jobs.
+    let close = head.rfind('}').unwrap_or(head.len());
+    head.truncate(close);
+    let mut text = head.trim_end().to_string();
+    if !text.ends_with('{') {
+        text.push(',');
+    }
+    text.push_str("\n  \"jobs\": [");
+    for (i, j) in jobs.enumerate() {
+        text.push_str(if i == 0 { "\n    " } else { ",\n    " });
+        text.push_str(&serde_json::to_string(&j)?);
+    }
+    text.push_str("\n  ]\n}\n");
+    super::atomic::write(path, text.as_bytes())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

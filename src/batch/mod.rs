@@ -111,7 +111,14 @@ struct Entry<'a> {
     job: &'a Job,
     hash: String,
     status: Status,
-    record: serde_json::Value,
+    /// What the render measured, as compact JSON (kept as text: a batch holds one per job).
+    record: String,
+}
+
+impl Entry<'_> {
+    fn record(&self) -> serde_json::Value {
+        serde_json::from_str(&self.record).unwrap_or(serde_json::Value::Null)
+    }
 }
 
 /// Runs a batch: declares, then renders (or with `dry_run` lists) this shard's jobs, writes the
@@ -128,7 +135,7 @@ pub fn run(opts: &Options) -> Result<Summary> {
             hash: job.hash(),
             job,
             status: Status::Pending,
-            record: serde_json::Value::Null,
+            record: "null".into(),
         })
         .collect();
     for e in &mut entries {
@@ -137,7 +144,7 @@ pub fn run(opts: &Options) -> Result<Summary> {
         }
         if let Some(st) = stamp::up_to_date(&e.job.output, &e.hash, &hasher) {
             e.status = Status::UpToDate;
-            e.record = st.record;
+            e.record = st.record.to_string();
         }
     }
     let manifest_path = manifest::path_for(&plan.manifest, opts.shard);
@@ -176,9 +183,11 @@ pub fn run(opts: &Options) -> Result<Summary> {
     let total = entries.len();
     let write_manifest =
         |entries: &[Entry], cache: &CacheTotals, extra: serde_json::Value| -> Result<()> {
-            let m = manifest_json(&plan, opts, entries, t0, cache, extra);
-            manifest::write(&manifest_path, &m)
+            write_manifest_file(&manifest_path, &plan, opts, entries, t0, cache, extra)
         };
+    // While jobs run the manifest is rewritten at most about once a second (each rewrite is
+    // as long as the batch): resuming relies on the stamps, not on it.
+    let mut written = Instant::now() - Duration::from_secs(1);
     for i in 0..entries.len() {
         let e = &entries[i];
         let tag = format!("[{}/{total}] job {} ({})", i + 1, e.job.id, e.job.name);
@@ -204,7 +213,7 @@ pub fn run(opts: &Options) -> Result<Summary> {
                     job.output.display()
                 ));
                 e.status = Status::Rendered;
-                e.record = record;
+                e.record = record.to_string();
             }
             Err(err) => {
                 let msg = crate::app::describe(&err);
@@ -212,7 +221,10 @@ pub fn run(opts: &Options) -> Result<Summary> {
                 e.status = Status::Failed(msg);
             }
         }
-        write_manifest(&entries, &cache, json!(null))?;
+        if written.elapsed() >= Duration::from_secs(1) || i + 1 == entries.len() {
+            write_manifest(&entries, &cache, json!(null))?;
+            written = Instant::now();
+        }
     }
     drop(runner);
 
@@ -475,7 +487,7 @@ fn results_json(jobs: &[Job], entries: &[Entry], hasher: &stamp::Hasher) -> serd
         .iter()
         .map(|j| {
             let (status, record) = match entries.iter().find(|e| e.job.id == j.id) {
-                Some(e) => (e.status.name(), e.record.clone()),
+                Some(e) => (e.status.name(), e.record()),
                 None => (
                     "up_to_date",
                     stamp::up_to_date(&j.output, &j.hash(), hasher)
@@ -496,14 +508,15 @@ fn results_json(jobs: &[Job], entries: &[Entry], hasher: &stamp::Hasher) -> serd
     serde_json::Value::Array(list)
 }
 
-fn manifest_json(
+fn write_manifest_file(
+    path: &Path,
     plan: &script::Plan,
     opts: &Options,
     entries: &[Entry],
     t0: Instant,
     c: &CacheTotals,
     extra: serde_json::Value,
-) -> serde_json::Value {
+) -> Result<()> {
     let count = |s: &str| entries.iter().filter(|e| e.status.name() == s).count();
     let mut m = json!({
         "lustre": env!("CARGO_PKG_VERSION"),
@@ -524,22 +537,25 @@ fn manifest_json(
             "memory_hits": c.memory_hits,
             "tabulate_seconds": c.seconds,
         },
-        "jobs": entries.iter().map(|e| {
-            let mut j = e.job.describe();
-            j["declared_at"] = json!(e.job.declared_at);
-            j["hash"] = json!(e.hash);
-            j["status"] = json!(e.status.name());
-            j["error"] = match &e.status { Status::Failed(m) => json!(m), _ => json!(null) };
-            j["record"] = e.record.clone();
-            j
-        }).collect::<Vec<_>>(),
     });
     if let serde_json::Value::Object(x) = extra {
         for (k, v) in x {
             m[k.as_str()] = v;
         }
     }
-    m
+    let jobs = entries.iter().map(|e| {
+        let mut j = e.job.describe();
+        j["declared_at"] = json!(e.job.declared_at);
+        j["hash"] = json!(e.hash);
+        j["status"] = json!(e.status.name());
+        j["error"] = match &e.status {
+            Status::Failed(m) => json!(m),
+            _ => json!(null),
+        };
+        j["record"] = e.record();
+        j
+    });
+    manifest::write_streamed(path, &m, jobs)
 }
 
 /// Parses `--arg KEY=VALUE`.
