@@ -271,7 +271,8 @@ return {
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(
-        err.contains("script ran longer than 0.3 s") && err.contains("`shapes[1].frame_map` bake"),
+        err.contains("script ran longer than 0.3 s")
+            && err.contains("`shapes[1].frame_map.fn` bake, over all its calls"),
         "{err}"
     );
     assert!(err.contains("scene.lua:"), "{err}");

@@ -396,8 +396,12 @@ fn maps_that_hang_or_explode_somewhere_fail_cleanly() {
             );
             assert!(finished, "{name} / {map}: the render did not end");
             assert_eq!(code, Some(1), "{name} / {map}: {stderr}");
+            // A bake gets the time limit once over all its calls, so a slow bake may meet it
+            // before the texel that would exhaust the memory.
+            let bake_timed_out =
+                map.ends_with("bake") && stderr.contains("bake, over all its calls");
             assert!(
-                stderr.contains(want) && stderr.contains("scene.lua"),
+                (stderr.contains(want) || bake_timed_out) && stderr.contains("scene.lua"),
                 "{name} / {map}: {stderr}"
             );
             assert!(!stderr.contains("panicked"), "{stderr}");
