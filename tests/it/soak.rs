@@ -8,7 +8,7 @@
 //!
 //! `LUSTRE_SOAK_SAVES` and `LUSTRE_SOAK_JOBS` change the counts.
 
-mod common;
+use crate::common;
 use common::write;
 use std::io::{BufRead, BufReader};
 use std::process::{Command, Stdio};
@@ -91,7 +91,7 @@ fn watch_soak() {
     });
     let mut transcript: Vec<String> = Vec::new();
     // The next outcome line: `done: …` or `error: …`.
-    let mut outcome = |transcript: &mut Vec<String>| -> String {
+    let outcome = |transcript: &mut Vec<String>| -> String {
         loop {
             let l = rx
                 .recv_timeout(Duration::from_secs(60))

@@ -4,7 +4,7 @@
 //! on; a bake's time limit bounds its total time; exact-mode limit failures reach the watch; a
 //! closed standard output ends a command quietly; a batch killed halfway resumes.
 
-mod common;
+use crate::common;
 use common::write;
 use serde_json::Value;
 use std::io::{BufRead, BufReader, Read};
