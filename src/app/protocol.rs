@@ -156,3 +156,63 @@ pub fn receive<T: for<'de> Deserialize<'de>>(
     let msg = serde_json::from_value(v).map_err(|e| anyhow!("worker protocol: {e}: {line:?}"))?;
     Ok(Some((msg, image)))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn messages_and_images_round_trip_in_order() {
+        let mut img = Image::new(3, 2);
+        for (i, p) in img.pixels.iter_mut().enumerate() {
+            // Bytes that include newlines (0x0A) must not confuse the framing.
+            *p = Rgb::new(i as f32, f32::from_bits(0x0A0A_0A0A), -0.5);
+        }
+        let pass = FromWorker::Pass {
+            id: 7,
+            pass: 2,
+            spp: 2,
+            total_spp: 8,
+            seconds: 0.25,
+        };
+        let error = FromWorker::Error {
+            id: 8,
+            message: "scene.lua:2: boom".into(),
+        };
+        let mut buf = Vec::new();
+        send(&mut buf, &pass, Some(&img)).unwrap();
+        send(&mut buf, &error, None).unwrap();
+        let mut r = std::io::BufReader::new(&buf[..]);
+        let (m, got) = receive::<FromWorker>(&mut r).unwrap().unwrap();
+        assert!(matches!(m, FromWorker::Pass { id: 7, spp: 2, .. }));
+        let got = got.unwrap();
+        assert_eq!((got.width, got.height), (3, 2));
+        for (a, b) in got.pixels.iter().zip(&img.pixels) {
+            assert_eq!(
+                a.to_array().map(f32::to_bits),
+                b.to_array().map(f32::to_bits)
+            );
+        }
+        let (m, none) = receive::<FromWorker>(&mut r).unwrap().unwrap();
+        assert!(none.is_none());
+        assert!(matches!(m, FromWorker::Error { id: 8, ref message } if message.contains("boom")));
+        assert!(
+            receive::<FromWorker>(&mut r).unwrap().is_none(),
+            "end of stream"
+        );
+    }
+
+    #[test]
+    fn a_truncated_payload_is_an_error_not_a_panic() {
+        let mut buf = Vec::new();
+        send(
+            &mut buf,
+            &FromWorker::Cancelled { id: 1 },
+            Some(&Image::new(4, 4)),
+        )
+        .unwrap();
+        buf.truncate(buf.len() - 5);
+        let mut r = std::io::BufReader::new(&buf[..]);
+        assert!(receive::<FromWorker>(&mut r).is_err());
+    }
+}

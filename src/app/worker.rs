@@ -216,7 +216,8 @@ impl Worker {
         let keep = last_err.clone();
         let errors = std::thread::spawn(move || {
             for line in BufReader::new(stderr).lines().map_while(Result::ok) {
-                eprintln!("{line}");
+                // Drained even when our own stderr is closed, so the worker never blocks on it.
+                let _ = writeln!(std::io::stderr(), "{line}");
                 if !line.trim().is_empty() {
                     *keep.lock().unwrap_or_else(|e| e.into_inner()) = Some(line);
                 }

@@ -383,3 +383,63 @@ pub fn format_bytes(n: usize) -> String {
     }
     format!("{n} bytes")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn one_deadline_over_many_calls_keeps_the_earlier_end_and_restores_what_ran() {
+        let d = Deadline::new(Duration::from_secs(5));
+        d.set_what("scene.lua");
+        {
+            let _bake = d.arm_until(Instant::now(), "the `m` bake");
+            assert_eq!(d.what(), "the `m` bake");
+            {
+                // A call inside the bake arms its own limit but cannot extend the bake's.
+                let _call = d.arm();
+                assert!(d.expired(), "the bake's end stays");
+            }
+            assert!(d.expired());
+        }
+        assert!(!d.expired(), "disarmed");
+        assert_eq!(d.what(), "scene.lua");
+    }
+
+    #[test]
+    fn the_overrun_message_names_the_place_and_the_limit() {
+        let d = Deadline::new(Duration::from_millis(300));
+        d.set_what("scene.lua");
+        assert!(d
+            .overrun_message()
+            .starts_with("scene.lua: script ran longer than 0.3 s"));
+        d.note_site("scene.lua:2".into());
+        let m = d.overrun_message();
+        assert!(
+            m.starts_with("scene.lua:2: script ran longer than 0.3 s (time limit) inside"),
+            "{m}"
+        );
+        let _g = d.arm_until(
+            Instant::now() + Duration::from_secs(1),
+            "the `shapes[1].frame_map.fn` bake",
+        );
+        d.note_site("scene.lua:9".into());
+        let m = d.overrun_message();
+        assert!(
+            m.starts_with("scene.lua:9:") && m.contains("(in the `shapes[1].frame_map.fn` bake)"),
+            "{m}"
+        );
+    }
+
+    #[test]
+    fn pattern_errors_get_the_callers_line() {
+        let d = Deadline::new(Duration::from_secs(1));
+        d.note_site("scene.lua:4".into());
+        assert_eq!(
+            fix_pattern_position("lustre strings:6: malformed pattern (ends with '%')", &d)
+                .as_deref(),
+            Some("scene.lua:4: malformed pattern (ends with '%')")
+        );
+        assert_eq!(fix_pattern_position("scene.lua:3: other", &d), None);
+    }
+}

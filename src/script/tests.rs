@@ -428,3 +428,22 @@ fn formats() {
     );
     assert_eq!(require::module_path("a.b/c").unwrap(), "a/b/c");
 }
+
+#[test]
+fn pattern_functions_keep_the_callers_line_and_behave_as_before() {
+    // The wrappers that note the caller's line (for the watchdog) change no result or message.
+    let e = fails("local a = 1\nlocal x = ('abc'):find('%')\nreturn x");
+    assert_contains(e.message(), "scene.lua:2: malformed pattern");
+    let e = fails("return string.gsub('abc', '(', 'x')");
+    assert_contains(e.message(), "scene.lua:1: ");
+    let s = Scene::new(&[(
+        "scene.lua",
+        "local n = 0\nfor w in ('a b c'):gmatch('%a') do n = n + 1 end\nlocal r = ('x1y2'):gsub('%d', function(d) return '<' .. d .. '>' end)\nreturn { n, r, ('hello'):match('l+'), string.find('hello', 'll', 1, true) }",
+    )]);
+    let v = s.run("scene.lua").unwrap();
+    let t = v.as_table().unwrap();
+    assert_eq!(t.get::<i64>(1).unwrap(), 3);
+    assert_eq!(t.get::<String>(2).unwrap(), "x<1>y<2>");
+    assert_eq!(t.get::<String>(3).unwrap(), "ll");
+    assert_eq!(t.get::<i64>(4).unwrap(), 3);
+}
