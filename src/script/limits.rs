@@ -52,6 +52,12 @@ pub struct Deadline {
     at: AtomicU64,
     /// Time allowed per armed run.
     limit: Duration,
+    /// The deadlines armed now (guard id, nanoseconds after `epoch`); `at` is their minimum.
+    /// A set rather than a saved previous value: threads that share a Lua state (waiting on
+    /// its lock) arm and disarm in any order, and a restored stale value would stay armed.
+    active: Mutex<Vec<(u64, u64)>>,
+    /// The next guard id.
+    next_guard: AtomicU64,
     /// What the armed run is (`scene.lua`, `` `shapes[1].frame_map` bake ``), for messages.
     what: Mutex<String>,
     /// The last place Lua code was seen running (`scene.lua:12`), for the watchdog's message.
@@ -64,6 +70,8 @@ impl Deadline {
         let d = Arc::new(Deadline {
             epoch: Instant::now(),
             at: AtomicU64::new(0),
+            active: Mutex::new(Vec::new()),
+            next_guard: AtomicU64::new(0),
             limit,
             what: Mutex::new(String::new()),
             site: Mutex::new(None),
@@ -87,14 +95,11 @@ impl Deadline {
     /// Arms the deadline `limit` from now (never later than an already armed one); the
     /// returned guard restores the previous state when dropped, so calls nest.
     pub fn arm(&self) -> DeadlineGuard<'_> {
-        let now = self.epoch.elapsed() + self.limit;
-        let new = u64::try_from(now.as_nanos()).unwrap_or(u64::MAX).max(1);
-        let prev = self.at.load(Ordering::Relaxed);
-        let armed = if prev == 0 { new } else { prev.min(new) };
-        self.at.store(armed, Ordering::Relaxed);
+        let end = self.epoch.elapsed() + self.limit;
+        let id = self.push(u64::try_from(end.as_nanos()).unwrap_or(u64::MAX).max(1));
         DeadlineGuard {
             deadline: self,
-            prev,
+            id,
             prev_what: None,
         }
     }
@@ -103,17 +108,32 @@ impl Deadline {
     /// over a whole bake; `what` names the run in messages while it is armed.
     pub fn arm_until(&self, end: Instant, what: &str) -> DeadlineGuard<'_> {
         let at = end.saturating_duration_since(self.epoch);
-        let new = u64::try_from(at.as_nanos()).unwrap_or(u64::MAX).max(1);
-        let prev = self.at.load(Ordering::Relaxed);
-        let armed = if prev == 0 { new } else { prev.min(new) };
-        self.at.store(armed, Ordering::Relaxed);
+        let id = self.push(u64::try_from(at.as_nanos()).unwrap_or(u64::MAX).max(1));
         let prev_what = Some(self.what());
         self.set_what(what);
         DeadlineGuard {
             deadline: self,
-            prev,
+            id,
             prev_what,
         }
+    }
+
+    /// Adds an armed deadline; returns its guard id.
+    fn push(&self, at: u64) -> u64 {
+        let id = self.next_guard.fetch_add(1, Ordering::Relaxed);
+        let mut active = self.active.lock().unwrap_or_else(|e| e.into_inner());
+        active.push((id, at));
+        let min = active.iter().map(|a| a.1).min().unwrap_or(0);
+        self.at.store(min, Ordering::Relaxed);
+        id
+    }
+
+    /// Removes the armed deadline of guard `id`.
+    fn pop(&self, id: u64) {
+        let mut active = self.active.lock().unwrap_or_else(|e| e.into_inner());
+        active.retain(|a| a.0 != id);
+        let min = active.iter().map(|a| a.1).min().unwrap_or(0);
+        self.at.store(min, Ordering::Relaxed);
     }
 
     /// Names what is running (for the watchdog's message).
@@ -226,15 +246,15 @@ fn watchdog() {
 pub struct DeadlineGuard<'a> {
     /// The deadline to restore.
     deadline: &'a Deadline,
-    /// Its value before arming.
-    prev: u64,
+    /// Its entry among the armed deadlines.
+    id: u64,
     /// What was running before [`Deadline::arm_until`] named another run.
     prev_what: Option<String>,
 }
 
 impl Drop for DeadlineGuard<'_> {
     fn drop(&mut self) {
-        self.deadline.at.store(self.prev, Ordering::Relaxed);
+        self.deadline.pop(self.id);
         if let Some(w) = self.prev_what.take() {
             *self.deadline.what.lock().unwrap_or_else(|e| e.into_inner()) = w;
         }
@@ -293,7 +313,9 @@ pub fn fix_pattern_position(message: &str, deadline: &Deadline) -> Option<String
     let rest = message.strip_prefix(PATTERN_CHUNK)?.strip_prefix(':')?;
     let (line, tail) = rest.split_once(':')?;
     line.parse::<u32>().ok()?;
-    Some(format!("{}:{tail}", deadline.site()?))
+    // A tail call (`return s:find(p)`) leaves no caller frame: then the file alone.
+    let place = deadline.site().unwrap_or_else(|| deadline.what());
+    (!place.is_empty()).then(|| format!("{place}:{tail}"))
 }
 
 /// Installs the instruction-count hook that enforces `deadline` on every thread of `lua`, and
@@ -441,5 +463,25 @@ mod tests {
             Some("scene.lua:4: malformed pattern (ends with '%')")
         );
         assert_eq!(fix_pattern_position("scene.lua:3: other", &d), None);
+    }
+}
+
+#[cfg(test)]
+mod concurrency {
+    use super::*;
+
+    #[test]
+    fn guards_dropped_out_of_order_leave_nothing_armed() {
+        // Two threads that share a Lua state arm its deadline and drop their guards in the
+        // other order: nothing may stay armed (a stale deadline would make the watchdog end an
+        // idle process).
+        let d = Deadline::new(Duration::from_secs(1));
+        let a = d.arm();
+        let b = d.arm_until(Instant::now() + Duration::from_millis(500), "the `m` bake");
+        drop(a);
+        assert!(d.at.load(Ordering::Relaxed) != 0, "b is still armed");
+        drop(b);
+        assert_eq!(d.at.load(Ordering::Relaxed), 0);
+        assert!(d.overdue().is_none());
     }
 }

@@ -434,8 +434,8 @@ fn pattern_functions_keep_the_callers_line_and_behave_as_before() {
     // The wrappers that note the caller's line (for the watchdog) change no result or message.
     let e = fails("local a = 1\nlocal x = ('abc'):find('%')\nreturn x");
     assert_contains(e.message(), "scene.lua:2: malformed pattern");
-    let e = fails("return string.gsub('abc', '(', 'x')");
-    assert_contains(e.message(), "scene.lua:1: ");
+    let e = fails("local r = string.gsub('abc', '[a', 'x')\nreturn r");
+    assert_contains(e.message(), "scene.lua:1: malformed pattern (missing ']')");
     let s = Scene::new(&[(
         "scene.lua",
         "local n = 0\nfor w in ('a b c'):gmatch('%a') do n = n + 1 end\nlocal r = ('x1y2'):gsub('%d', function(d) return '<' .. d .. '>' end)\nreturn { n, r, ('hello'):match('l+'), string.find('hello', 'll', 1, true) }",
