@@ -147,6 +147,16 @@ impl Drop for ThreadFunction {
     }
 }
 
+/// A bake gets the time limit once per this many texels (256²): a 256² map that takes 2 s in all
+/// meets the default limit, a 1024² one may take 16 times as long.
+pub const BAKE_TEXELS: usize = 256 * 256;
+
+/// The time a bake of `texels` texels may take in all: `limit` per [`BAKE_TEXELS`] texels, and
+/// at least `limit`.
+pub fn bake_budget(limit: Duration, texels: usize) -> Duration {
+    limit.mul_f64((texels as f64 / BAKE_TEXELS as f64).max(1.0))
+}
+
 /// What building Lua maps needs: the scene's VM (bakes and validation calls go through it),
 /// where the scene came from (for exact maps' per-thread VMs), and the bake statistics.
 pub struct LuaContext {
@@ -236,8 +246,9 @@ impl LuaContext {
     ) -> anyhow::Result<Vec<T>> {
         use rayon::prelude::*;
         let t0 = Instant::now();
-        // One deadline over the whole bake: the time limit bounds its total time.
-        let end = t0 + self.origin.time_limit;
+        // One deadline over the whole bake: its total time is bounded by the time limit per
+        // BAKE_TEXELS texels (at least the limit), not by the limit per call.
+        let end = t0 + bake_budget(self.origin.time_limit, res * res);
         let what = format!("the `{key_path}` bake");
         let uv = |i: usize, y: usize| {
             Vec2::new((i as f32 + 0.5) / res as f32, (y as f32 + 0.5) / res as f32)

@@ -58,6 +58,8 @@ pub struct Deadline {
     active: Mutex<Vec<(u64, u64)>>,
     /// The next guard id.
     next_guard: AtomicU64,
+    /// How long the last [`Deadline::arm_until`] run was given, in nanoseconds (for messages).
+    span: AtomicU64,
     /// What the armed run is (`scene.lua`, `` `shapes[1].frame_map` bake ``), for messages.
     what: Mutex<String>,
     /// The last place Lua code was seen running (`scene.lua:12`), for the watchdog's message.
@@ -72,6 +74,7 @@ impl Deadline {
             at: AtomicU64::new(0),
             active: Mutex::new(Vec::new()),
             next_guard: AtomicU64::new(0),
+            span: AtomicU64::new(0),
             limit,
             what: Mutex::new(String::new()),
             site: Mutex::new(None),
@@ -85,6 +88,17 @@ impl Deadline {
         let at = self.at.load(Ordering::Relaxed);
         let now = self.epoch.elapsed().as_nanos();
         (at != 0 && now > u128::from(at)).then(|| Duration::from_nanos((now - at as u128) as u64))
+    }
+
+    /// How long the last run armed with [`Deadline::arm_until`] was given (rounded up to the
+    /// limit's unit, at least the limit).
+    pub fn armed_for(&self) -> Duration {
+        let span = Duration::from_nanos(self.span.load(Ordering::Relaxed));
+        // The span was measured a moment after the bake began: round to the limit's multiple.
+        let k = (span.as_secs_f64() / self.limit.as_secs_f64().max(1e-9))
+            .ceil()
+            .max(1.0);
+        self.limit.mul_f64(k)
     }
 
     /// The configured time limit.
@@ -108,6 +122,11 @@ impl Deadline {
     /// over a whole bake; `what` names the run in messages while it is armed.
     pub fn arm_until(&self, end: Instant, what: &str) -> DeadlineGuard<'_> {
         let at = end.saturating_duration_since(self.epoch);
+        let span = end.saturating_duration_since(Instant::now());
+        self.span.store(
+            u64::try_from(span.as_nanos()).unwrap_or(u64::MAX),
+            Ordering::Relaxed,
+        );
         let id = self.push(u64::try_from(at.as_nanos()).unwrap_or(u64::MAX).max(1));
         let prev_what = Some(self.what());
         self.set_what(what);
@@ -365,8 +384,8 @@ pub fn install(lua: &Lua, deadline: Arc<Deadline>) -> mlua::Result<()> {
         let what = deadline.what();
         let message = if what.ends_with(" bake") {
             format!(
-                "{place}script ran longer than {} (time limit of {what}, over all its calls; an endless loop or too slow a map?)",
-                format_duration(deadline.limit())
+                "{place}script ran longer than {} in all (the time limit of {what}, over all its calls: the limit per 256² texels; an endless loop or too slow a map?)",
+                format_duration(deadline.armed_for())
             )
         } else {
             format!(

@@ -353,7 +353,8 @@ fn render_cli(
 
 /// Maps that are fine where load validates them (the first texel, or u = v = 0.5 for exact
 /// maps) but loop forever or allocate without bound elsewhere must end with a clear error —
-/// baked (a 2048² bake used to spend the time limit once per row) or exact (once per shading
+/// baked (a 2048² bake used to spend the time limit once per row; a bake now gets the limit per
+/// 256² texels in all, so 512² keeps this test short) or exact (once per shading
 /// point, and then write an image anyway).
 #[test]
 fn maps_that_hang_or_explode_somewhere_fail_cleanly() {
@@ -370,7 +371,7 @@ fn maps_that_hang_or_explode_somewhere_fail_cleanly() {
             let s = Setup::new();
             let f = format!("function(u, v) {body} return 1, 0, 0, 0, 0, 1 end");
             let mode = if map.ends_with("bake") {
-                "mode = \"bake\", resolution = 2048"
+                "mode = \"bake\", resolution = 512"
             } else {
                 "mode = \"exact\""
             };
