@@ -7,7 +7,7 @@ use crate::integrator::INTEGRATORS;
 use crate::load::lights::LIGHTS;
 use crate::load::shapes::SHAPES;
 use crate::microsurface::MICROSURFACES;
-use crate::params::{Info, Kind, Param, Schema};
+use crate::params::{Api, Info, Kind, Param, Schema};
 use crate::texture::COLOR_MAPS;
 
 /// The plain (non-plugin) tables, in documentation order.
@@ -60,4 +60,9 @@ pub fn sections() -> Vec<Section> {
 /// Every registered plugin.
 pub fn plugins() -> Vec<Info> {
     sections().into_iter().flat_map(|s| s.plugins).collect()
+}
+
+/// The global Lua API tables besides the scene language (the batch API), in documentation order.
+pub fn apis() -> Vec<&'static Api> {
+    vec![&crate::batch::api::BATCH]
 }

@@ -15,6 +15,6 @@ pub mod registry;
 pub mod value;
 
 pub use bag::Params;
-pub use decl::{Bound, Default, Kind, Param, Range, Schema, Signature, Type};
+pub use decl::{Api, Bound, Default, Function, Kind, Param, Range, Schema, Signature, Type};
 pub use registry::{suggest, Entry, Factory, Info, Registry, TYPE_KEY};
 pub use value::Value;
