@@ -353,7 +353,8 @@ fn render_cli(
 
 /// Maps that are fine where load validates them (the first texel, or u = v = 0.5 for exact
 /// maps) but loop forever or allocate without bound elsewhere must end with a clear error —
-/// baked (a 2048² bake used to spend the time limit once per row) or exact (once per shading
+/// baked (a 2048² bake used to spend the time limit once per row; a bake now gets the limit per
+/// 256² texels in all, so 512² keeps this test short) or exact (once per shading
 /// point, and then write an image anyway).
 #[test]
 fn maps_that_hang_or_explode_somewhere_fail_cleanly() {
@@ -370,7 +371,7 @@ fn maps_that_hang_or_explode_somewhere_fail_cleanly() {
             let s = Setup::new();
             let f = format!("function(u, v) {body} return 1, 0, 0, 0, 0, 1 end");
             let mode = if map.ends_with("bake") {
-                "mode = \"bake\", resolution = 2048"
+                "mode = \"bake\", resolution = 512"
             } else {
                 "mode = \"exact\""
             };
@@ -401,8 +402,12 @@ fn maps_that_hang_or_explode_somewhere_fail_cleanly() {
             );
             assert!(finished, "{name} / {map}: the render did not end");
             assert_eq!(code, Some(1), "{name} / {map}: {stderr}");
+            // A bake gets the time limit once over all its calls, so a slow bake may meet it
+            // before the texel that would exhaust the memory.
+            let bake_timed_out =
+                map.ends_with("bake") && stderr.contains("bake, over all its calls");
             assert!(
-                stderr.contains(want) && stderr.contains("scene.lua"),
+                (stderr.contains(want) || bake_timed_out) && stderr.contains("scene.lua"),
                 "{name} / {map}: {stderr}"
             );
             assert!(!stderr.contains("panicked"), "{stderr}");
