@@ -5,8 +5,9 @@
 //! bottom; [`params`] (values, bags, declarations, registries, Lua function handles); the plugins
 //! ([`film`], [`geometry`], [`texture`], [`microsurface`], [`kirchhoff`], [`framemap`], [`brdf`],
 //! [`light`], [`camera`]); the runtime [`scene`]; [`integrator`] and [`render`]; the loader
-//! [`load`] (Lua → values → built scene, with reuse); [`docs`], generated from the declarations;
-//! the application layer ([`watch`], [`batch`]); and [`cli`] on top.
+//! [`load`] (Lua → values → built scene, with reuse); the application layer ([`app`]: one
+//! load → render → write pipeline and the worker process, with [`watch`] and [`batch`] on it);
+//! [`docs`], generated from the declarations of all of them; and [`cli`] on top.
 
 // `!(x > 0.0)` is the idiom that also rejects NaN; clippy's suggested rewrite would hide that.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
