@@ -107,14 +107,7 @@ impl Drop for Watch {
 fn assert_fresh(dir: &Path, scene: &str, out: &str) {
     let o = lustre(dir, &["render", scene, "-o", "fresh.exr", "--quiet"]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let a = lustre::film::output::read(&dir.join(out)).unwrap();
-    let b = lustre::film::output::read(&dir.join("fresh.exr")).unwrap();
-    for (p, q) in a.pixels.iter().zip(&b.pixels) {
-        assert!(
-            (*p - *q).abs().max_element() <= 1e-5 * q.max_element().max(1.0),
-            "{p} vs {q}"
-        );
-    }
+    crate::common::assert_same_image(&dir.join(out), &dir.join("fresh.exr"));
 }
 
 #[test]

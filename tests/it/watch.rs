@@ -109,16 +109,7 @@ fn assert_fresh(scene: &std::path::Path, out: &std::path::Path) {
         .output()
         .unwrap();
     assert!(r.status.success());
-    let (a, b) = (
-        lustre::film::output::read(out).unwrap(),
-        lustre::film::output::read(&fresh).unwrap(),
-    );
-    for (p, q) in a.pixels.iter().zip(&b.pixels) {
-        assert!(
-            (*p - *q).abs().max_element() <= 1e-5 * q.max_element().max(1.0),
-            "{p} vs {q}"
-        );
-    }
+    common::assert_same_image(out, &fresh);
 }
 
 #[test]

@@ -40,6 +40,19 @@ pub fn render_file(path: &Path, spp: u32, seed: u64, threads: usize) -> (Image, 
 
 pub mod stress;
 
+/// Asserts that two EXR images are equal up to float summation order (relative 1e-5).
+pub fn assert_same_image(a: &Path, b: &Path) {
+    let a = lustre::film::output::read(a).unwrap();
+    let b = lustre::film::output::read(b).unwrap();
+    assert_eq!((a.width, a.height), (b.width, b.height));
+    for (p, q) in a.pixels.iter().zip(&b.pixels) {
+        assert!(
+            (*p - *q).abs().max_element() <= 1e-5 * q.max_element().max(1.0),
+            "{p} vs {q}"
+        );
+    }
+}
+
 /// Points `LUSTRE_CACHE` at one temporary folder for the whole test process (set once, before
 /// any table is built), so tests never read or fill the user's cache and never race on the
 /// variable.
