@@ -9,7 +9,6 @@ use lustre::film::Image;
 mod common;
 use common::{arg, rmse};
 use lustre::load::{load, LoadOptions};
-use lustre::params::lua_fn as exact;
 use lustre::render::{render, RenderOptions};
 use std::path::Path;
 use std::time::Instant;
@@ -41,7 +40,7 @@ fn run(overrides: Vec<String>, spp: u32, size: u32) -> Run {
     };
     let l = load(Path::new("scenes/fig5_stripes.lua"), &opts).unwrap_or_else(|e| panic!("{e:#}"));
     let load_s = t0.elapsed().as_secs_f64();
-    let calls0 = exact::exact_calls();
+    let calls0 = l.exact.calls();
     let t1 = Instant::now();
     let ropts = RenderOptions {
         spp,
@@ -56,7 +55,7 @@ fn run(overrides: Vec<String>, spp: u32, size: u32) -> Run {
         load: load_s,
         bake: l.bake_seconds,
         render: t1.elapsed().as_secs_f64(),
-        lua_calls: exact::exact_calls() - calls0,
+        lua_calls: l.exact.calls() - calls0,
     }
 }
 

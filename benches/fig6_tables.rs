@@ -10,7 +10,6 @@ use lustre::film::Image;
 
 mod common;
 use common::{arg, rmse};
-use lustre::kirchhoff::cache;
 use lustre::load::{load, LoadOptions};
 use lustre::render::{render, RenderOptions};
 use std::path::Path;
@@ -31,9 +30,8 @@ fn main() {
             ],
             ..LoadOptions::default()
         };
-        let before = cache::stats().seconds;
         let l = load(Path::new("scenes/fig6_weave.lua"), &opts).unwrap_or_else(|e| panic!("{e:#}"));
-        let tab = cache::stats().seconds - before;
+        let tab = l.tables.seconds;
         let t0 = Instant::now();
         let ro = RenderOptions {
             spp,

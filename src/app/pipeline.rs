@@ -124,8 +124,8 @@ pub fn load(session: &Session, req: &Request, sink: &mut dyn Sink) -> Result<(Lo
 }
 
 /// The first exact-mode limit failure since the last call, as an error.
-fn exact_failure() -> Result<()> {
-    match crate::params::lua_fn::take_failures().into_iter().next() {
+fn exact_failure(loaded: &Loaded) -> Result<()> {
+    match loaded.exact.take_failures().into_iter().next() {
         Some(e) => Err(anyhow!("{e}")),
         None => Ok(()),
     }
@@ -145,8 +145,8 @@ pub fn render(
         filter: loaded.film.filter,
         progress: req.progress_bar,
     };
-    let exact0 = crate::params::lua_fn::exact_calls();
-    crate::params::lua_fn::take_failures();
+    let exact0 = loaded.exact.calls();
+    loaded.exact.take_failures();
     let t0 = Instant::now();
     let (w, h) = (loaded.film.width, loaded.film.height);
     let rendered = |image, stats| Rendered {
@@ -154,7 +154,7 @@ pub fn render(
         stats,
         spp,
         seconds: t0.elapsed().as_secs_f64(),
-        exact_lua_calls: crate::params::lua_fn::exact_calls() - exact0,
+        exact_lua_calls: loaded.exact.calls() - exact0,
     };
     if !req.progressive {
         let Some((mut image, stats)) = render_samples(
@@ -168,7 +168,7 @@ pub fn render(
         ) else {
             return Ok(None);
         };
-        exact_failure()?;
+        exact_failure(loaded)?;
         let inv = 1.0 / spp as f32;
         image.pixels.iter_mut().for_each(|p| *p *= inv);
         return Ok(Some(rendered(image, stats)));
@@ -179,7 +179,7 @@ pub fn render(
     };
     // A fast first look: one sample per 4 × 4 block of pixels, shown blocky.
     if let Some(img) = preview(loaded, 4, req.seed, cancel) {
-        exact_failure()?;
+        exact_failure(loaded)?;
         sink.pass(&Pass {
             image: &img,
             pass: 0,
@@ -205,7 +205,7 @@ pub fn render(
         ) else {
             return Ok(None);
         };
-        exact_failure()?;
+        exact_failure(loaded)?;
         stats.samples += s.samples;
         stats.rays += s.rays;
         stats.nan_samples += s.nan_samples;

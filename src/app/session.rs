@@ -111,9 +111,8 @@ impl Session {
     /// what this load did.
     pub fn load(&self, scene: &Path, opts: &LoadOptions) -> Result<(Loaded, LoadInfo)> {
         let t0 = Instant::now();
-        let c0 = crate::kirchhoff::cache::stats();
         let loaded = crate::load::load_with(scene, opts, &self.reuse)?;
-        let c1 = crate::kirchhoff::cache::stats();
+        let c = loaded.tables;
         let info = LoadInfo {
             seconds: t0.elapsed().as_secs_f64(),
             script_seconds: loaded.load_seconds,
@@ -121,11 +120,11 @@ impl Session {
             bake_seconds: loaded.bake_seconds,
             bake_lua_calls: loaded.bake_lua_calls,
             tables: TableCounts {
-                computed: c1.misses - c0.misses,
-                reused: c1.hits - c0.hits,
-                memory: c1.memory_hits - c0.memory_hits,
-                rejected: c1.rejected - c0.rejected,
-                seconds: c1.seconds - c0.seconds,
+                computed: c.misses,
+                reused: c.hits,
+                memory: c.memory_hits,
+                rejected: c.rejected,
+                seconds: c.seconds,
             },
             rebuild: serde_json::to_value(&loaded.rebuild).unwrap_or_default(),
             rebuild_line: loaded.rebuild.line(),

@@ -409,6 +409,11 @@ pub fn build(p: &mut Params) -> Result<BrdfRef> {
         samples,
     };
     let key = settings.key(&surfaces);
-    let table = cache::get_or_build(&key, || tabulate(&surfaces, &settings));
+    // The session's cache (a bag built without a scene gets a cache of its own).
+    let cache: Arc<cache::TableCache> = p
+        .lua()
+        .map(|l| l.shared.resource::<cache::TableCache>())
+        .unwrap_or_default();
+    let table = cache.get_or_build(&key, || tabulate(&surfaces, &settings));
     Ok(Arc::new(TableBrdf::new(table).with_diffuse(diffuse)))
 }

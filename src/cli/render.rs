@@ -105,7 +105,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
                 aovs,
             )
         });
-        if let Some(e) = crate::params::lua_fn::take_failures().into_iter().next() {
+        if let Some(e) = loaded.exact.take_failures().into_iter().next() {
             anyhow::bail!("{e}");
         }
         for (aov, img) in aovs.iter().zip(images) {

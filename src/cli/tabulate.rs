@@ -54,7 +54,7 @@ pub fn run(a: TabulateArgs) -> Result<()> {
     })?;
     let cells = table.cells;
     let n = cells.count();
-    let stats = crate::kirchhoff::cache::stats();
+    let stats = loaded.tables;
     eprintln!(
         "lustre: {:?}: {} × {} cells, {} table(s) computed in {:.2} s, {} from the cache ({:.2} s in all)",
         a.material,

@@ -96,8 +96,6 @@ pub fn call(
     Ok(parse_result(&r))
 }
 
-pub use crate::params::lua_fn::Origin;
-
 /// A Lua frame map evaluated at every shading point (`mode = "exact"`).
 pub struct Exact {
     func: ThreadFunction,
@@ -105,12 +103,9 @@ pub struct Exact {
 }
 
 impl Exact {
-    /// A map whose function lives at `origin`; `with_point` passes the point too.
-    pub fn new(origin: Origin, with_point: bool) -> Exact {
-        Exact {
-            func: ThreadFunction::new(origin),
-            with_point,
-        }
+    /// A map that calls `func`; `with_point` passes the point too.
+    pub fn new(func: ThreadFunction, with_point: bool) -> Exact {
+        Exact { func, with_point }
     }
 }
 

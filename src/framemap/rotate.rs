@@ -175,7 +175,7 @@ fn lua_angle(p: &mut Params) -> Result<FrameMapRef> {
     if mode == "exact" {
         degrees_at(&ctx.sandbox, &f, Vec2::splat(0.5))?;
         return Ok(Arc::new(Exact {
-            func: ThreadFunction::new(ctx.origin_of(&path)),
+            func: ctx.function(&path),
         }));
     }
     let texels = ctx.bake(&f, &path, res, |sb, f, uv| {

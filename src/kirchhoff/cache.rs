@@ -17,36 +17,32 @@ use std::sync::{Arc, Mutex};
 pub const VERSION: u32 = 2;
 const MAGIC: &[u8; 8] = b"LUSTRETB";
 
-/// Cache and tabulation counters of this process.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Stats {
+/// Cache and tabulation counters of one [`TableCache`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TableStats {
     /// Tables found in the cache.
     pub hits: u64,
     /// Tables computed (not found, or invalid).
     pub misses: u64,
     /// Entries found but rejected (corrupt or stale) and rebuilt.
     pub rejected: u64,
-    /// Hits served from this process's memory (included in `hits`).
+    /// Hits served from memory (included in `hits`).
     pub memory_hits: u64,
     /// Seconds spent tabulating (misses only).
     pub seconds: f64,
 }
 
-static STATS: Mutex<Stats> = Mutex::new(Stats {
-    hits: 0,
-    misses: 0,
-    rejected: 0,
-    memory_hits: 0,
-    seconds: 0.0,
-});
-
-/// The counters so far.
-pub fn stats() -> Stats {
-    *STATS.lock().unwrap_or_else(|e| e.into_inner())
-}
-
-fn update(f: impl FnOnce(&mut Stats)) {
-    f(&mut STATS.lock().unwrap_or_else(|e| e.into_inner()));
+impl TableStats {
+    /// What happened between `before` and `self` (both from one cache).
+    pub fn since(&self, before: &TableStats) -> TableStats {
+        TableStats {
+            hits: self.hits - before.hits,
+            misses: self.misses - before.misses,
+            rejected: self.rejected - before.rejected,
+            memory_hits: self.memory_hits - before.memory_hits,
+            seconds: self.seconds - before.seconds,
+        }
+    }
 }
 
 /// A cache key under construction.
@@ -175,78 +171,116 @@ fn decode(key: &str, bytes: &[u8]) -> Result<Table, String> {
     Ok(Table::from_values(cells, vals))
 }
 
-/// Tables kept in memory by this process (most recent last), so a reload in `lustre watch` or a
-/// second material with the same key costs nothing.
-static MEMORY: Mutex<Vec<(String, Arc<Table>)>> = Mutex::new(Vec::new());
-
-/// How many tables [`MEMORY`] keeps.
+/// How many tables a session keeps in memory by default.
 const MEMORY_TABLES: usize = 8;
 
-/// The table for `key`: from this process's memory, else from the disk cache when a valid entry
-/// exists, else from `build` (timed and stored in both). Problems with the cache folder never
-/// fail a render; they are reported.
-pub fn get_or_build(key: &str, build: impl FnOnce() -> Table) -> Arc<Table> {
-    {
-        let mut m = MEMORY.lock().unwrap_or_else(|e| e.into_inner());
-        if let Some(i) = m.iter().position(|(k, _)| k == key) {
-            let entry = m.remove(i);
-            let t = entry.1.clone();
-            m.push(entry);
-            update(|s| {
-                s.hits += 1;
-                s.memory_hits += 1;
-            });
-            return t;
-        }
-    }
-    let t = Arc::new(get_or_build_in(dir(), key, build));
-    let mut m = MEMORY.lock().unwrap_or_else(|e| e.into_inner());
-    m.push((key.to_string(), t.clone()));
-    if m.len() > MEMORY_TABLES {
-        m.remove(0);
-    }
-    t
+/// A session's table cache: the most recent tables in memory (so a reload in `lustre watch` or a
+/// second material with the same key costs nothing), the rest on disk, with counters. One lives in
+/// each session's shared state (`params::Shared::resource`), none in a static.
+pub struct TableCache {
+    dir: Option<PathBuf>,
+    capacity: usize,
+    /// Most recently used last.
+    memory: Mutex<Vec<(String, Arc<Table>)>>,
+    stats: Mutex<TableStats>,
 }
 
-/// [`get_or_build`] with an explicit cache folder (`None`: no cache).
-pub fn get_or_build_in(dir: Option<PathBuf>, key: &str, build: impl FnOnce() -> Table) -> Table {
-    let path = dir.map(|d| d.join(format!("{key}.ltab")));
-    if let Some(p) = &path {
-        if let Ok(bytes) = std::fs::read(p) {
-            match decode(key, &bytes) {
-                Ok(t) => {
-                    update(|s| s.hits += 1);
-                    return t;
-                }
-                Err(why) => {
-                    eprintln!(
-                        "lustre: cache entry {} is invalid ({why}); tabulating again",
-                        p.display()
-                    );
-                    update(|s| s.rejected += 1);
+impl Default for TableCache {
+    /// The cache in [`dir`], keeping the last 8 tables in memory.
+    fn default() -> Self {
+        TableCache::in_dir(dir(), MEMORY_TABLES)
+    }
+}
+
+impl TableCache {
+    /// A cache in `dir` (`None`: no disk cache) keeping `memory_tables` tables in memory.
+    pub fn in_dir(dir: Option<PathBuf>, memory_tables: usize) -> TableCache {
+        TableCache {
+            dir,
+            capacity: memory_tables,
+            memory: Mutex::new(Vec::new()),
+            stats: Mutex::new(TableStats::default()),
+        }
+    }
+
+    /// The counters so far.
+    pub fn stats(&self) -> TableStats {
+        *self.stats.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    fn update(&self, f: impl FnOnce(&mut TableStats)) {
+        f(&mut self.stats.lock().unwrap_or_else(|e| e.into_inner()));
+    }
+
+    /// The table for `key`: from memory, else from the disk cache when a valid entry exists,
+    /// else from `build` (timed and stored in both). Problems with the cache folder never fail a
+    /// render; they are reported.
+    pub fn get_or_build(&self, key: &str, build: impl FnOnce() -> Table) -> Arc<Table> {
+        {
+            let mut m = self.memory.lock().unwrap_or_else(|e| e.into_inner());
+            if let Some(i) = m.iter().position(|(k, _)| k == key) {
+                let entry = m.remove(i);
+                let t = entry.1.clone();
+                m.push(entry);
+                self.update(|s| {
+                    s.hits += 1;
+                    s.memory_hits += 1;
+                });
+                return t;
+            }
+        }
+        let t = Arc::new(self.disk_or_build(key, build));
+        if self.capacity > 0 {
+            let mut m = self.memory.lock().unwrap_or_else(|e| e.into_inner());
+            m.push((key.to_string(), t.clone()));
+            if m.len() > self.capacity {
+                m.remove(0);
+            }
+        }
+        t
+    }
+
+    fn disk_or_build(&self, key: &str, build: impl FnOnce() -> Table) -> Table {
+        let path = self.dir.as_ref().map(|d| d.join(format!("{key}.ltab")));
+        if let Some(p) = &path {
+            if let Ok(bytes) = std::fs::read(p) {
+                match decode(key, &bytes) {
+                    Ok(t) => {
+                        self.update(|s| s.hits += 1);
+                        return t;
+                    }
+                    Err(why) => {
+                        eprintln!(
+                            "lustre: cache entry {} is invalid ({why}); tabulating again",
+                            p.display()
+                        );
+                        self.update(|s| s.rejected += 1);
+                    }
                 }
             }
         }
-    }
-    let t0 = std::time::Instant::now();
-    let table = build();
-    let secs = t0.elapsed().as_secs_f64();
-    update(|s| {
-        s.misses += 1;
-        s.seconds += secs;
-    });
-    if let Some(p) = path {
-        let write = || -> std::io::Result<()> {
-            if let Some(d) = p.parent() {
-                std::fs::create_dir_all(d)?;
+        let t0 = std::time::Instant::now();
+        let table = build();
+        let secs = t0.elapsed().as_secs_f64();
+        self.update(|s| {
+            s.misses += 1;
+            s.seconds += secs;
+        });
+        if let Some(p) = path {
+            if let Err(e) = write_entry(&p, key, &table) {
+                eprintln!("lustre: cannot write the table cache {}: {e}", p.display());
             }
-            let tmp = p.with_extension(format!("tmp{}", std::process::id()));
-            std::fs::write(&tmp, encode(key, &table))?;
-            std::fs::rename(&tmp, &p)
-        };
-        if let Err(e) = write() {
-            eprintln!("lustre: cannot write the table cache {}: {e}", p.display());
         }
+        table
     }
-    table
+}
+
+/// Writes an entry atomically (temporary file, then rename).
+fn write_entry(p: &std::path::Path, key: &str, table: &Table) -> std::io::Result<()> {
+    if let Some(d) = p.parent() {
+        std::fs::create_dir_all(d)?;
+    }
+    let tmp = p.with_extension(format!("tmp{}", std::process::id()));
+    std::fs::write(&tmp, encode(key, table))?;
+    std::fs::rename(&tmp, p)
 }

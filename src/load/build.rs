@@ -13,6 +13,7 @@ use crate::film::Filter;
 use crate::geometry::bvh::{AccelKind, GeometryBuilder};
 use crate::geometry::mesh_bvh::MeshBvh;
 use crate::integrator::Integrator;
+use crate::kirchhoff::cache::TableStats;
 use crate::light::select::Estimator;
 use crate::light::Light;
 use crate::params::{Params, Value};
@@ -86,6 +87,8 @@ pub(super) fn build(
         build_seconds: 0.0,
         bake_seconds: 0.0,
         bake_lua_calls: 0,
+        tables: TableStats::default(),
+        exact: Default::default(),
         rebuild: report,
     })
 }

@@ -15,6 +15,8 @@ use crate::scene::Scene;
 use crate::camera::Camera;
 use crate::film::Filter;
 use crate::integrator::Integrator;
+use crate::kirchhoff::cache::{TableCache, TableStats};
+use crate::params::shared::ExactCounters;
 use crate::params::Value;
 use crate::params::{Kind, Param, Params, Schema, Type};
 use crate::script::{Sandbox, SandboxOptions};
@@ -108,6 +110,10 @@ pub struct Loaded {
     pub bake_seconds: f64,
     /// Lua calls made while baking maps.
     pub bake_lua_calls: u64,
+    /// The tables this load computed and found in the caches.
+    pub tables: TableStats,
+    /// The session's exact-mode call counters (rendering adds to them).
+    pub exact: Arc<ExactCounters>,
     /// What this load built and what it reused from earlier loads ([`load_with`]).
     pub rebuild: RebuildReport,
 }
@@ -178,9 +184,13 @@ pub fn load_with(path: &Path, opts: &LoadOptions, reuse: &Reuse) -> Result<Loade
         time_limit: opts.time_limit,
         key_path: String::new(),
     };
+    let shared = reuse.shared().clone();
+    let tables = shared.resource::<TableCache>();
+    let tables0 = tables.stats();
     let lua = Arc::new(crate::params::lua_fn::LuaContext::new(
         sandbox.clone(),
-        origin.clone(),
+        origin,
+        shared.clone(),
     ));
     let mut top = Params::new(&file, "", root)
         .declare(SCENE.params)
@@ -189,7 +199,6 @@ pub fn load_with(path: &Path, opts: &LoadOptions, reuse: &Reuse) -> Result<Loade
     let mut shading = shading::ShadingContext {
         sandbox: &sandbox,
         lua: lua.clone(),
-        origin,
         bake_seconds: 0.0,
         reuse,
         report: RebuildReport::default(),
@@ -209,6 +218,8 @@ pub fn load_with(path: &Path, opts: &LoadOptions, reuse: &Reuse) -> Result<Loade
         build_seconds: t1.elapsed().as_secs_f64(),
         load_seconds,
         dependencies,
+        tables: tables.stats().since(&tables0),
+        exact: shared.exact,
         ..built
     })
 }

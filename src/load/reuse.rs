@@ -9,6 +9,7 @@
 
 use super::digest::{self, Digest};
 use crate::params::lua_fn::LuaContext;
+use crate::params::Shared;
 use anyhow::Result;
 use serde::Serialize;
 use std::any::Any;
@@ -116,16 +117,23 @@ struct Store {
     parts: HashMap<Digest, Stored>,
 }
 
-/// Built parts kept between loads of a scene (by `lustre watch`; one per session).
+/// Built parts kept between loads of a scene (by `lustre watch`; one per session), and the
+/// session state plugins share between loads (exact-call counters, the table cache).
 #[derive(Default)]
 pub struct Reuse {
     store: Mutex<Store>,
+    shared: Shared,
 }
 
 impl Reuse {
     /// An empty store.
     pub fn new() -> Reuse {
         Reuse::default()
+    }
+
+    /// The session state every load of this store is handed.
+    pub fn shared(&self) -> &Shared {
+        &self.shared
     }
 
     fn lock(&self) -> std::sync::MutexGuard<'_, Store> {

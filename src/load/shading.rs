@@ -11,7 +11,7 @@
 use super::digest::{self, Digester};
 use super::reuse::{RebuildReport, Reuse};
 use crate::framemap::baked::Baked;
-use crate::framemap::lua::{self, Exact, Origin};
+use crate::framemap::lua::{self, Exact};
 use crate::framemap::{FrameMapRef, FRAME_MAPS};
 use crate::math::{Vec2, Vec3};
 use crate::params::lua_field::{Evaluation, LuaField};
@@ -30,8 +30,6 @@ pub struct ShadingContext<'a> {
     pub sandbox: &'a Sandbox,
     /// The scene's Lua context (bakes run through it, in parallel).
     pub lua: Arc<LuaContext>,
-    /// Scene file, overrides and time limit, for exact maps' per-thread VMs.
-    pub origin: Origin,
     /// Seconds spent baking maps.
     pub bake_seconds: f64,
     /// Maps built by earlier loads.
@@ -154,11 +152,8 @@ impl ShadingContext<'_> {
                                 p.file()
                             )
                         })?;
-                    let origin = Origin {
-                        key_path: func_path,
-                        ..self.origin.clone()
-                    };
-                    Ok(std::sync::Arc::new(Exact::new(origin, with_point)))
+                    let func = self.lua.function(&func_path);
+                    Ok(std::sync::Arc::new(Exact::new(func, with_point)))
                 } else {
                     self.bake_lua(&p, &LuaField::new(f, &func_path), res)
                 }

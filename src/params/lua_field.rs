@@ -100,7 +100,7 @@ impl LuaField {
 
     /// A handle that finds the function again in each worker thread's VM (exact evaluation).
     pub fn exact(&self, ctx: &LuaContext) -> ThreadFunction {
-        ThreadFunction::new(ctx.origin_of(&self.key_path))
+        ctx.function(&self.key_path)
     }
 
     /// The line the function was defined at, as ` (the function at line N)`, or nothing.

@@ -2,6 +2,7 @@
 //! the scene script once in its own sandbox and finds the function again at its key path, so
 //! no Lua state is shared between threads.
 
+use super::shared::{ExactCounters, Shared};
 use super::value::Value;
 use crate::math::Vec2;
 use crate::script::{Sandbox, SandboxOptions};
@@ -10,7 +11,7 @@ use std::cell::RefCell;
 use std::collections::HashMap;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 use std::time::Duration;
 use std::time::Instant;
 
@@ -32,24 +33,6 @@ static NEXT_ID: AtomicU64 = AtomicU64::new(1);
 /// Ids of dropped [`ThreadFunction`]s whose per-thread VMs can be freed.
 static DEAD: Mutex<Vec<u64>> = Mutex::new(Vec::new());
 
-/// Calls made to exact-mode Lua functions since the process started.
-static CALLS: AtomicU64 = AtomicU64::new(0);
-
-/// How many exact-mode Lua calls have been made so far (for the render statistics).
-pub fn exact_calls() -> u64 {
-    CALLS.load(Ordering::Relaxed)
-}
-
-/// Exact-mode functions that hit the time or memory limit while rendering, with the message.
-static FAILURES: Mutex<Vec<String>> = Mutex::new(Vec::new());
-
-/// Takes the messages of exact-mode functions that went over the time or memory limit since the
-/// last call. Such a function is not called again (it returns the fallback value at once), so a
-/// render with one ends quickly; the caller should report the message instead of the image.
-pub fn take_failures() -> Vec<String> {
-    std::mem::take(&mut *FAILURES.lock().unwrap_or_else(|e| e.into_inner()))
-}
-
 thread_local! {
     static VMS: RefCell<HashMap<u64, Option<(Sandbox, Function)>>> = RefCell::new(HashMap::new());
 }
@@ -58,16 +41,20 @@ thread_local! {
 pub struct ThreadFunction {
     id: u64,
     origin: Origin,
+    /// The session's counters: every call is counted there, a limit failure recorded there.
+    counters: Arc<ExactCounters>,
     /// Set once the function went over a limit while rendering: it is not called again.
     failed: std::sync::atomic::AtomicBool,
 }
 
 impl ThreadFunction {
-    /// The function found at `origin` (instantiated lazily, once per thread).
-    pub fn new(origin: Origin) -> ThreadFunction {
+    /// The function found at `origin` (instantiated lazily, once per thread), counted in
+    /// `counters`.
+    pub fn new(origin: Origin, counters: Arc<ExactCounters>) -> ThreadFunction {
         ThreadFunction {
             id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
             origin,
+            counters,
             failed: std::sync::atomic::AtomicBool::new(false),
         }
     }
@@ -80,27 +67,25 @@ impl ThreadFunction {
     /// Runs `f` with this thread's sandbox and function; `None` if the scene could not be re-run
     /// (it ran at load, so only a script that changed on disk since then fails here).
     ///
-    /// A call that goes over the time or memory limit is recorded for [`take_failures`] and
+    /// A call that goes over the time or memory limit is recorded in the session's
+    /// [`ExactCounters`] (the caller reports it instead of the image) and
     /// makes every later call return `None` at once (a map that loops forever somewhere would
     /// otherwise cost the time limit at every shading point).
     pub fn with<R>(&self, f: impl FnOnce(&Sandbox, &Function) -> R) -> Option<R> {
         if self.failed.load(Ordering::Relaxed) {
             return None;
         }
-        CALLS.fetch_add(1, Ordering::Relaxed);
+        self.counters.count_call();
         self.with_uncounted(|sb, func| {
             let r = f(sb, func);
             match sb.take_limit_error() {
                 None => Some(r),
                 Some(e) => {
                     if !self.failed.swap(true, Ordering::Relaxed) {
-                        FAILURES
-                            .lock()
-                            .unwrap_or_else(|e| e.into_inner())
-                            .push(format!(
-                                "{e} (in `{}`, while rendering)",
-                                self.origin.key_path
-                            ));
+                        self.counters.record_failure(format!(
+                            "{e} (in `{}`, while rendering)",
+                            self.origin.key_path
+                        ));
                     }
                     None
                 }
@@ -164,6 +149,8 @@ pub struct LuaContext {
     pub sandbox: Sandbox,
     /// Scene file, overrides and time limit; `key_path` is empty.
     pub origin: Origin,
+    /// What this load shares with the session's other loads (counters, plugin caches).
+    pub shared: Shared,
     stats: Mutex<BakeStats>,
     files: Mutex<Vec<PathBuf>>,
 }
@@ -178,11 +165,12 @@ pub struct BakeStats {
 }
 
 impl LuaContext {
-    /// A context over the scene's `sandbox`.
-    pub fn new(sandbox: Sandbox, origin: Origin) -> LuaContext {
+    /// A context over the scene's `sandbox`, in the session that `shared` belongs to.
+    pub fn new(sandbox: Sandbox, origin: Origin, shared: Shared) -> LuaContext {
         LuaContext {
             sandbox,
             origin,
+            shared,
             stats: Mutex::new(BakeStats::default()),
             files: Mutex::new(Vec::new()),
         }
@@ -194,6 +182,11 @@ impl LuaContext {
             key_path: key_path.to_string(),
             ..self.origin.clone()
         }
+    }
+
+    /// An exact-mode handle to the function at `key_path`, counted in the session.
+    pub fn function(&self, key_path: &str) -> ThreadFunction {
+        ThreadFunction::new(self.origin_of(key_path), self.shared.exact.clone())
     }
 
     /// Records a file a plugin read (texture, height map), for the dependency set.
@@ -260,7 +253,7 @@ impl LuaContext {
             .sandbox
             .with_deadline(end, &what, || eval(&self.sandbox, f, uv(0, 0)));
         first?;
-        let workers = ThreadFunction::new(self.origin_of(key_path));
+        let workers = self.function(key_path);
         // After the first row that fails, the others are skipped and that row is redone first:
         // a map that loops forever somewhere must cost the time limit twice, not once per row.
         let first_failed = std::sync::atomic::AtomicUsize::new(usize::MAX);

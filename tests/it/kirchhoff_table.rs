@@ -229,15 +229,16 @@ fn mixed_chi2(m: &Mixed, wi: glam::Vec3) -> (f64, usize, f64) {
 #[test]
 fn the_cache_returns_the_table_and_rebuilds_corrupt_entries() {
     let dir = tempfile::tempdir().unwrap();
-    let d = Some(dir.path().to_path_buf());
+    // No memory tier, so every lookup goes to the disk.
+    let cache = cache::TableCache::in_dir(Some(dir.path().to_path_buf()), 0);
     let flat = HeightField::from_fn(32, 8.0, |_, _| 0.5 * 0.0);
     let build = || series_table(&flat, 0.5, Fresnel::Conductor);
     let mut calls = 0;
-    let t1 = cache::get_or_build_in(d.clone(), "k1", || {
+    let t1 = cache.get_or_build("k1", || {
         calls += 1;
         build()
     });
-    let t2 = cache::get_or_build_in(d.clone(), "k1", || {
+    let t2 = cache.get_or_build("k1", || {
         calls += 1;
         build()
     });
@@ -249,7 +250,7 @@ fn the_cache_returns_the_table_and_rebuilds_corrupt_entries() {
     let mid = bytes.len() / 2;
     bytes[mid] ^= 0xff;
     std::fs::write(&path, &bytes).unwrap();
-    let t3 = cache::get_or_build_in(d.clone(), "k1", || {
+    let t3 = cache.get_or_build("k1", || {
         calls += 1;
         build()
     });
@@ -257,15 +258,27 @@ fn the_cache_returns_the_table_and_rebuilds_corrupt_entries() {
     assert_eq!(t3.values(), t1.values());
     // Truncated files too; and a different key never reads this entry.
     std::fs::write(&path, &bytes[..100]).unwrap();
-    cache::get_or_build_in(d.clone(), "k1", || {
+    cache.get_or_build("k1", || {
         calls += 1;
         build()
     });
     assert_eq!(calls, 3);
     std::fs::copy(&path, dir.path().join("k2.ltab")).unwrap();
-    cache::get_or_build_in(d, "k2", || {
+    cache.get_or_build("k2", || {
         calls += 1;
         build()
     });
     assert_eq!(calls, 4, "an entry stored under another key is stale");
+    let st = cache.stats();
+    assert_eq!((st.hits, st.misses, st.rejected), (1, 4, 3), "{st:?}");
+    // With a memory tier, a repeat is served from memory even when the disk entry is gone.
+    let mem = cache::TableCache::in_dir(Some(dir.path().to_path_buf()), 2);
+    let a = mem.get_or_build("k3", build);
+    std::fs::remove_file(dir.path().join("k3.ltab")).unwrap();
+    let b = mem.get_or_build("k3", || unreachable!("a memory hit"));
+    assert!(std::sync::Arc::ptr_eq(&a, &b));
+    assert_eq!(mem.stats().memory_hits, 1);
+    // Two sessions do not share memory or counters.
+    let other = cache::TableCache::in_dir(None, 2);
+    assert_eq!(other.stats(), cache::TableStats::default());
 }

@@ -37,7 +37,7 @@ fn material_bag(dir: &Path, lua: &str) -> Params {
         time_limit: DEFAULT_TIME_LIMIT,
         key_path: String::new(),
     };
-    let ctx = Arc::new(LuaContext::new(sb, origin));
+    let ctx = Arc::new(LuaContext::new(sb, origin, Default::default()));
     Params::from_value("scene.lua", "materials.m", m)
         .unwrap()
         .with_dir(dir)
