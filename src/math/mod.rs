@@ -1,8 +1,10 @@
 //! Small numeric building blocks: frames, sampling warps, the quasi-random sampler, colors.
 
 pub mod frame;
+pub mod grid2d;
 pub mod sampler;
 pub mod sampling;
+pub mod shared_exp;
 pub mod spectrum;
 
 pub use frame::Frame;
