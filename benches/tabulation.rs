@@ -3,49 +3,71 @@
 //!
 //!     cargo bench --bench tabulation [-- --quick]
 //!
-//! Error = √(Σ w (f − f_ref)²) / √(Σ w f_ref²) over all cell pairs, w = the outgoing cell's
-//! projected solid angle, f_ref the quadrature table with the same cells and height field.
+//! Error = √(Σ cos θo (f − f_ref)²) / √(Σ cos θo f_ref²) over 20 000 fixed random direction
+//! pairs, f_ref the quadrature table with the same layout and height field.
 
 use lustre::brdf::kirchhoff::{tabulate, Method, Settings};
-use lustre::kirchhoff::cells::Cells;
 use lustre::kirchhoff::fresnel::Fresnel;
+use lustre::kirchhoff::incident::{IncidentGrid, Symmetry};
 use lustre::kirchhoff::table::Table;
+use lustre::kirchhoff::tabulate::Layout;
 use lustre::microsurface::HeightField;
 use num_complex::Complex64;
 use std::f64::consts::PI;
 use std::time::Instant;
+
+/// A table shape: incident {θ, φ} nodes and lobe nodes per axis.
+#[derive(Clone, Copy)]
+struct Cells {
+    n_theta: usize,
+    n_phi: usize,
+    lobe: usize,
+}
+
+impl Cells {
+    fn count(&self) -> usize {
+        self.n_theta * self.n_phi
+    }
+}
 
 fn settings(cells: Cells, method: Method, fresnel: Fresnel) -> Settings {
     Settings {
         fresnel,
         wavelengths: vec![0.5],
         weights: vec![[1.0; 3]],
-        cells,
+        layout: Layout {
+            incident: IncidentGrid::new(cells.n_theta, cells.n_phi, Symmetry::NONE),
+            lobe: cells.lobe,
+            samples: 1,
+        },
         method,
         samples: 1,
     }
 }
 
+fn pairs() -> Vec<(glam::Vec3, glam::Vec3)> {
+    let mut rng = lustre::brdf::check::Pcg32::new(17, 3);
+    (0..20_000)
+        .map(|_| (rng.hemisphere(), rng.hemisphere()))
+        .collect()
+}
+
 fn error(t: &Table, r: &Table) -> f64 {
-    let n = t.cells.count();
     let (mut num, mut den) = (0.0, 0.0);
-    for i in 0..n {
-        for j in 0..n {
-            let w = t.cells.projected(j);
-            let (a, b) = (t.value(i, j, 0) as f64, r.value(i, j, 0) as f64);
-            num += w * (a - b) * (a - b);
-            den += w * b * b;
-        }
+    for (wi, wo) in pairs() {
+        let (a, b) = (t.eval(wi, wo).x as f64, r.eval(wi, wo).x as f64);
+        num += wo.z as f64 * (a - b) * (a - b);
+        den += wo.z as f64 * b * b;
     }
     (num / den).sqrt()
 }
 
-/// Mean relative difference of the directional albedos (the energy each incident cell reflects).
+/// Mean relative difference of the directional albedos (the energy each incident node reflects).
 fn albedo_error(t: &Table, r: &Table) -> f64 {
-    let n = t.cells.count();
+    let n = t.incident.count();
     (0..n)
         .map(|i| {
-            let (a, b) = (t.albedo(i).x as f64, r.albedo(i).x as f64);
+            let (a, b) = (t.slice_albedo(i).x as f64, r.slice_albedo(i).x as f64);
             (a - b).abs() / b.max(1e-9)
         })
         .sum::<f64>()
@@ -92,20 +114,24 @@ fn main() {
         &[Cells {
             n_theta: 5,
             n_phi: 20,
+            lobe: 32,
         }]
     } else {
         &[
             Cells {
                 n_theta: 5,
                 n_phi: 20,
+                lobe: 32,
             },
             Cells {
                 n_theta: 8,
                 n_phi: 32,
+                lobe: 48,
             },
             Cells {
                 n_theta: 16,
                 n_phi: 64,
+                lobe: 64,
             },
         ]
     };
@@ -121,7 +147,7 @@ fn main() {
                 let hf = surf(n);
                 let hs = std::slice::from_ref(&hf);
                 // The quadrature reference is O(orders × N²) per direction: only on the paper's
-                // 5 × 20 cells, at 64² (smooth) and 128² (rough, which needs it).
+                // 5 × 20 incident nodes, at 64² (smooth) and 128² (rough, which needs it).
                 let want_n = if name.starts_with("rough") { 128 } else { 64 };
                 let big = cells.count() > 100 || n != want_n;
                 let t0 = Instant::now();
@@ -130,8 +156,8 @@ fn main() {
                 let tq = t0.elapsed().as_secs_f64();
                 if reference.is_some() {
                     println!(
-                        "| {name} | {}×{} | {n} | quadrature | {tq:.2} | (reference) | |",
-                        cells.n_theta, cells.n_phi
+                        "| {name} | {}×{}, lobe {} | {n} | quadrature | {tq:.2} | (reference) | |",
+                        cells.n_theta, cells.n_phi, cells.lobe
                     );
                 }
                 for method in [Method::Fft, Method::Geometric] {
@@ -145,8 +171,8 @@ fn main() {
                         format!("{:.3} | {:.3}", error(&t, r), albedo_error(&t, r))
                     });
                     println!(
-                        "| {name} | {}×{} | {n} | {method:?} | {secs:.3} | {err} |",
-                        cells.n_theta, cells.n_phi
+                        "| {name} | {}×{}, lobe {} | {n} | {method:?} | {secs:.3} | {err} |",
+                        cells.n_theta, cells.n_phi, cells.lobe
                     );
                 }
             }

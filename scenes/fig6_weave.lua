@@ -3,8 +3,8 @@
 -- bulge and cross over and under each other); its lighting model is tabulated from a thread
 -- microsurface (parallel dielectric cylinders) with the Kirchhoff integral, over a dyed diffuse
 -- base. The sphere is brushed metal: the same kind of table, from a conductor with fine grooves.
--- Tables use the default 24 × 96 cells (chosen by benches/fig6_tables.rs) and are cached: the
--- first render tabulates, the next ones read them back.
+-- Tables use the default layout (12 × 24 incident directions, lobes of 48 × 48 nodes; see
+-- docs/kirchhoff.md) and are cached: the first render tabulates, the next ones read them back.
 -- 512 × 512, 16 samples per pixel (a stratified 4 × 4 pattern), box filter, as the paper.
 return {
   film = { width = 512, height = 512, spp = 16, filter = "box", output = "fig6_weave.png" },

@@ -16,7 +16,7 @@ return {
     cd = { type = "kirchhoff",
            microsurface = { type = "grating", amplitude = 0.06, period = 1.6, angle = 90, size = 16 },
            ior = {1.2, 7.0},              -- aluminium-like complex index
-           spectral = 16, cells = {24, 72} },
+           spectral = 16, lobe = 64 },
   },
   shapes = {
     { type = "rectangle", to_world = { {scale = 10}, {rotate = {1, 0, 0, -90}} }, material = "floor" },

@@ -1,5 +1,5 @@
 -- Kirchhoff table-resolution sweep: renders a scene whose lighting model is a tabulated
--- Kirchhoff table (scenes/grating.lua by default) with the table at increasing cell counts,
+-- Kirchhoff table (scenes/grating.lua by default) with the table's lobes at increasing node counts,
 -- and a reference at a fine resolution; the report gives each image's error against the
 -- reference, with the noise floor (the reference rendered with another seed), the tabulation
 -- and the render time. Outputs are EXR, so errors are in linear light without quantization.
@@ -8,10 +8,9 @@
 --
 -- Parameters (--arg):
 --   scene      scene file, relative to this script            (default ../scenes/grating.lua)
---   material   the Kirchhoff material whose cells change       (default cd)
---   cells      the theta cell counts swept, comma-separated; phi gets 3x as many
---                                                              (default "6,8,12,16,24")
---   reference  theta cells of the reference                    (default 32)
+--   material   the Kirchhoff material whose table changes      (default cd)
+--   lobe       the lobe node counts swept, comma-separated     (default "16,24,32,48")
+--   reference  lobe nodes of the reference                     (default 96)
 --   width      image width; height is 3/4 of it               (default 128)
 --   spp        samples per pixel                               (default 32)
 --   out        output folder                                   (default out/kirchhoff_tables)
@@ -23,27 +22,27 @@ local material = a.material or "cd"
 local width = a.width or 128
 local spp = a.spp or 32
 local out = a.out or "out/kirchhoff_tables"
-local key = "materials." .. material .. ".cells"
+local key = "materials." .. material .. ".lobe"
 
-local thetas = {}
-for t in tostring(a.cells or "6,8,12,16,24"):gmatch("%d+") do thetas[#thetas + 1] = tonumber(t) end
-local reference = a.reference or 32
+local sizes = {}
+for t in tostring(a.lobe or "16,24,32,48"):gmatch("%d+") do sizes[#sizes + 1] = tonumber(t) end
+local reference = a.reference or 96
 
-local function job(theta, seed, name)
+local function job(n, seed, name)
   return batch.job {
-    scene = scene, set = { [key] = { theta, 3 * theta } }, params = { theta = theta },
+    scene = scene, set = { [key] = n }, params = { lobe = n },
     width = width, height = math.floor(width * 3 / 4 + 0.5), spp = spp, seed = seed,
-    name = name, output = out .. "/{name}.exr", label = "{theta}x" .. 3 * theta .. " cells",
+    name = name, output = out .. "/{name}.exr", label = "lobe {lobe}",
   }
 end
 
 local ref = job(reference, 0, "reference_" .. reference)
 local noise = job(reference, 1, "reference_" .. reference .. "_seed1")
-for _, t in ipairs(thetas) do job(t, 0, "cells_" .. t) end
+for _, t in ipairs(sizes) do job(t, 0, "lobe_" .. t) end
 
 batch.report {
   output = out .. "/error.csv",
-  columns = { "cells", "tabulate_s", "render_s", "rmse", "rel_rmse", "noise_floor_rmse" },
+  columns = { "lobe", "tabulate_s", "render_s", "rmse", "rel_rmse", "noise_floor_rmse" },
   rows = function(results)
     local floor = batch.compare(noise, ref).rmse
     local rows = {}
@@ -51,7 +50,7 @@ batch.report {
       if r.seed == 0 and r.id ~= ref.id then
         local e = batch.compare(r, ref)
         rows[#rows + 1] = {
-          cells = r.params.theta .. "x" .. 3 * r.params.theta,
+          lobe = r.params.lobe,
           tabulate_s = r.seconds.tabulate, render_s = r.seconds.render,
           rmse = e.rmse, rel_rmse = e.rel_rmse, noise_floor_rmse = floor,
         }

@@ -10,13 +10,13 @@
 --   width   image width; height is 3/4 of it          (default 128)
 --   spp     samples per pixel                          (default 16)
 --   tiles   weave repeats across the cloth             (default 14)
---   theta   table cells in theta; phi gets 4x as many (default: the scene's, 24)
+--   lobe    table lobe nodes per axis (default: the scene's, 48)
 --   out     output folder                              (default out/weave_gallery)
 local a = batch.args
 local width = a.width or 128
 local spp = a.spp or 16
 local tiles = a.tiles or 14
-local theta = a.theta
+local lobe = a.lobe
 local out = a.out or "out/weave_gallery"
 
 local threads = {
@@ -37,9 +37,9 @@ for _, t in ipairs(threads) do
       ["camera.target"] = { 1.2, 0, 0.8 },
       ["camera.fov"] = 30,
     }
-    if theta then
-      set["materials.silk.cells"] = { theta, 4 * theta }
-      set["materials.steel.cells"] = { theta, 4 * theta }
+    if lobe then
+      set["materials.silk.lobe"] = lobe
+      set["materials.steel.lobe"] = lobe
     end
     batch.job {
       scene = "../scenes/fig6_weave.lua", set = set,

@@ -183,18 +183,22 @@
 ---@field fresnel? "unpolarized"|"kajiya" physical unpolarized reflectance or the paper's A1 (real ior only) (default "unpolarized")
 ---@field wavelengths? number|number[] 1 to 64 wavelengths in µm: one → grey, three → R, G, B, others through CIE 1931; in [0.1, 20] (default {0.65, 0.55, 0.45})
 ---@field spectral? integer this many wavelengths over 0.38–0.78 µm through CIE 1931 (instead of wavelengths); in [4, 64]
----@field cells? number[] table cells per hemisphere: latitude bands × azimuth sectors; {theta, phi} (default {24, 96})
+---@field incident? number[] incident directions tabulated: nodes in θ (0 to 89°) × in φ over the circle; {theta, phi} (default {12, 24})
+---@field lobe? integer nodes per axis of each lobe, over s = wi_xy + wo_xy; in [8, 256] (default 48)
+---@field symmetry? "auto"|"none"|"x"|"y"|"xy" mirror symmetries stored once: auto takes the microsurface's (default "auto")
 ---@field method? "auto"|"fft"|"geometric"|"quadrature" how the integral is computed: series, geometric optics or direct quadrature (default "auto")
 ---@field realizations? integer surface realizations averaged (random surfaces: removes speckle); in [1, 256] (default 1; 4 for random surfaces)
----@field samples? integer incident directions per cell side averaged; in [1, 8] (default 2)
+---@field samples? integer incident directions per node side averaged; in [1, 8] (default 2)
 ---@field diffuse? lustre.ColorParam a Lambertian base under the microsurface (dyed fibres, paint); components in [0, 1] (default 0)
 
 ---Material `tabulated`: a custom lighting model: a Lua f(wi, wo) tabulated over hemisphere cells.
 ---@class lustre.material.tabulated
 ---@field type "tabulated" which plugin
 ---@field fn lustre.ModelFunction the model f(wi, wo) without the cosine, directions in the surface frame
----@field cells? number[] table cells per hemisphere: latitude bands × azimuth sectors; {theta, phi} (default {16, 64})
----@field samples? integer directions per cell side averaged for each cell pair (samples⁴ calls per pair); in [1, 8] (default 1)
+---@field incident? number[] incident directions tabulated: nodes in θ (0 to 89°) × in φ over the circle; {theta, phi} (default {12, 24})
+---@field lobe? integer nodes per axis of each lobe, over s = wi_xy + wo_xy; in [8, 256] (default 48)
+---@field symmetry? "none"|"x"|"y"|"xy" mirror symmetries of the model, stored once (default "none")
+---@field samples? integer evaluations per node side averaged (samples² calls per node); in [1, 8] (default 1)
 
 ---Shape `sphere`: analytic sphere (pole +z).
 ---@class lustre.shape.sphere: lustre.ShapeKeys

@@ -5,7 +5,7 @@
 local stage = require "stage"
 local twill = require "twill"
 return stage.scene {
-  cloth = { type = "kirchhoff", ior = 1.55, diffuse = {0.45, 0.06, 0.08}, cells = {16, 64},
+  cloth = { type = "kirchhoff", ior = 1.55, diffuse = {0.45, 0.06, 0.08}, incident = {8, 16}, lobe = 32,
             microsurface = { type = "threads", radius = 5, spacing = 10, size = 40 } },
   cloth_frame = { fn = twill.map, resolution = 1024 },
 }

@@ -15,7 +15,7 @@ end
 return stage.scene {
   ball = { type = "phong_aniso", nu = 400, nv = 6, rs = 0.5, rd = {0.12, 0.04, 0.04} },
   ball_frame = { type = "stripes", count = 12, angles = {0, 90} },
-  cloth = { type = "kirchhoff", ior = 1.55, diffuse = {0.45, 0.06, 0.08}, cells = {16, 64},
+  cloth = { type = "kirchhoff", ior = 1.55, diffuse = {0.45, 0.06, 0.08}, incident = {8, 16}, lobe = 32,
             microsurface = { fn = fibres, size = 40 } },
   cloth_frame = { fn = twill.map, resolution = 1024 },
 }

@@ -16,26 +16,34 @@
 //!   three → the R, G, B channels; any other count → through the CIE 1931 functions to sRGB.
 //! - `spectral` (integer in [4, 64]): that many wavelengths over 0.38–0.78 µm through the CIE 1931
 //!   functions (smooth diffraction colours); overrides `wavelengths`.
-//! - `cells` ({theta, phi}, default {24, 96}): cells per hemisphere (the paper used 5 × 20).
+//! - `incident` ({theta, phi}, default {12, 24}): incident directions tabulated, in θ from the
+//!   normal to 89° and in φ over the circle (only the part the surface's symmetry needs is
+//!   stored; see [`crate::kirchhoff::incident`]).
+//! - `lobe` (integer in [8, 256], default 48): nodes per axis of each lobe, over s = wi_xy + wo_xy
+//!   (placed where the model's power is; see [`crate::kirchhoff::table`]).
+//! - `symmetry` (`"auto"` | `"none"` | `"x"` | `"y"` | `"xy"`, default `"auto"`): the mirror
+//!   symmetries exploited; `auto` takes those the microsurface declares (random surfaces) or has
+//!   (detected from its heights, up to a shift).
 //! - `method` (`"auto"` | `"fft"` | `"geometric"` | `"quadrature"`, default `"auto"`): the FFT +
 //!   Taylor series over diffraction orders (wave optics; needs 2k·max|h − mean| ≤ 22), the
 //!   geometric-optics limit (rough surfaces), or the direct quadrature of eq. 5 with per-point
 //!   Fresnel (the slow reference). `auto` takes the series where it converges, else geometric.
 //! - `realizations` (integer in [1, 256], default 1, 4 for random surfaces): surface realizations
 //!   averaged (random surfaces only: removes speckle).
-//! - `samples` (integer in [1, 8], default 2): incident directions per cell side averaged.
+//! - `samples` (integer in [1, 8], default 2): incident directions per node side averaged.
 //! - `diffuse` (color or color map, default 0): a Lambertian base (dyed fibres, paint) that
 //!   receives the light the microsurface does not reflect (see [`TableBrdf::with_diffuse`]).
 
-use super::tabulated::{read_cells, TableBrdf};
+use super::tabulated::{read_layout, TableBrdf};
 use super::BrdfRef;
 use crate::kirchhoff::cache::{self, Key};
-use crate::kirchhoff::cells::Cells;
-use crate::kirchhoff::fresnel::{Fresnel, Lut};
+use crate::kirchhoff::fresnel::{Fresnel, Unit};
 use crate::kirchhoff::geometric::Facets;
+use crate::kirchhoff::incident::Symmetry;
 use crate::kirchhoff::lattice::{Series, MAX_SERIES_X};
 use crate::kirchhoff::quadrature;
-use crate::kirchhoff::table::{transfer, Table};
+use crate::kirchhoff::table::Table;
+use crate::kirchhoff::tabulate::{tabulate as fill, Layout};
 use crate::math::spectrum;
 use crate::microsurface::{self, HeightField};
 use crate::params::value::{show_number, Value};
@@ -48,12 +56,10 @@ use num_complex::Complex64;
 use std::f64::consts::PI;
 use std::sync::Arc;
 
-/// Default cells per hemisphere, chosen by measurement on `fig6_weave.lua` (benches/fig6_tables):
-/// 24 × 96 lowers the image error by a third against 16 × 64 for 3× the (cached) tabulation time.
-pub const DEFAULT_CELLS: Cells = Cells {
-    n_theta: 24,
-    n_phi: 96,
-};
+/// Default incident nodes ({theta, phi}) and lobe nodes per axis.
+pub const DEFAULT_INCIDENT: [usize; 2] = [12, 24];
+/// Default lobe nodes per axis.
+pub const DEFAULT_LOBE: usize = 48;
 
 /// How the integral is computed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -77,8 +83,8 @@ pub struct Settings {
     pub wavelengths: Vec<f64>,
     /// RGB weight of each wavelength.
     pub weights: Vec<[f64; 3]>,
-    /// Cells per hemisphere.
-    pub cells: Cells,
+    /// The table's shape.
+    pub layout: Layout,
     /// Method.
     pub method: Method,
     /// Incident samples per cell side.
@@ -95,9 +101,14 @@ impl Settings {
                 &self.weights.iter().flatten().copied().collect::<Vec<_>>(),
             )
             .numbers(
-                "cells",
-                &[self.cells.n_theta as f64, self.cells.n_phi as f64],
+                "layout",
+                &[
+                    self.layout.incident.n_theta as f64,
+                    self.layout.incident.n_phi as f64,
+                    self.layout.lobe as f64,
+                ],
             )
+            .text("symmetry", self.layout.incident.symmetry.name())
             .text("method", &format!("{:?}", self.method))
             .numbers("samples", &[self.samples as f64]);
         for hf in surfaces {
@@ -119,85 +130,118 @@ pub fn auto_method(hf: &HeightField, lambda: f64) -> Method {
     }
 }
 
-/// The transfer matrix of one surface at one wavelength.
-fn surface_transfer(hf: &HeightField, lambda: f64, s: &Settings) -> Vec<f64> {
-    let method = match s.method {
+/// The method used for `hf` at wavelength `lambda`.
+fn method_for(hf: &HeightField, lambda: f64, s: &Settings) -> Method {
+    match s.method {
         Method::Auto => auto_method(hf, lambda),
         m => m,
+    }
+}
+
+/// One source of a table: a surface at one wavelength (or at all, for the geometric limit,
+/// which does not depend on it).
+enum Part {
+    /// The series at wavelength index `l` for surface `surface`.
+    Wave { surface: usize, l: usize },
+    /// The geometric limit of `surface`, for the wavelengths listed.
+    Geometric { surface: usize, ls: Vec<usize> },
+}
+
+/// Tabulates `surfaces` (realizations, averaged) with `s`, the Fresnel term factored out.
+pub fn tabulate(surfaces: &[HeightField], s: &Settings) -> Table {
+    let mut parts = Vec::new();
+    for (si, hf) in surfaces.iter().enumerate() {
+        let mut geometric = Vec::new();
+        for (l, &lambda) in s.wavelengths.iter().enumerate() {
+            match method_for(hf, lambda, s) {
+                Method::Geometric => geometric.push(l),
+                _ => parts.push(Part::Wave { surface: si, l }),
+            }
+        }
+        if !geometric.is_empty() {
+            parts.push(Part::Geometric {
+                surface: si,
+                ls: geometric,
+            });
+        }
+    }
+    let share = 1.0 / surfaces.len() as f64;
+    let weight = |ls: &[usize]| {
+        let mut w = [0.0; 3];
+        for &l in ls {
+            for (c, x) in w.iter_mut().enumerate() {
+                *x += s.weights[l][c] * share;
+            }
+        }
+        w
     };
-    let k = 2.0 * PI / lambda;
-    let half = (2.0 * hf.size / lambda).ceil() as usize + 1;
-    let lut = Lut::new(&s.fresnel);
-    match method {
-        Method::Fft | Method::Auto => match Series::new(hf, 2.0 * k, half) {
-            Some(series) => transfer(s.cells, s.samples, |wi, out| {
-                series.orders(wi, lambda, &lut, &mut *out)
-            }),
-            None => geometric_transfer(hf, s),
-        },
-        Method::Geometric => geometric_transfer(hf, s),
-        Method::Quadrature => {
-            let step = lambda / hf.size;
-            transfer(s.cells, s.samples, |wi, out| {
-                let reach = (2.0 / step).ceil() as i64;
-                for n in -reach..=reach {
-                    for m in -reach..=reach {
-                        let ox = -wi.x - step * m as f64;
-                        let oy = -wi.y - step * n as f64;
-                        let s2 = ox * ox + oy * oy;
-                        if s2 >= 1.0 {
-                            continue;
+    let sources =
+        |i: usize, with: &mut dyn FnMut(crate::kirchhoff::tabulate::Scatter, [f64; 3])| match &parts
+            [i]
+        {
+            Part::Geometric { surface, ls } => {
+                let facets = Facets::new(&surfaces[*surface]);
+                with(&|wi, out| facets.scatter(wi, &Unit, &mut *out), weight(ls));
+            }
+            Part::Wave { surface, l } => {
+                let hf = &surfaces[*surface];
+                let lambda = s.wavelengths[*l];
+                let k = 2.0 * PI / lambda;
+                let half = (2.0 * hf.size / lambda).ceil() as usize + 1;
+                let w = weight(&[*l]);
+                if method_for(hf, lambda, s) == Method::Quadrature {
+                    let step = lambda / hf.size;
+                    let fresnel = s.fresnel;
+                    with(
+                        &|wi, out| quadrature_orders(hf, lambda, step, &fresnel, wi, out),
+                        w,
+                    );
+                } else {
+                    match Series::new(hf, 2.0 * k, half) {
+                        Some(series) => {
+                            with(&|wi, out| series.orders(wi, lambda, &Unit, &mut *out), w)
                         }
-                        let wo = DVec3::new(ox, oy, (1.0 - s2).sqrt());
-                        out(
-                            wo,
-                            quadrature::power(hf, lambda, &s.fresnel, wi, wo).min(1.0),
-                        );
+                        None => {
+                            let facets = Facets::new(hf);
+                            with(&|wi, out| facets.scatter(wi, &Unit, &mut *out), w);
+                        }
                     }
                 }
-            })
-        }
-    }
+            }
+        };
+    fill(&s.layout, Some(s.fresnel), parts.len(), &sources)
 }
 
-fn geometric_transfer(hf: &HeightField, s: &Settings) -> Vec<f64> {
-    let facets = Facets::new(hf);
-    let lut = Lut::new(&s.fresnel);
-    transfer(s.cells, s.samples, |wi, out| {
-        facets.scatter(wi, &lut, &mut *out)
-    })
-}
-
-/// Tabulates `surfaces` (realizations, averaged) with `s`. The geometric limit does not depend on
-/// the wavelength (the Fresnel index is the same for all), so it is computed once per surface.
-pub fn tabulate(surfaces: &[HeightField], s: &Settings) -> Table {
-    let n2 = s.cells.count() * s.cells.count();
-    let mut rgb = [vec![0.0; n2], vec![0.0; n2], vec![0.0; n2]];
-    let mut geometric: Vec<Option<Vec<f64>>> = vec![None; surfaces.len()];
-    for (li, &lambda) in s.wavelengths.iter().enumerate() {
-        let mut e = vec![0.0; n2];
-        for (si, hf) in surfaces.iter().enumerate() {
-            let method = match s.method {
-                Method::Auto => auto_method(hf, lambda),
-                m => m,
-            };
-            let t = if method == Method::Geometric {
-                geometric[si]
-                    .get_or_insert_with(|| geometric_transfer(hf, s))
-                    .clone()
-            } else {
-                surface_transfer(hf, lambda, s)
-            };
-            e.iter_mut()
-                .zip(&t)
-                .for_each(|(a, b)| *a += b / surfaces.len() as f64);
-        }
-        for (c, channel) in rgb.iter_mut().enumerate() {
-            let w = s.weights[li][c];
-            channel.iter_mut().zip(&e).for_each(|(a, b)| *a += w * b);
+/// Every propagating order of eq. 5 summed directly (per-point Fresnel), divided by the Fresnel
+/// factor at the half vector that the table multiplies back.
+fn quadrature_orders(
+    hf: &HeightField,
+    lambda: f64,
+    step: f64,
+    fresnel: &Fresnel,
+    wi: DVec3,
+    out: &mut dyn FnMut(DVec3, f64),
+) {
+    let reach = (2.0 / step).ceil() as i64;
+    for n in -reach..=reach {
+        for m in -reach..=reach {
+            let ox = -wi.x - step * m as f64;
+            let oy = -wi.y - step * n as f64;
+            let s2 = ox * ox + oy * oy;
+            if s2 >= 1.0 {
+                continue;
+            }
+            let wo = DVec3::new(ox, oy, (1.0 - s2).sqrt());
+            let cos_d = ((wi + wo).length() * 0.5).min(1.0);
+            let f = fresnel.reflectance(cos_d);
+            if f > 0.0 {
+                out(
+                    wo,
+                    quadrature::power(hf, lambda, fresnel, wi, wo).min(1.0) / f,
+                );
+            }
         }
     }
-    Table::from_transfer(s.cells, [&rgb[0], &rgb[1], &rgb[2]])
 }
 
 const WAVELENGTH: Type = Type::Number(Range::closed(0.1, 20.0));
@@ -242,11 +286,12 @@ pub const ENTRY: Entry<BrdfRef> = Entry {
             Type::Integer(Range::closed(4.0, 64.0)),
             "this many wavelengths over 0.38–0.78 µm through CIE 1931 (instead of wavelengths)",
         ),
-        Param::new(
-            "cells",
-            Type::Numbers(2, "{theta, phi}"),
-            Default::Numbers(&[24.0, 96.0]),
-            "table cells per hemisphere: latitude bands × azimuth sectors",
+        super::tabulated::INCIDENT,
+        super::tabulated::LOBE,
+        Param::choice(
+            "symmetry",
+            &["auto", "none", "x", "y", "xy"],
+            "mirror symmetries stored once: auto takes the microsurface's",
         ),
         Param::choice(
             "method",
@@ -263,7 +308,7 @@ pub const ENTRY: Entry<BrdfRef> = Entry {
             "samples",
             Range::closed(1.0, 8.0),
             2,
-            "incident directions per cell side averaged",
+            "incident directions per node side averaged",
         ),
         Param::new(
             "diffuse",
@@ -272,7 +317,7 @@ pub const ENTRY: Entry<BrdfRef> = Entry {
             "a Lambertian base under the microsurface (dyed fibres, paint)",
         ),
     ],
-    example: r#"{ type = "kirchhoff", cells = {8, 32}, ior = 1.55,
+    example: r#"{ type = "kirchhoff", incident = {6, 16}, lobe = 32, ior = 1.55,
   microsurface = { type = "threads", radius = 5, spacing = 10, size = 40 } }"#,
     source: file!(),
     build,
@@ -369,7 +414,8 @@ fn read_wavelengths(p: &mut Params) -> Result<(Vec<f64>, Vec<[f64; 3]>)> {
 pub fn build(p: &mut Params) -> Result<BrdfRef> {
     let fresnel = read_fresnel(p)?;
     let (wavelengths, weights) = read_wavelengths(p)?;
-    let cells = read_cells(p)?;
+    let layout = read_layout(p, DEFAULT_INCIDENT, DEFAULT_LOBE)?;
+    let symmetry = p.choice("symmetry")?;
     let method = match p.choice("method")?.as_str() {
         "fft" => Method::Fft,
         "geometric" => Method::Geometric,
@@ -400,11 +446,24 @@ pub fn build(p: &mut Params) -> Result<BrdfRef> {
             surfaces.push(ms.surface.realization(ms.grid, r)?);
         }
     }
+    let mirrors = match symmetry.as_str() {
+        "none" => [false, false],
+        "x" => [true, false],
+        "y" => [false, true],
+        "xy" => [true, true],
+        _ => ms.surface.mirrors().unwrap_or_else(|| ms.heights.mirrors()),
+    };
+    let mut layout = layout;
+    layout.samples = samples;
+    layout.incident.symmetry = Symmetry {
+        mirror_x: mirrors[0],
+        mirror_y: mirrors[1],
+    };
     let settings = Settings {
         fresnel,
         wavelengths,
         weights,
-        cells,
+        layout,
         method,
         samples,
     };

@@ -1,26 +1,31 @@
-//! `tabulated`: a custom lighting model — any Lua function f(wi, wo) → rgb — tabulated over cell
-//! pairs exactly like a Kirchhoff model (see [`crate::kirchhoff::table`] for the cells, the
-//! interpolation and the sampling), so it renders at table-lookup cost with no Lua at render time.
+//! `tabulated`: a custom lighting model — any Lua function f(wi, wo) → rgb — tabulated like a
+//! Kirchhoff model (see [`crate::kirchhoff::table`] for the layout, the interpolation and the
+//! sampling), so it renders at table-lookup cost with no Lua at render time.
 //!
 //! Parameters:
 //! - `fn` (Lua function, required): `function(wix, wiy, wiz, wox, woy, woz) return r, g, b end`,
 //!   directions in the surface frame (x = tangent, y = binormal, z = normal), both pointing away
 //!   from the surface; returns f without the cosine (a grey number or `{r, g, b}` also work).
-//! - `cells` ({theta, phi}, default {16, 64}): cells per hemisphere.
-//! - `samples` (integer, default 1): directions per cell side averaged for each cell pair
-//!   (`samples`⁴ calls per pair).
+//! - `incident` ({theta, phi}, default {12, 24}): incident directions tabulated.
+//! - `lobe` (integer in [8, 256], default 48): nodes per axis of each lobe (placed by a first,
+//!   coarse evaluation where the model's values are).
+//! - `symmetry` (`"none"` | `"x"` | `"y"` | `"xy"`, default `"none"`): mirror symmetries of the
+//!   model to store once.
+//! - `samples` (integer in [1, 8], default 1): evaluations per node side averaged (`samples`²
+//!   calls per node).
 //!
-//! The table is made reciprocal (f_ij and f_ji are averaged) and its albedo is capped at 1.
+//! The table's albedo is capped at 1; lookups are exactly reciprocal (see the table's docs).
 
 use super::{Brdf, BrdfRef, BrdfSample};
-use crate::kirchhoff::cells::Cells;
-use crate::kirchhoff::table::Table;
+use crate::kirchhoff::incident::{IncidentGrid, Symmetry};
+use crate::kirchhoff::lobe_axes::{self, Histograms};
+use crate::kirchhoff::table::{Raw, Table};
+use crate::kirchhoff::tabulate::Layout;
 use crate::math::{Rgb, Vec2, Vec3};
 use crate::params::Params;
 use crate::params::{Default, Entry, Param, Range, Signature, Type};
 use crate::texture::Texture;
 use anyhow::{anyhow, Result};
-use glam::DVec3;
 use mlua::MultiValue;
 use std::sync::Arc;
 
@@ -37,16 +42,37 @@ pub struct TableBrdf {
 /// cosine-weighted mean — reciprocal, and the total never exceeds 1 when ρd ≤ 1.
 struct Diffuse {
     color: Texture,
-    /// Directional albedo per incident cell.
-    cell_albedo: Vec<Rgb>,
     /// 1 / (π (1 − Ā)) per channel.
     norm: Rgb,
+    /// The table's directional albedo (clamped to [0, 1]) on a grid over the projected disk
+    /// (w.x, w.y) ∈ [−1, 1]², bilinear: cheaper than the table's own blend (no angles).
+    albedo: Vec<Rgb>,
+}
+
+/// Nodes per side of the projected albedo grid.
+const ALBEDO_GRID: usize = 33;
+
+impl Diffuse {
+    /// The tabulated albedo at `w` from the projected grid.
+    #[inline]
+    fn albedo_at(&self, w: Vec3) -> Rgb {
+        let n = ALBEDO_GRID;
+        let m = (n - 1) as f32;
+        let fx = ((w.x + 1.0) * 0.5 * m).clamp(0.0, m);
+        let fy = ((w.y + 1.0) * 0.5 * m).clamp(0.0, m);
+        let (ix, iy) = ((fx as usize).min(n - 2), (fy as usize).min(n - 2));
+        let (tx, ty) = (fx - ix as f32, fy - iy as f32);
+        let a = &self.albedo;
+        let k = iy * n + ix;
+        (a[k] * (1.0 - tx) + a[k + 1] * tx) * (1.0 - ty)
+            + (a[k + n] * (1.0 - tx) + a[k + n + 1] * tx) * ty
+    }
 }
 
 impl TableBrdf {
     /// Wraps `table`.
     pub fn new(table: Arc<Table>) -> TableBrdf {
-        let albedo = table.albedo(table.cells.index_of(DVec3::Z));
+        let albedo = table.albedo(Vec3::Z);
         TableBrdf {
             table,
             albedo,
@@ -59,52 +85,66 @@ impl TableBrdf {
         if color.constant() == Some(Rgb::ZERO) {
             return self;
         }
-        let cells = self.table.cells;
-        let cell_albedo: Vec<Rgb> = (0..cells.count())
-            .map(|i| self.table.albedo(i).clamp(Rgb::ZERO, Rgb::ONE))
-            .collect();
+        // Ā = ∫ a(w) cos θ dω / π, by the midpoint rule in cos² θ (uniform in projected area).
+        let steps = 64;
         let mut mean = Rgb::ZERO;
-        for (i, a) in cell_albedo.iter().enumerate() {
-            mean += *a * (cells.projected(i) / std::f64::consts::PI) as f32;
+        for i in 0..steps {
+            let c2 = (i as f32 + 0.5) / steps as f32;
+            for k in 0..steps {
+                let phi = (k as f32 + 0.5) / steps as f32 * std::f32::consts::TAU;
+                let (st, ct) = ((1.0 - c2).sqrt(), c2.sqrt());
+                let w = Vec3::new(st * phi.cos(), st * phi.sin(), ct);
+                mean += self.dir_albedo(w);
+            }
         }
+        mean /= (steps * steps) as f32;
         let norm = (Rgb::ONE - mean).max(Rgb::splat(1e-4)).recip() * std::f32::consts::FRAC_1_PI;
+        let n = ALBEDO_GRID;
+        let albedo = (0..n * n)
+            .map(|k| {
+                let x = (k % n) as f32 / (n - 1) as f32 * 2.0 - 1.0;
+                let y = (k / n) as f32 / (n - 1) as f32 * 2.0 - 1.0;
+                // Outside the disk, the rim's value (bilinear taps near the rim reach there).
+                let r = (x * x + y * y).sqrt();
+                let (x, y) = if r > 0.999 {
+                    (x / r * 0.999, y / r * 0.999)
+                } else {
+                    (x, y)
+                };
+                let z = (1.0 - x * x - y * y).max(0.0).sqrt();
+                self.dir_albedo(Vec3::new(x, y, z))
+            })
+            .collect();
         self.diffuse = Some(Diffuse {
             color,
-            cell_albedo,
             norm,
+            albedo,
         });
         self
     }
 
-    /// The table's interpolated directional albedo at `w`.
-    fn dir_albedo(d: &Diffuse, cells: &crate::kirchhoff::cells::Cells, w: DVec3) -> Rgb {
-        cells
-            .neighbours(w)
-            .iter()
-            .map(|(i, wt)| d.cell_albedo[*i] * *wt as f32)
-            .sum()
+    /// The table's directional albedo at `w`, clamped to [0, 1].
+    fn dir_albedo(&self, w: Vec3) -> Rgb {
+        self.table.albedo(w).clamp(Rgb::ZERO, Rgb::ONE)
     }
 
     /// The diffuse term (when `wo` is given) and the probability of sampling it, for unit wi.
-    fn diffuse_at(&self, wi: DVec3, wo: Option<DVec3>, uv: Vec2) -> (Rgb, f64) {
+    fn diffuse_at(&self, wi: Vec3, wo: Option<Vec3>, uv: Vec2) -> (Rgb, f32) {
         let Some(d) = &self.diffuse else {
             return (Rgb::ZERO, 0.0);
         };
-        let cells = &self.table.cells;
         let rho = d.color.at(uv).clamp(Rgb::ZERO, Rgb::ONE);
-        let ai = Self::dir_albedo(d, cells, wi);
+        let ai = d.albedo_at(wi);
         let kd = rho * (Rgb::ONE - ai);
-        let sd = kd.element_sum() as f64;
-        let ss = ai.element_sum() as f64;
+        let sd = kd.element_sum();
+        let ss = ai.element_sum();
         let q = if sd <= 0.0 {
             0.0
         } else {
             (sd / (sd + ss)).clamp(0.05, 0.95)
         };
         let f = match wo {
-            Some(wo) if wo.z > 0.0 && wi.z > 0.0 => {
-                kd * (Rgb::ONE - Self::dir_albedo(d, cells, wo)) * d.norm
-            }
+            Some(wo) if wo.z > 0.0 && wi.z > 0.0 => kd * (Rgb::ONE - d.albedo_at(wo)) * d.norm,
             _ => Rgb::ZERO,
         };
         (f, q)
@@ -113,11 +153,11 @@ impl TableBrdf {
 
 impl Brdf for TableBrdf {
     fn eval(&self, wi: Vec3, wo: Vec3, uv: Vec2) -> Rgb {
-        let (wi, wo) = (
-            wi.as_dvec3().normalize_or_zero(),
-            wo.as_dvec3().normalize_or_zero(),
-        );
-        let f = self.table.eval(wi, wo) + self.diffuse_at(wi, Some(wo), uv).0;
+        let (wi, wo) = (wi.normalize_or_zero(), wo.normalize_or_zero());
+        let mut f = self.table.eval(wi, wo);
+        if self.diffuse.is_some() {
+            f += self.diffuse_at(wi, Some(wo), uv).0;
+        }
         if f.is_finite() {
             f.max(Rgb::ZERO)
         } else {
@@ -126,34 +166,33 @@ impl Brdf for TableBrdf {
     }
 
     fn pdf(&self, wi: Vec3, wo: Vec3, uv: Vec2) -> f32 {
-        let (wi, wo) = (
-            wi.as_dvec3().normalize_or_zero(),
-            wo.as_dvec3().normalize_or_zero(),
-        );
+        let (wi, wo) = (wi.normalize_or_zero(), wo.normalize_or_zero());
         let mut p = self.table.pdf(wi, wo);
-        let q = self.diffuse_at(wi, None, uv).1;
-        if q > 0.0 && wo.z > 0.0 && wi.z > 0.0 {
-            p = (1.0 - q) * p + q * wo.z * std::f64::consts::FRAC_1_PI;
+        if self.diffuse.is_some() {
+            let q = self.diffuse_at(wi, None, uv).1;
+            if q > 0.0 && wo.z > 0.0 && wi.z > 0.0 {
+                p = (1.0 - q) * p + q * wo.z * std::f32::consts::FRAC_1_PI;
+            }
         }
         if p.is_finite() {
-            p.min(f32::MAX as f64) as f32
+            p
         } else {
             0.0
         }
     }
 
     fn sample(&self, wi: Vec3, u: Vec2, uv: Vec2) -> Option<BrdfSample> {
-        let wi64 = wi.as_dvec3().try_normalize()?;
-        if !(wi64.z > 0.0) {
+        let wn = wi.try_normalize()?;
+        if !(wn.z > 0.0) {
             return None;
         }
-        let q = self.diffuse_at(wi64, None, uv).1;
-        let wo = if (u.x as f64) < q {
-            let ux = ((u.x as f64 / q) as f32).min(1.0 - f32::EPSILON);
+        let q = self.diffuse_at(wn, None, uv).1;
+        let wo = if u.x < q {
+            let ux = (u.x / q).min(1.0 - f32::EPSILON);
             crate::math::sampling::cosine_hemisphere(Vec2::new(ux, u.y))
         } else {
-            let ux = (u.x as f64 - q) / (1.0 - q);
-            self.table.sample(wi64, ux, u.y as f64)?.as_vec3()
+            let ux = ((u.x - q) / (1.0 - q)).min(1.0 - f32::EPSILON);
+            self.table.sample(wn, ux, u.y)?
         };
         if !(wo.z > 0.0) {
             return None;
@@ -208,20 +247,21 @@ pub const ENTRY: Entry<BrdfRef> = Entry {
             Type::Function(&MODEL_FN),
             "the model f(wi, wo) without the cosine, directions in the surface frame",
         ),
-        Param::new(
-            "cells",
-            Type::Numbers(2, "{theta, phi}"),
-            Default::Numbers(&[16.0, 64.0]),
-            "table cells per hemisphere: latitude bands × azimuth sectors",
+        INCIDENT,
+        LOBE,
+        Param::choice(
+            "symmetry",
+            &["none", "x", "y", "xy"],
+            "mirror symmetries of the model, stored once",
         ),
         Param::integer(
             "samples",
             Range::closed(1.0, 8.0),
             1,
-            "directions per cell side averaged for each cell pair (samples⁴ calls per pair)",
+            "evaluations per node side averaged (samples² calls per node)",
         ),
     ],
-    example: r#"{ type = "tabulated", cells = {8, 32},
+    example: r#"{ type = "tabulated", incident = {6, 16}, lobe = 32,
   fn = function(wix, wiy, wiz, wox, woy, woz)
     local hz = wiz + woz
     return 0.2 + 2 * (hz * hz / ((wix + wox) ^ 2 + (wiy + woy) ^ 2 + hz * hz)) ^ 20
@@ -230,24 +270,52 @@ pub const ENTRY: Entry<BrdfRef> = Entry {
     build,
 };
 
-/// Reads `cells = {theta, phi}` (with its declared default).
-pub fn read_cells(p: &mut Params) -> Result<Cells> {
-    let v = p.numbers_or_default("cells")?;
-    let ok = |x: f64| x == x.trunc() && (1.0..=512.0).contains(&x);
-    if !(ok(v[0]) && ok(v[1])) || v[0] * v[1] > 8192.0 {
+/// The `incident` parameter of tabulated models.
+pub const INCIDENT: Param = Param::new(
+    "incident",
+    Type::Numbers(2, "{theta, phi}"),
+    Default::Computed("{12, 24}"),
+    "incident directions tabulated: nodes in θ (0 to 89°) × in φ over the circle",
+);
+
+/// The `lobe` parameter of tabulated models.
+pub const LOBE: Param = Param::new(
+    "lobe",
+    Type::Integer(Range::closed(8.0, 256.0)),
+    Default::Computed("48"),
+    "nodes per axis of each lobe, over s = wi_xy + wo_xy",
+);
+
+/// Reads `incident = {theta, phi}` and `lobe` (with the given defaults); `cells`, the earlier
+/// layout, is an error that says what replaced it.
+pub fn read_layout(p: &mut Params, incident: [usize; 2], lobe: usize) -> Result<Layout> {
+    if p.peek("cells").is_some() {
         return Err(p.error_at(
             "cells",
+            "tables are no longer uniform cells: give incident = {theta, phi} (incident directions) and lobe = n (nodes per lobe axis) instead",
+        ));
+    }
+    let v = match p.numbers("incident")? {
+        Some(v) => v,
+        None => vec![incident[0] as f64, incident[1] as f64],
+    };
+    let ok = |x: f64, lo: f64, hi: f64| x == x.trunc() && (lo..=hi).contains(&x);
+    if !(ok(v[0], 2.0, 90.0) && ok(v[1], 4.0, 360.0)) {
+        return Err(p.error_at(
+            "incident",
             &format!(
-                "{}: integers in [1, 512] with theta · phi ≤ 8192; got {{{}, {}}}",
-                p.expects("cells"),
+                "{}: integers, theta in [2, 90] and phi in [4, 360]; got {{{}, {}}}",
+                p.expects("incident"),
                 v[0],
                 v[1]
             ),
         ));
     }
-    Ok(Cells {
-        n_theta: v[0] as usize,
-        n_phi: v[1] as usize,
+    let lobe = p.integer_opt("lobe")?.map_or(lobe, |x| x as usize);
+    Ok(Layout {
+        incident: IncidentGrid::new(v[0] as usize, v[1] as usize, Symmetry::NONE),
+        lobe,
+        samples: 1,
     })
 }
 
@@ -255,7 +323,17 @@ pub fn read_cells(p: &mut Params) -> Result<Cells> {
 pub fn build(p: &mut Params) -> Result<BrdfRef> {
     let path = p.key_path("fn");
     let f = p.function("fn")?;
-    let cells = read_cells(p)?;
+    let mut layout = read_layout(p, [12, 24], 48)?;
+    let [mx, my] = match p.choice("symmetry")?.as_str() {
+        "x" => [true, false],
+        "y" => [false, true],
+        "xy" => [true, true],
+        _ => [false, false],
+    };
+    layout.incident.symmetry = Symmetry {
+        mirror_x: mx,
+        mirror_y: my,
+    };
     let k = p.integer("samples")? as usize;
     let ctx = p.lua().cloned().ok_or_else(|| {
         anyhow!(
@@ -263,37 +341,116 @@ pub fn build(p: &mut Params) -> Result<BrdfRef> {
             p.file()
         )
     })?;
-    let n = cells.count();
     let file = p.file().to_string();
     let line = f
         .info()
         .line_defined
         .map(|l| format!(" (the function at line {l})"))
         .unwrap_or_default();
-    let values = ctx.bake(&f, &path, n, |sb, f, uv| {
-        let i = ((uv.y as f64 * n as f64) as usize).min(n - 1);
-        let j = ((uv.x as f64 * n as f64) as usize).min(n - 1);
+    let grid = layout.incident;
+    let count = grid.count();
+    // f at (slice, s) through the scene's Lua; None below the horizon.
+    let call = |sb: &crate::script::Sandbox,
+                f: &mlua::Function,
+                slice: usize,
+                s: (f64, f64)|
+     -> Result<Option<[f64; 3]>> {
+        let wi = grid.direction(slice);
+        let (mut ox, mut oy) = (s.0 - wi.x, s.1 - wi.y);
+        let r2 = ox * ox + oy * oy;
+        if r2 >= 1.0 {
+            // Beyond the horizon: the value at the horizon, so interpolation near the rim (and
+            // between incident nodes, whose horizons differ) sees a continuous lobe.
+            let r = r2.sqrt() / 0.9999;
+            (ox, oy) = (ox / r, oy / r);
+        }
+        let wo = glam::DVec3::new(ox, oy, (1.0 - ox * ox - oy * oy).max(0.0).sqrt());
+        let r: MultiValue = sb.call(f, (wi.x, wi.y, wi.z, wo.x, wo.y, wo.z))?;
+        let c = crate::texture::lua::parse_result(&r)
+            .filter(|c| c.is_finite() && c.min_element() >= 0.0)
+            .ok_or_else(|| {
+                anyhow!(
+                    "{file}: {path}: at wi = ({:.3}, {:.3}, {:.3}), wo = ({:.3}, {:.3}, {:.3}): a lighting model must return finite, non-negative r, g, b{line}",
+                    wi.x, wi.y, wi.z, wo.x, wo.y, wo.z
+                )
+            })?;
+        Ok(Some([c.x as f64, c.y as f64, c.z as f64]))
+    };
+    // A coarse pass on uniform axes places the nodes where the values are.
+    let coarse = lobe_axes::uniform(-2.0, 2.0, 24);
+    let cn = coarse.len();
+    let side = |n: usize| (n as f64).sqrt().ceil() as usize;
+    let texel = |uv: Vec2, res: usize| {
+        let i = ((uv.y * res as f32) as usize).min(res - 1);
+        let j = ((uv.x * res as f32) as usize).min(res - 1);
+        i * res + j
+    };
+    let res = side(count * cn * cn);
+    let vals = ctx.bake(&f, &path, res, |sb, f, uv| {
+        let t = texel(uv, res);
+        if t >= count * cn * cn {
+            return Ok(None);
+        }
+        let (slice, n) = (t / (cn * cn), t % (cn * cn));
+        let s = (coarse.nodes()[n % cn] as f64, coarse.nodes()[n / cn] as f64);
+        Ok(call(sb, f, slice, s)?.map(|v| (s, v)))
+    })?;
+    let mut hist = Histograms::default();
+    for slice in 0..count {
+        let wi = grid.direction(slice);
+        hist.reach((wi.x - 1.0, wi.y - 1.0));
+        hist.reach((wi.x + 1.0, wi.y + 1.0));
+    }
+    for (s, v) in vals.into_iter().flatten() {
+        hist.add(s, (v[0] + v[1] + v[2]) / 3.0);
+    }
+    let axes = hist.axes(layout.lobe, [mx, my]);
+    let (nx, ny) = (axes[0].len(), axes[1].len());
+    let nodes = nx * ny;
+    let res = side(count * nodes);
+    let vals = ctx.bake(&f, &path, res, |sb, f, uv| {
+        let t = texel(uv, res);
+        if t >= count * nodes {
+            return Ok([0.0; 3]);
+        }
+        let (slice, n) = (t / nodes, t % nodes);
+        let (ix, iy) = (n % nx, n / nx);
+        // Point samples at the node, or k × k over the middle of its tent.
+        let half = |a: &crate::math::grid2d::Axis, i: usize| {
+            let l = if i > 0 { a.width(i - 1) } else { 0.0 };
+            let r = if i + 1 < a.len() { a.width(i) } else { 0.0 };
+            (0.5 * l.min(r.max(l)) as f64, 0.5 * r.min(l.max(r)) as f64)
+        };
+        let (hx, hy) = (half(&axes[0], ix), half(&axes[1], iy));
         let mut acc = [0.0f64; 3];
         for a in 0..k * k {
-            let wi = cells.sample(i, ((a / k) as f64 + 0.5) / k as f64, ((a % k) as f64 + 0.5) / k as f64);
-            for b in 0..k * k {
-                let wo = cells.sample(j, ((b / k) as f64 + 0.5) / k as f64, ((b % k) as f64 + 0.5) / k as f64);
-                let r: MultiValue = sb.call(f, (wi.x, wi.y, wi.z, wo.x, wo.y, wo.z))?;
-                let c = crate::texture::lua::parse_result(&r)
-                    .filter(|c| c.is_finite() && c.min_element() >= 0.0)
-                    .ok_or_else(|| {
-                        anyhow!(
-                            "{file}: {path}: at wi = ({:.3}, {:.3}, {:.3}), wo = ({:.3}, {:.3}, {:.3}): a lighting model must return finite, non-negative r, g, b{line}",
-                            wi.x, wi.y, wi.z, wo.x, wo.y, wo.z
-                        )
-                    })?;
-                for (o, x) in acc.iter_mut().zip([c.x, c.y, c.z]) {
-                    *o += x as f64 / (k * k * k * k) as f64;
+            let (fa, fb) = if k == 1 {
+                (0.0, 0.0)
+            } else {
+                (
+                    ((a % k) as f64 + 0.5) / k as f64 - 0.5,
+                    ((a / k) as f64 + 0.5) / k as f64 - 0.5,
+                )
+            };
+            let s = (
+                axes[0].nodes()[ix] as f64 + fa * (hx.0 + hx.1),
+                axes[1].nodes()[iy] as f64 + fb * (hy.0 + hy.1),
+            );
+            if let Some(v) = call(sb, f, slice, s)? {
+                for c in 0..3 {
+                    acc[c] += v[c] / (k * k) as f64;
                 }
             }
         }
         Ok(acc)
     })?;
-    let table = Table::from_values(cells, values);
+    let values = vals[..count * nodes].to_vec();
+    let table = Table::encode(Raw {
+        incident: grid,
+        axes,
+        fresnel: None,
+        values,
+        deposited: false,
+    });
     Ok(Arc::new(TableBrdf::new(Arc::new(table))))
 }

@@ -1,6 +1,12 @@
-//! `lustre tabulate`: tabulates (or reads from the cache) a material's lighting model, writes the
-//! table as an EXR — one row per incident cell, one column per outgoing cell, linear RGB f values,
-//! cells numbered θ-band-major (cell = band · n_phi + sector) — and a PNG plot of its lobes.
+//! `lustre tabulate`: tabulates (or reads from the cache) a material's lighting model, reports its
+//! layout, size and build time, writes the table as an EXR and a PNG plot of its lobes.
+//!
+//! The EXR is a mosaic of tiles, one per stored incident node: tile row t is the θ band (θ from 0
+//! to 89° in equal steps), tile column p the φ node of that band (over the part of the circle the
+//! symmetry keeps). Each tile is `nx` × `ny` pixels, pixel (i, j) the linear RGB value T of the
+//! lobe at node (s_x[i], s_y[j]), s = wi_xy + wo_xy, without the Fresnel factor. A JSON file
+//! beside it (same name, `.json`) holds the incident grid, the symmetry, the Fresnel model and the
+//! node positions `s_x`, `s_y`.
 //!
 //! The plot shows, for incident directions at θ = 0°, 30°, 60° and 80° (φ = 0), f · cos θo over the
 //! outgoing hemisphere seen from above (orthographic: the centre is the normal, the rim the
@@ -22,7 +28,8 @@ pub struct TabulateArgs {
     /// The material's name in the scene's `materials` table.
     #[arg(long)]
     material: String,
-    /// The table as a linear EXR (rows: incident cells, columns: outgoing cells).
+    /// The table as a linear EXR mosaic (one tile per incident node; see the command's docs),
+    /// with its layout in a `.json` beside it.
     #[arg(short, long, value_name = "TABLE.exr")]
     output: Option<PathBuf>,
     /// A PNG plot of the lobes for a few incident directions.
@@ -52,31 +59,48 @@ pub fn run(a: TabulateArgs) -> Result<()> {
             a.material
         )
     })?;
-    let cells = table.cells;
-    let n = cells.count();
     let stats = loaded.tables;
+    let g = table.incident;
+    let (nx, ny) = (table.axes[0].len(), table.axes[1].len());
     eprintln!(
-        "lustre: {:?}: {} × {} cells, {} table(s) computed in {:.2} s, {} from the cache ({:.2} s in all)",
+        "lustre: {:?}: {} incident nodes ({} × {} over the circle, symmetry {}) × {} × {} lobe nodes, {:.2} MB in memory; {} table(s) computed in {:.2} s, {} from the cache ({:.2} s in all)",
         a.material,
-        cells.n_theta,
-        cells.n_phi,
+        g.count(),
+        g.n_theta,
+        g.n_phi,
+        g.symmetry.name(),
+        nx,
+        ny,
+        table.bytes() as f64 / 1e6,
         stats.misses,
         stats.seconds,
         stats.hits,
         t0.elapsed().as_secs_f64()
     );
     if let Some(out) = &a.output {
-        let mut img = Image::new(n as u32, n as u32);
-        for i in 0..n {
-            for j in 0..n {
-                img.pixels[i * n + j] = Rgb::new(
-                    table.value(i, j, 0),
-                    table.value(i, j, 1),
-                    table.value(i, j, 2),
-                );
+        let np = g.phi_nodes();
+        let (w, h) = ((np * nx) as u32, (g.n_theta * ny) as u32);
+        let mut img = Image::new(w, h);
+        for slice in 0..g.count() {
+            let (t, p) = (slice / np, slice % np);
+            for j in 0..ny {
+                for i in 0..nx {
+                    let (x, y) = (p * nx + i, t * ny + j);
+                    img.pixels[y * w as usize + x] = table.value(slice, j * nx + i);
+                }
             }
         }
         output::write(&img, out).with_context(|| format!("{}: cannot write", out.display()))?;
+        let meta = serde_json::json!({
+            "incident": { "n_theta": g.n_theta, "n_phi": g.n_phi, "theta_max_deg": 89.0,
+                          "phi_nodes": np, "symmetry": g.symmetry.name() },
+            "fresnel": format!("{:?}", table.fresnel),
+            "s_x": table.axes[0].nodes(),
+            "s_y": table.axes[1].nodes(),
+        });
+        let json = out.with_extension("json");
+        std::fs::write(&json, serde_json::to_string_pretty(&meta)? + "\n")
+            .with_context(|| format!("{}: cannot write", json.display()))?;
     }
     if let Some(plot) = &a.plot {
         let s = a.plot_size.clamp(32, 2048);
@@ -96,7 +120,7 @@ pub fn run(a: TabulateArgs) -> Result<()> {
                         continue;
                     }
                     let wo = DVec3::new(px, py, (1.0 - r2).sqrt());
-                    let v = table.eval(wi, wo) * wo.z as f32;
+                    let v = table.eval(wi.as_vec3(), wo.as_vec3()) * wo.z as f32;
                     peak = peak.max(v.max_element());
                     vals[(y * s + x) as usize] = v;
                 }

@@ -81,7 +81,7 @@ pub fn example_scene(context: &str, code: &str) -> Result<String> {
             ),
         ["microsurface"] => expr(code)
             + &base_scene(
-                "m = { type = \"kirchhoff\", cells = {4, 16}, microsurface = __ex },",
+                "m = { type = \"kirchhoff\", incident = {4, 8}, lobe = 16, microsurface = __ex },",
                 &format!("{{ {SPHERE}, material = \"m\" }},"),
                 "",
             ),

@@ -1,5 +1,5 @@
 //! The on-disk table cache: tables are content-addressed by a SHA-256 of everything they depend
-//! on (sampled heights, wavelengths, Fresnel, method, cells, sampling, format version), so a second
+//! on (sampled heights, wavelengths, Fresnel, method, layout, sampling, format version), so a second
 //! render of the same scene tabulates nothing. Entries are written atomically (temporary file +
 //! rename) and carry their key and a checksum of the payload; an entry that does not verify
 //! (corrupt, truncated, from another version) is reported, rebuilt and rewritten.
@@ -7,14 +7,16 @@
 //! Location: `$LUSTRE_CACHE`, else `$XDG_CACHE_HOME/lustre`, else `~/.cache/lustre`, else
 //! `.lustre-cache` in the current folder. `LUSTRE_CACHE=off` disables it.
 
-use super::cells::Cells;
+use super::fresnel::Fresnel;
+use super::incident::{IncidentGrid, Symmetry};
 use super::table::Table;
+use crate::math::grid2d::Axis;
 use sha2::{Digest, Sha256};
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 
 /// Bumped whenever the table format or the tabulation changes meaning.
-pub const VERSION: u32 = 2;
+pub const VERSION: u32 = 3;
 const MAGIC: &[u8; 8] = b"LUSTRETB";
 
 /// Cache and tabulation counters of one [`TableCache`].
@@ -109,16 +111,82 @@ pub fn dir() -> Option<PathBuf> {
     Some(PathBuf::from(".lustre-cache"))
 }
 
+/// Little-endian readers over a payload, each failing with "truncated".
+struct Reader<'a>(&'a [u8]);
+
+impl Reader<'_> {
+    fn take(&mut self, n: usize) -> Result<&[u8], String> {
+        if self.0.len() < n {
+            return Err("truncated".into());
+        }
+        let (a, b) = self.0.split_at(n);
+        self.0 = b;
+        Ok(a)
+    }
+    fn u32(&mut self) -> Result<u32, String> {
+        Ok(u32::from_le_bytes(self.take(4)?.try_into().expect("4")))
+    }
+    fn f64(&mut self) -> Result<f64, String> {
+        Ok(f64::from_le_bytes(self.take(8)?.try_into().expect("8")))
+    }
+    fn f32s(&mut self, n: usize) -> Result<Vec<f32>, String> {
+        let b = self.take(n.checked_mul(4).ok_or("wrong table size")?)?;
+        Ok(b.chunks_exact(4)
+            .map(|c| f32::from_le_bytes(c.try_into().expect("4")))
+            .collect())
+    }
+    fn u32s(&mut self, n: usize) -> Result<Vec<u32>, String> {
+        let b = self.take(n.checked_mul(4).ok_or("wrong table size")?)?;
+        Ok(b.chunks_exact(4)
+            .map(|c| u32::from_le_bytes(c.try_into().expect("4")))
+            .collect())
+    }
+}
+
+/// The stored form of a Fresnel model: kind and two numbers.
+fn fresnel_words(f: Option<Fresnel>) -> (u32, f64, f64) {
+    match f {
+        None => (0, 0.0, 0.0),
+        Some(Fresnel::Conductor) => (1, 0.0, 0.0),
+        Some(Fresnel::Complex(c)) => (2, c.re, c.im),
+        Some(Fresnel::Kajiya(e)) => (3, e, 0.0),
+    }
+}
+
+/// The entry's bytes: header, then the payload as the table holds it in memory (layout, axes,
+/// per-slice scales, shared-exponent node values), then a SHA-256 of the payload.
 fn encode(key: &str, t: &Table) -> Vec<u8> {
-    let mut payload = Vec::with_capacity(t.values().len() * 4 + 64);
+    let (values, scale) = t.parts();
+    let mut payload = Vec::with_capacity(values.len() * 4 + scale.len() * 4 + 1024);
     payload.extend_from_slice(key.as_bytes());
-    payload.extend_from_slice(&(t.cells.n_theta as u32).to_le_bytes());
-    payload.extend_from_slice(&(t.cells.n_phi as u32).to_le_bytes());
-    for v in t.values() {
+    let g = t.incident;
+    let (kind, a, b) = fresnel_words(t.fresnel);
+    for w in [
+        g.n_theta as u32,
+        g.n_phi as u32,
+        g.symmetry.mirror_x as u32 | (g.symmetry.mirror_y as u32) << 1,
+        t.axes[0].len() as u32,
+        t.axes[1].len() as u32,
+        kind,
+        t.clamped as u32,
+    ] {
+        payload.extend_from_slice(&w.to_le_bytes());
+    }
+    payload.extend_from_slice(&a.to_le_bytes());
+    payload.extend_from_slice(&b.to_le_bytes());
+    for axis in &t.axes {
+        for x in axis.nodes() {
+            payload.extend_from_slice(&x.to_le_bytes());
+        }
+    }
+    for x in scale {
+        payload.extend_from_slice(&x.to_le_bytes());
+    }
+    for v in values {
         payload.extend_from_slice(&v.to_le_bytes());
     }
     let sum = Sha256::digest(&payload);
-    let mut out = Vec::with_capacity(payload.len() + 48);
+    let mut out = Vec::with_capacity(payload.len() + 52);
     out.extend_from_slice(MAGIC);
     out.extend_from_slice(&VERSION.to_le_bytes());
     out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
@@ -145,30 +213,53 @@ fn decode(key: &str, bytes: &[u8]) -> Result<Table, String> {
     if Sha256::digest(payload).as_slice() != &bytes[head + len..] {
         return Err("checksum mismatch".into());
     }
-    if len < key.len() + 8 || &payload[..key.len()] != key.as_bytes() {
+    if len < key.len() || &payload[..key.len()] != key.as_bytes() {
         return Err("stale (different key)".into());
     }
-    let rest = &payload[key.len()..];
-    let nt = u32::from_le_bytes(rest[0..4].try_into().expect("4 bytes")) as usize;
-    let np = u32::from_le_bytes(rest[4..8].try_into().expect("4 bytes")) as usize;
-    let cells = Cells {
-        n_theta: nt,
-        n_phi: np,
+    let mut r = Reader(&payload[key.len()..]);
+    let (nt, np, sym) = (r.u32()? as usize, r.u32()? as usize, r.u32()?);
+    let (nx, ny) = (r.u32()? as usize, r.u32()? as usize);
+    let (kind, clamped) = (r.u32()?, r.u32()? as usize);
+    let (a, b) = (r.f64()?, r.f64()?);
+    let fresnel = match kind {
+        0 => None,
+        1 => Some(Fresnel::Conductor),
+        2 => Some(Fresnel::Complex(num_complex::Complex64::new(a, b))),
+        3 => Some(Fresnel::Kajiya(a)),
+        _ => return Err("unknown Fresnel model".into()),
     };
-    let n = cells.count();
-    let data = &rest[8..];
-    if nt == 0 || np == 0 || data.len() != n * n * 3 * 4 {
+    let symmetry = Symmetry {
+        mirror_x: sym & 1 != 0,
+        mirror_y: sym & 2 != 0,
+    };
+    if !(2..=90).contains(&nt)
+        || !(4..=360).contains(&np)
+        || !(2..=4096).contains(&nx)
+        || !(2..=4096).contains(&ny)
+    {
         return Err("wrong table size".into());
     }
-    let vals: Vec<[f64; 3]> = data
-        .chunks_exact(12)
-        .map(|c| {
-            let f =
-                |k: usize| f32::from_le_bytes(c[k * 4..k * 4 + 4].try_into().expect("4")) as f64;
-            [f(0), f(1), f(2)]
+    let incident = IncidentGrid::new(nt, np, symmetry);
+    if incident
+        != (IncidentGrid {
+            n_theta: nt,
+            n_phi: np,
+            symmetry,
         })
-        .collect();
-    Ok(Table::from_values(cells, vals))
+    {
+        return Err("wrong table size".into());
+    }
+    let axis = |v: Vec<f32>| Axis::new(v).ok_or_else(|| "invalid axis".to_string());
+    let axes = [axis(r.f32s(nx)?)?, axis(r.f32s(ny)?)?];
+    let count = incident.count();
+    let scale = r.f32s(count)?;
+    let values = r.u32s(count * nx * ny)?;
+    if !r.0.is_empty() || scale.iter().any(|s| !(s.is_finite() && *s > 0.0)) {
+        return Err("wrong table size".into());
+    }
+    Ok(Table::from_parts(
+        incident, axes, fresnel, values, scale, clamped,
+    ))
 }
 
 /// How many tables a session keeps in memory by default.

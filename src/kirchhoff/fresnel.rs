@@ -70,6 +70,20 @@ impl Reflectance for Fresnel {
     }
 }
 
+/// Reflectance 1 at every angle: tabulation passes it when the table factors the Fresnel term
+/// out (and multiplies it back at lookup).
+pub struct Unit;
+
+impl Reflectance for Unit {
+    fn reflectance(&self, _cos_i: f64) -> f64 {
+        1.0
+    }
+
+    fn amplitude(&self, _cos_i: f64) -> f64 {
+        1.0
+    }
+}
+
 /// A Fresnel model sampled on a fine grid of cos θ (linear interpolation; the curves are smooth,
 /// the error is below 1e-6): the tabulation loops call it hundreds of millions of times.
 pub struct Lut {

@@ -1,364 +1,446 @@
-//! Tabulated lighting models (the paper's steps 1–4): BRDF values averaged over pairs of
-//! hemisphere cells, interpolated in the surface frame, importance-sampled with an exact pdf.
+//! Tabulated lighting models (the paper's steps 1–4) in the lobe's own coordinates.
 //!
-//! - **Build.** A scatterer (the lattice series, the geometric limit, the quadrature, or any
-//!   f(wi, wo)) gives the power each incident direction sends into each outgoing cell; averaged
-//!   over `samples`² stratified incident directions per cell it is the cell-to-cell transfer
-//!   E_ij. The BRDF value of the pair is f_ij = E_ij / ∫ B_j cos θ dω, B_j the interpolation tent
-//!   of cell j's centre, so the *interpolated* lobe carries exactly the power the cells received. The table is then symmetrized, f_ij ← (f_ij + f_ji)/2 —
-//!   the true BRDF is reciprocal, so this only removes sampling noise and makes lookups exactly
-//!   reciprocal — and rows whose albedo exceeds 1 (the Kirchhoff approximation's lack of
-//!   shadowing at grazing angles) are scaled down symmetrically until none does.
-//! - **Lookup.** Quadrilinear interpolation between cell centres: bilinear in (θ, φ) of wi times
-//!   bilinear in (θ, φ) of wo (16 taps), φ wrapping around, θ clamped at the pole and horizon.
-//! - **Sampling.** wi's four neighbouring incident cells are chosen with their bilinear weights;
-//!   each has a CDF over outgoing cells ∝ luminance(f_ij) · ∫_j cos dω; the direction is uniform
-//!   in solid angle within the chosen cell (cells are weighed by the larger of their value and a
-//!   3 × 3 blur, since the interpolant spreads into neighbours); 2% of the samples are
-//!   cosine-weighted instead (a defensive mixture). The pdf is that mixture, evaluated exactly.
+//! - **Coordinates.** For each incident node ([`IncidentGrid`], folded by the surface's
+//!   symmetry) the lobe is stored over s = wi_xy + wo_xy, the planar sum of the two directions:
+//!   the grating equation's variable, in which a periodic surface's diffraction orders sit at fixed
+//!   points whatever wi is, and a rough surface's lobe barely moves or changes shape. Since
+//!   dA(s) = cos θo dω, the power per unit area of s *is* f: a table of f over s conserves energy
+//!   by construction. The s axes are shared by all slices and their nodes follow the model's own
+//!   lobe ([`super::lobe_axes`]).
+//! - **Factored parts.** The Fresnel reflectance at the half vector, F(wi·h), is divided out when
+//!   tabulating and multiplied back at lookup, so a flat dielectric's table is exact at every angle.
+//! - **Lookup.** Bilinear over s in each of the four incident nodes around a direction, blended
+//!   bilinearly: f(wi, wo) = F · min(T(wi, s), T(wo, s)) per channel. A reciprocal model has
+//!   T(wi, s) = T(wo, s), so the two differ only by interpolation error; the minimum makes the
+//!   lookup exactly reciprocal and keeps every sample weight bounded (the sampling follows
+//!   T(wi, ·) ≥ f), where an average would leave fireflies where T(wi, ·) is small.
+//! - **Storage.** Shared-exponent RGB in 32 bits per node with one scale per slice (≤ 0.1% of the
+//!   slice's peak), so a table is a few megabytes and is read from the cache as it is stored.
+//! - **Sampling.** One of wi's four slices, chosen by its blend weight times its energy, then s
+//!   from that slice's bilinear density exactly ([`crate::math::grid2d`]); the pdf is the same
+//!   mixture, so it is ∝ the luminance of f itself (up to the Fresnel factor); 2% of the samples
+//!   are cosine-weighted (a defensive mixture).
 
-use super::cells::Cells;
-use crate::math::Rgb;
-use glam::DVec3;
-use rayon::prelude::*;
-use std::f64::consts::FRAC_1_PI;
+use super::fresnel::Fresnel;
+use super::incident::IncidentGrid;
+use crate::math::grid2d::{self, Axis, Slices};
+use crate::math::{shared_exp, Rgb, Vec3};
+use std::f32::consts::FRAC_1_PI;
 
-/// The share of cosine-weighted hemisphere sampling mixed into the table's sampling, so no
-/// direction where the interpolated f is positive has a tiny pdf.
-pub const DEFENSIVE: f64 = 0.02;
+/// The share of cosine-weighted hemisphere sampling mixed into the table's sampling.
+pub const DEFENSIVE: f32 = 0.02;
 
-/// Albedos up to 1 + this are left alone (f32 rounding of a clamped table must not re-trigger the
-/// clamp when the table is read back).
-const ALBEDO_SLACK: f64 = 1e-5;
+/// Entries of the Fresnel lookup over cos θd.
+const FRESNEL_LUT: usize = 1024;
 
-/// A tabulated RGB BRDF over cell pairs.
+/// A tabulated RGB BRDF.
 #[derive(Clone, Debug)]
 pub struct Table {
-    /// The cell layout (same for incident and outgoing directions).
-    pub cells: Cells,
-    /// f[(i · count + j) · 3 + c].
-    f: Vec<f32>,
-    /// Per incident cell, the CDF over outgoing cells (last entry 1), or empty if the row is 0.
-    cdf: Vec<Vec<f32>>,
-    /// Rows scaled down by the energy clamp.
-    clamped_rows: usize,
-    /// ∫ B_j cos dω per θ band (see [`Cells::basis_projected`]).
-    band_basis: Vec<f64>,
+    /// The incident nodes.
+    pub incident: IncidentGrid,
+    /// The s axes (x, y).
+    pub axes: [Axis; 2],
+    /// The Fresnel model factored out (`None`: nothing factored).
+    pub fresnel: Option<Fresnel>,
+    /// Shared-exponent RGB per node, slice-major, rows along s_y.
+    values: Vec<u32>,
+    /// Per slice, the value of full scale.
+    scale: Vec<f32>,
+    sampling: Slices,
+    /// Per slice, the directional albedo (with the Fresnel factor).
+    albedo: Vec<Rgb>,
+    fresnel_lut: Vec<f32>,
+    /// Slices scaled down so their albedo does not exceed 1.
+    pub clamped: usize,
 }
 
-/// The transfer matrix E_ij (row-major, `count`²) of a scatterer: `scatter(wi, out)` calls
-/// `out(wo, power)` for the light sent from `wi` towards `wo`.
-pub fn transfer<S>(cells: Cells, samples: usize, scatter: S) -> Vec<f64>
-where
-    S: Fn(DVec3, &mut dyn FnMut(DVec3, f64)) + Sync,
-{
-    let n = cells.count();
-    let k = samples.max(1);
-    let rows: Vec<Vec<f64>> = (0..n)
-        .into_par_iter()
-        .map(|i| {
-            let mut row = vec![0.0; n];
-            let w = 1.0 / (k * k) as f64;
-            for a in 0..k {
-                for b in 0..k {
-                    let wi =
-                        cells.sample(i, (a as f64 + 0.5) / k as f64, (b as f64 + 0.5) / k as f64);
-                    scatter(wi, &mut |wo: DVec3, p: f64| {
-                        if wo.z > 0.0 && p.is_finite() && p > 0.0 {
-                            row[cells.index_of(wo)] += p * w;
-                        }
-                    });
-                }
-            }
-            row
-        })
-        .collect();
-    rows.concat()
+/// What a table is made of before encoding: per slice, per node, linear RGB T values.
+pub struct Raw {
+    /// The incident nodes.
+    pub incident: IncidentGrid,
+    /// The s axes.
+    pub axes: [Axis; 2],
+    /// The Fresnel model factored out.
+    pub fresnel: Option<Fresnel>,
+    /// `values[slice · nodes + iy · nx + ix]`.
+    pub values: Vec<[f64; 3]>,
+    /// Whether the values are deposited power (their tents may spill beyond the horizon, and
+    /// all of it counts towards the albedo cap) rather than point values of f extended past the
+    /// horizon (only nodes above it count).
+    pub deposited: bool,
+}
+
+/// Reflectance of `f` on a grid of cos θd.
+fn fresnel_lut(f: Option<Fresnel>) -> Vec<f32> {
+    match f {
+        None | Some(Fresnel::Conductor) => Vec::new(),
+        Some(f) => (0..=FRESNEL_LUT)
+            .map(|i| f.reflectance(i as f64 / FRESNEL_LUT as f64) as f32)
+            .collect(),
+    }
 }
 
 impl Table {
-    /// A table from per-channel transfer matrices (see [`transfer`]).
-    pub fn from_transfer(cells: Cells, e: [&[f64]; 3]) -> Table {
-        let n = cells.count();
-        let basis: Vec<f64> = (0..n).map(|j| cells.basis_projected(j)).collect();
-        let mut f = vec![[0.0f64; 3]; n * n];
-        for (c, ec) in e.iter().enumerate() {
-            for i in 0..n {
-                for j in 0..n {
-                    f[i * n + j][c] = ec[i * n + j] / basis[j];
+    /// Encodes `raw`: negative and non-finite values become 0, slices whose albedo exceeds 1
+    /// (the Kirchhoff approximation has no shadowing at grazing angles) are scaled down to 1.
+    pub fn encode(raw: Raw) -> Table {
+        let Raw {
+            incident,
+            axes,
+            fresnel,
+            mut values,
+            deposited,
+        } = raw;
+        let nodes = axes[0].len() * axes[1].len();
+        let count = incident.count();
+        assert_eq!(values.len(), nodes * count, "one value per node and slice");
+        let lut = fresnel_lut(fresnel);
+        let mut clamped = 0;
+        let mut scale = Vec::with_capacity(count);
+        let mut words = Vec::with_capacity(values.len());
+        for s in 0..count {
+            let slice = &mut values[s * nodes..(s + 1) * nodes];
+            for v in slice.iter_mut().flatten() {
+                if !(v.is_finite() && *v > 0.0) {
+                    *v = 0.0;
                 }
             }
+            let a = slice_albedo(&incident, &axes, &lut, s, deposited, |n| slice[n]);
+            let worst = a[0].max(a[1]).max(a[2]);
+            if worst > 1.0 {
+                clamped += 1;
+                slice.iter_mut().flatten().for_each(|v| *v /= worst);
+            }
+            let peak = slice.iter().flatten().fold(0.0f64, |m, &v| m.max(v));
+            // The peak maps to the largest mantissa (511/512 of full scale), not past it.
+            let sc = if peak > 0.0 {
+                (peak * 512.0 / 511.0) as f32
+            } else {
+                1.0
+            };
+            scale.push(sc);
+            let inv = 1.0 / sc as f64;
+            words.extend(
+                slice
+                    .iter()
+                    .map(|v| shared_exp::encode(v.map(|x| (x * inv) as f32))),
+            );
         }
-        Table::from_values(cells, f)
+        Table::from_parts(incident, axes, fresnel, words, scale, clamped)
     }
 
-    /// A table from cell-pair BRDF values `f[i · count + j]` (negative and non-finite values
-    /// become 0); symmetrizes, clamps the energy and builds the sampling CDFs.
-    pub fn from_values(cells: Cells, mut f: Vec<[f64; 3]>) -> Table {
-        let n = cells.count();
-        assert_eq!(f.len(), n * n);
-        for v in f.iter_mut() {
-            for x in v.iter_mut() {
-                if !x.is_finite() || *x < 0.0 {
-                    *x = 0.0;
-                }
-            }
-        }
-        for i in 0..n {
-            for j in i + 1..n {
-                let (a, b) = (f[i * n + j], f[j * n + i]);
-                let m = [0, 1, 2].map(|c| 0.5 * (a[c] + b[c]));
-                f[i * n + j] = m;
-                f[j * n + i] = m;
-            }
-        }
-        // Energies are those of the interpolant (see Cells::basis_projected).
-        let band: Vec<f64> = (0..cells.n_theta)
-            .map(|t| cells.basis_projected(t * cells.n_phi))
-            .collect();
-        let proj: Vec<f64> = (0..n).map(|j| band[j / cells.n_phi]).collect();
-        let albedo = |f: &[[f64; 3]], i: usize| {
-            let mut a = [0.0; 3];
-            for j in 0..n {
-                for c in 0..3 {
-                    a[c] += f[i * n + j][c] * proj[j];
-                }
-            }
-            a[0].max(a[1]).max(a[2])
+    /// A table from its stored parts (as [`Table::parts`] gives them); builds the sampling data
+    /// and the albedos.
+    pub fn from_parts(
+        incident: IncidentGrid,
+        axes: [Axis; 2],
+        fresnel: Option<Fresnel>,
+        values: Vec<u32>,
+        scale: Vec<f32>,
+        clamped: usize,
+    ) -> Table {
+        let nodes = axes[0].len() * axes[1].len();
+        let lum = |s: usize, n: usize| {
+            let [r, g, b] = shared_exp::decode(values[s * nodes + n]);
+            (r + g + b) / 3.0 * scale[s]
         };
-        let mut clamped = vec![false; n];
-        for _ in 0..100 {
-            let s: Vec<f64> = (0..n)
-                .map(|i| {
-                    let a = albedo(&f, i);
-                    if a > 1.0 + ALBEDO_SLACK {
-                        clamped[i] = true;
-                        (1.0 / a).sqrt()
-                    } else {
-                        1.0
-                    }
-                })
-                .collect();
-            if s.iter().all(|&x| x == 1.0) {
-                break;
-            }
-            for i in 0..n {
-                for j in 0..n {
-                    f[i * n + j].iter_mut().for_each(|x| *x *= s[i] * s[j]);
-                }
-            }
-        }
-        // Whatever the iteration left above 1 (it converges slowly) goes by one global factor.
-        let worst = (0..n).map(|i| albedo(&f, i)).fold(0.0, f64::max);
-        if worst > 1.0 + ALBEDO_SLACK {
-            f.iter_mut().flatten().for_each(|x| *x /= worst);
-        }
-        // Quantize to the stored precision first, so a table read back from the cache (f32)
-        // builds exactly the same sampling CDFs as the freshly tabulated one.
-        f.iter_mut().flatten().for_each(|x| *x = *x as f32 as f64);
-        let (nt, np) = (cells.n_theta as i64, cells.n_phi as i64);
-        let cdf = (0..n)
-            .map(|i| {
-                let lum = |j: usize| f[i * n + j].iter().sum::<f64>() / 3.0;
-                // The interpolant spreads a cell's value into its 8 neighbours: weigh each cell
-                // by the larger of its own value and a [1 2 1] ⊗ [1 2 1] / 16 blur, so the pdf is
-                // positive wherever the interpolated f is.
-                let w: Vec<f64> = (0..n)
-                    .map(|j| {
-                        let (t, p) = ((j / np as usize) as i64, (j % np as usize) as i64);
-                        let mut blur = 0.0;
-                        for dt in -1i64..=1 {
-                            for dp in -1i64..=1 {
-                                let tt = (t + dt).clamp(0, nt - 1);
-                                let pp = (p + dp).rem_euclid(np);
-                                let wt = [1.0, 2.0, 1.0][(dt + 1) as usize]
-                                    * [1.0, 2.0, 1.0][(dp + 1) as usize]
-                                    / 16.0;
-                                blur += wt * lum((tt * np + pp) as usize);
-                            }
-                        }
-                        lum(j).max(blur) * proj[j]
-                    })
-                    .collect();
-                let total: f64 = w.iter().sum();
-                if !(total > 0.0) {
-                    return Vec::new();
-                }
-                let mut acc = 0.0;
-                let mut c: Vec<f32> = w
-                    .iter()
-                    .map(|x| {
-                        acc += x / total;
-                        acc as f32
-                    })
-                    .collect();
-                *c.last_mut().expect("n > 0") = 1.0;
-                c
+        let sampling = Slices::new(&axes[0], &axes[1], incident.count(), lum);
+        let lut = fresnel_lut(fresnel);
+        let albedo = (0..incident.count())
+            .map(|s| {
+                let a = slice_albedo(&incident, &axes, &lut, s, false, |n| {
+                    shared_exp::decode(values[s * nodes + n]).map(|x| (x * scale[s]) as f64)
+                });
+                Rgb::new(a[0] as f32, a[1] as f32, a[2] as f32)
             })
             .collect();
         Table {
-            cells,
-            f: f.iter().flat_map(|v| v.map(|x| x as f32)).collect(),
-            cdf,
-            clamped_rows: clamped.iter().filter(|&&c| c).count(),
-            band_basis: band,
+            incident,
+            axes,
+            fresnel,
+            values,
+            scale,
+            sampling,
+            albedo,
+            fresnel_lut: lut,
+            clamped,
         }
     }
 
-    /// How many incident cells the energy clamp scaled down.
-    pub fn clamped_rows(&self) -> usize {
-        self.clamped_rows
+    /// The stored parts: encoded node values and per-slice scales.
+    pub fn parts(&self) -> (&[u32], &[f32]) {
+        (&self.values, &self.scale)
     }
 
-    /// The raw cell-pair value of channel `c`.
-    pub fn value(&self, i: usize, j: usize, c: usize) -> f32 {
-        self.f[(i * self.cells.count() + j) * 3 + c]
+    /// Bytes held in memory (values, scales, sampling data, albedos, axes).
+    pub fn bytes(&self) -> usize {
+        self.values.len() * 4
+            + self.scale.len() * 4
+            + self.sampling.bytes()
+            + self.albedo.len() * 12
+            + (self.axes[0].len() + self.axes[1].len()) * 6
+            + self.fresnel_lut.len() * 4
     }
 
-    /// The raw values, row-major over (incident cell, outgoing cell, channel).
-    pub fn values(&self) -> &[f32] {
-        &self.f
+    /// Nodes per slice.
+    pub fn nodes(&self) -> usize {
+        self.axes[0].len() * self.axes[1].len()
     }
 
-    /// Directional albedo of incident cell `i`'s centre (per channel): Σ_j f_ij ∫ B_j cos dω.
-    pub fn albedo(&self, i: usize) -> Rgb {
-        let mut a = Rgb::ZERO;
-        for j in 0..self.cells.count() {
-            let p = self.band_basis[j / self.cells.n_phi] as f32;
-            a += Rgb::new(
-                self.value(i, j, 0),
-                self.value(i, j, 1),
-                self.value(i, j, 2),
-            ) * p;
+    /// The decoded T value of `node` in `slice` (without the Fresnel factor).
+    pub fn value(&self, slice: usize, node: usize) -> Rgb {
+        let v = shared_exp::decode(self.values[slice * self.nodes() + node]);
+        Rgb::from(v) * self.scale[slice]
+    }
+
+    /// Directional albedo (per channel) of incident node `slice`.
+    pub fn slice_albedo(&self, slice: usize) -> Rgb {
+        self.albedo[slice]
+    }
+
+    /// Directional albedo at `w`, blended from the nodes around it.
+    pub fn albedo(&self, w: Vec3) -> Rgb {
+        let (_, nb) = self.incident.neighbours(w);
+        nb.iter().map(|&(s, wt)| self.albedo[s] * wt).sum()
+    }
+
+    /// F(cos θd) of the factored Fresnel model.
+    #[inline]
+    fn fresnel_at(&self, cos_d: f32) -> f32 {
+        if self.fresnel_lut.is_empty() {
+            return 1.0;
         }
-        a
+        let x = cos_d.clamp(0.0, 1.0) * FRESNEL_LUT as f32;
+        let i = (x as usize).min(FRESNEL_LUT - 1);
+        let t = x - i as f32;
+        self.fresnel_lut[i] * (1.0 - t) + self.fresnel_lut[i + 1] * t
+    }
+
+    /// The probability that [`Table::sample`] (without its defensive share) lands in the s cell
+    /// (`ix`, `iy`) of the folded coordinates for `wi` (for exact χ² bins: the density is bilinear
+    /// on each cell, so this is exact).
+    pub fn cell_probability(&self, wi: Vec3, ix: usize, iy: usize) -> f64 {
+        let (_, nb) = self.incident.neighbours(wi);
+        let nx = self.axes[0].len();
+        let nodes = self.nodes();
+        let area = (self.axes[0].width(ix) * self.axes[1].width(iy)) as f64;
+        let (mut num, mut den) = (0.0f64, 0.0f64);
+        for (slice, w) in nb {
+            let total = self.sampling.total(slice) as f64;
+            if w == 0.0 || !(total > 0.0) {
+                continue;
+            }
+            let lum = |n: usize| {
+                let [r, g, b] = shared_exp::decode(self.values[slice * nodes + n]);
+                ((r + g + b) / 3.0 * self.scale[slice]) as f64
+            };
+            let k = iy * nx + ix;
+            let cell = 0.25 * (lum(k) + lum(k + 1) + lum(k + nx) + lum(k + nx + 1)) * area;
+            num += w as f64 * cell;
+            den += w as f64 * total;
+        }
+        if den > 0.0 {
+            num / den
+        } else {
+            0.0
+        }
+    }
+
+    /// The fold of `w` (which mirrors its s coordinates into the stored ones).
+    pub fn fold_of(&self, w: Vec3) -> crate::kirchhoff::incident::Fold {
+        self.incident.neighbours(w).0
+    }
+
+    /// The cells of folded `s` on the axes.
+    #[inline]
+    fn locate(&self, s: (f32, f32)) -> Option<[(usize, f32); 2]> {
+        Some([self.axes[0].locate(s.0)?, self.axes[1].locate(s.1)?])
+    }
+
+    /// T at planar sum `s` for the incident direction `w` (blended from its four nodes), without
+    /// the Fresnel factor.
+    #[inline]
+    pub fn lobe(&self, w: Vec3, s: (f32, f32)) -> Rgb {
+        let (fold, nb) = self.incident.neighbours(w);
+        let Some([(ix, tx), (iy, ty)]) = self.locate(fold.apply(s)) else {
+            return Rgb::ZERO;
+        };
+        let nx = self.axes[0].len();
+        let nodes = self.nodes();
+        let base = iy * nx + ix;
+        let corners = [
+            (base, (1.0 - tx) * (1.0 - ty)),
+            (base + 1, tx * (1.0 - ty)),
+            (base + nx, (1.0 - tx) * ty),
+            (base + nx + 1, tx * ty),
+        ];
+        let mut acc = Rgb::ZERO;
+        for (slice, w) in nb {
+            if w == 0.0 {
+                continue;
+            }
+            let row = &self.values[slice * nodes..(slice + 1) * nodes];
+            let mut v = Rgb::ZERO;
+            for (n, c) in corners {
+                v += Rgb::from(shared_exp::decode(row[n])) * c;
+            }
+            acc += v * (w * self.scale[slice]);
+        }
+        acc
     }
 
     /// The interpolated BRDF (without the cosine) for unit directions above the horizon.
-    pub fn eval(&self, wi: DVec3, wo: DVec3) -> Rgb {
+    #[inline]
+    pub fn eval(&self, wi: Vec3, wo: Vec3) -> Rgb {
         if !(wi.z > 0.0 && wo.z > 0.0) {
             return Rgb::ZERO;
         }
-        let n = self.cells.count();
-        let a = self.cells.neighbours(wi);
-        let b = self.cells.neighbours(wo);
-        let mut out = [0.0f64; 3];
-        for (i, wa) in a {
-            if wa == 0.0 {
+        let s = (wi.x + wo.x, wi.y + wo.y);
+        let t = self.lobe(wi, s).min(self.lobe(wo, s));
+        let cos_d = (0.5 * (1.0 + wi.dot(wo))).max(0.0).sqrt();
+        t * self.fresnel_at(cos_d)
+    }
+
+    /// The table part of the density per unit area of s (without the defensive share).
+    fn s_pdf(&self, wi: Vec3, s: (f32, f32)) -> f32 {
+        let (fold, nb) = self.incident.neighbours(wi);
+        let Some(cells) = self.locate(fold.apply(s)) else {
+            return 0.0;
+        };
+        let nodes = self.nodes();
+        let (mut num, mut den) = (0.0f32, 0.0f32);
+        for (slice, w) in nb {
+            let total = self.sampling.total(slice);
+            if w == 0.0 || !(total > 0.0) {
                 continue;
             }
-            for (j, wb) in b {
-                let w = wa * wb;
-                if w == 0.0 {
-                    continue;
-                }
-                let k = (i * n + j) * 3;
-                for (c, o) in out.iter_mut().enumerate() {
-                    *o += w * self.f[k + c] as f64;
-                }
-            }
+            let lum = |n: usize| {
+                let [r, g, b] = shared_exp::decode(self.values[slice * nodes + n]);
+                (r + g + b) / 3.0 * self.scale[slice]
+            };
+            num += w * total * self.sampling.pdf(slice, cells[0], cells[1], lum);
+            den += w * total;
         }
-        Rgb::new(out[0] as f32, out[1] as f32, out[2] as f32)
+        if den > 0.0 {
+            num / den
+        } else {
+            0.0
+        }
     }
 
-    /// Probability of outgoing cell `j` from incident cell `i`.
-    fn cell_prob(&self, i: usize, j: usize) -> f64 {
-        let c = &self.cdf[i];
-        if c.is_empty() {
-            return 0.0;
-        }
-        let lo = if j == 0 { 0.0 } else { c[j - 1] as f64 };
-        (c[j] as f64 - lo).max(0.0)
-    }
-
-    /// The neighbours of `wi` whose rows can be sampled, with renormalized weights.
-    fn rows(&self, wi: DVec3) -> ([(usize, f64); 4], f64) {
-        let mut nb = self.cells.neighbours(wi);
-        let mut total = 0.0;
-        for (i, w) in nb.iter_mut() {
-            if self.cdf[*i].is_empty() {
-                *w = 0.0;
-            }
-            total += *w;
-        }
-        (nb, total)
-    }
-
-    /// The table part of the density (without the defensive share), constant over cell `j`.
-    pub fn cell_pdf(&self, wi: DVec3, j: usize) -> f64 {
-        let (nb, total) = self.rows(wi);
-        if !(wi.z > 0.0 && total > 0.0) {
-            return 0.0;
-        }
-        let p: f64 = nb
-            .iter()
-            .map(|(i, w)| w / total * self.cell_prob(*i, j))
-            .sum();
-        p / self.cells.solid_angle(j)
-    }
-
-    /// Density of [`Table::sample`] choosing `wo` given `wi`.
-    pub fn pdf(&self, wi: DVec3, wo: DVec3) -> f64 {
+    /// Density (per solid angle) of [`Table::sample`] choosing `wo` given `wi`.
+    pub fn pdf(&self, wi: Vec3, wo: Vec3) -> f32 {
         if !(wi.z > 0.0 && wo.z > 0.0) {
             return 0.0;
         }
-        let (nb, total) = self.rows(wi);
-        if !(total > 0.0) {
-            return 0.0;
-        }
-        let j = self.cells.index_of(wo);
-        let p: f64 = nb
-            .iter()
-            .map(|(i, w)| w / total * self.cell_prob(*i, j))
-            .sum();
-        (1.0 - DEFENSIVE) * p / self.cells.solid_angle(j) + DEFENSIVE * wo.z * FRAC_1_PI
+        let s = (wi.x + wo.x, wi.y + wo.y);
+        ((1.0 - DEFENSIVE) * self.s_pdf(wi, s) + DEFENSIVE * FRAC_1_PI) * wo.z
     }
 
     /// Samples an outgoing direction for `wi` from a uniform point of [0, 1)²; `None` when no
-    /// light leaves.
-    pub fn sample(&self, wi: DVec3, u0: f64, u1: f64) -> Option<DVec3> {
+    /// light leaves or the sample falls below the horizon.
+    pub fn sample(&self, wi: Vec3, u0: f32, u1: f32) -> Option<Vec3> {
         if !(wi.z > 0.0) {
             return None;
         }
-        let (nb, total) = self.rows(wi);
-        if !(total > 0.0) {
-            return None;
-        }
         if u0 < DEFENSIVE {
-            // Cosine-weighted hemisphere (Malley), the defensive part of the mixture.
             let a = u0 / DEFENSIVE;
-            let (r, phi) = (a.sqrt(), 2.0 * std::f64::consts::PI * u1);
-            return Some(DVec3::new(
+            let (r, phi) = (a.sqrt(), 2.0 * std::f32::consts::PI * u1);
+            return Some(Vec3::new(
                 r * phi.cos(),
                 r * phi.sin(),
                 (1.0 - a).max(0.0).sqrt(),
             ));
         }
         let u0 = (u0 - DEFENSIVE) / (1.0 - DEFENSIVE);
-        // Pick a neighbouring row by its weight, reusing the rest of u0.
-        let mut x = u0 * total;
-        let mut row = nb[0].0;
-        for (i, w) in nb {
-            if w <= 0.0 {
+        let (fold, nb) = self.incident.neighbours(wi);
+        let mass = nb.map(|(s, w)| w * self.sampling.total(s).max(0.0));
+        let sum: f32 = mass.iter().sum();
+        if !(sum > 0.0) {
+            return None;
+        }
+        let mut x = u0 * sum;
+        let mut pick = None;
+        for (k, m) in mass.iter().enumerate() {
+            if *m <= 0.0 {
                 continue;
             }
-            row = i;
-            if x < w {
-                x /= w;
+            pick = Some(nb[k].0);
+            if x < *m {
+                x /= m;
                 break;
             }
-            x -= w;
+            x -= m;
         }
-        let x = x.clamp(0.0, 1.0 - f64::EPSILON);
-        let c = &self.cdf[row];
-        let j = c.partition_point(|&v| (v as f64) <= x).min(c.len() - 1);
-        let lo = if j == 0 { 0.0 } else { c[j - 1] as f64 };
-        let width = c[j] as f64 - lo;
-        let r = if width > 0.0 {
-            ((x - lo) / width).clamp(0.0, 1.0 - f64::EPSILON)
-        } else {
-            0.5
+        let slice = pick?;
+        let x = x.clamp(0.0, 1.0 - f32::EPSILON);
+        let nodes = self.nodes();
+        let lum = |n: usize| {
+            let [r, g, b] = shared_exp::decode(self.values[slice * nodes + n]);
+            (r + g + b) / 3.0 * self.scale[slice]
         };
-        Some(self.cells.sample(j, r, u1))
+        let [cx, cy] = self
+            .sampling
+            .sample(slice, &self.axes[0], &self.axes[1], (x, u1), lum)?;
+        let s = fold.apply((grid2d::at(&self.axes[0], cx), grid2d::at(&self.axes[1], cy)));
+        let (ox, oy) = (s.0 - wi.x, s.1 - wi.y);
+        let r2 = ox * ox + oy * oy;
+        if !(r2 < 1.0) {
+            return None;
+        }
+        Some(Vec3::new(ox, oy, (1.0 - r2).sqrt()))
     }
+}
+
+/// ∫ F · T dA(s) of incident node `s` (per channel), by the interpolant's node weights: each
+/// node's tent area in s times F at the node, for nodes whose wo is above the horizon; with
+/// `beyond`, also the nodes below it (with F at the horizon: their tents hold power deposited
+/// just above it, which directions near this node's see).
+fn slice_albedo(
+    incident: &IncidentGrid,
+    axes: &[Axis; 2],
+    lut: &[f32],
+    s: usize,
+    beyond: bool,
+    value: impl Fn(usize) -> [f64; 3],
+) -> [f64; 3] {
+    let w = incident.direction(s);
+    let (nx, ny) = (axes[0].len(), axes[1].len());
+    let mut a = [0.0f64; 3];
+    for iy in 0..ny {
+        let sy = axes[1].nodes()[iy] as f64;
+        for ix in 0..nx {
+            let sx = axes[0].nodes()[ix] as f64;
+            let v = value(iy * nx + ix);
+            if v == [0.0; 3] {
+                continue;
+            }
+            let (mut ox, mut oy) = (sx - w.x, sy - w.y);
+            let r2 = ox * ox + oy * oy;
+            if r2 >= 1.0 {
+                if !beyond {
+                    continue;
+                }
+                let r = r2.sqrt();
+                (ox, oy) = (ox / r, oy / r);
+            }
+            let oz = (1.0 - ox * ox - oy * oy).max(0.0).sqrt();
+            let cos_d = (0.5 * (1.0 + w.x * ox + w.y * oy + w.z * oz))
+                .max(0.0)
+                .sqrt();
+            let f = if lut.is_empty() {
+                1.0
+            } else {
+                let x = cos_d.clamp(0.0, 1.0) * FRESNEL_LUT as f64;
+                let i = (x as usize).min(FRESNEL_LUT - 1);
+                let t = x - i as f64;
+                lut[i] as f64 * (1.0 - t) + lut[i + 1] as f64 * t
+            };
+            let area = (axes[0].tent(ix) * axes[1].tent(iy)) as f64 * f;
+            for c in 0..3 {
+                a[c] += v[c] * area;
+            }
+        }
+    }
+    a
 }

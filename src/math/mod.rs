@@ -1,5 +1,6 @@
 //! Small numeric building blocks: frames, sampling warps, the quasi-random sampler, colors.
 
+pub mod approx;
 pub mod frame;
 pub mod grid2d;
 pub mod sampler;

@@ -100,6 +100,11 @@ impl Microsurface for Fractal {
         true
     }
 
+    /// Isotropic statistics: mirror-symmetric across both axes.
+    fn mirrors(&self) -> Option<[bool; 2]> {
+        Some([true, true])
+    }
+
     fn realization(&self, grid: Grid, index: u64) -> Result<HeightField> {
         let nyquist = grid.n as f64 / 2.0;
         let kmax = match self.cutoff {

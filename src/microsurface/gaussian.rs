@@ -140,6 +140,11 @@ impl Microsurface for Gaussian {
         true
     }
 
+    /// Isotropic statistics: mirror-symmetric across both axes.
+    fn mirrors(&self) -> Option<[bool; 2]> {
+        Some([true, true])
+    }
+
     fn realization(&self, grid: Grid, index: u64) -> Result<HeightField> {
         self.check(grid)?;
         let l = grid.size;

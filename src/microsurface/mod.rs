@@ -96,6 +96,29 @@ impl HeightField {
         self.h.iter().fold(0.0, |a, x| a.max((x - m).abs()))
     }
 
+    /// Whether the field is mirror-symmetric across x (h(a − x, y) = h(x, y) for some shift a)
+    /// and across y, to within 10⁻⁶ of its height range. A shift does not change a lighting
+    /// model, so a mirror about any line counts.
+    pub fn mirrors(&self) -> [bool; 2] {
+        let n = self.n as isize;
+        let tol = 1e-6 * self.max_deviation() + 1e-12;
+        let mirror = |axis_x: bool| {
+            let at = |i: isize, j: isize| {
+                if axis_x {
+                    self.get(i, j)
+                } else {
+                    self.get(j, i)
+                }
+            };
+            (0..n).any(|a| {
+                // One line first (cheap rejection), then the whole field.
+                (0..n).all(|i| (at(i, 0) - at(a - i, 0)).abs() <= tol)
+                    && (0..n).all(|j| (0..n).all(|i| (at(i, j) - at(a - i, j)).abs() <= tol))
+            })
+        };
+        [mirror(true), mirror(false)]
+    }
+
     /// Slopes (∂h/∂x, ∂h/∂y) at grid point (i, j) by periodic central differences.
     #[inline]
     pub fn slopes(&self, i: isize, j: isize) -> (f64, f64) {
@@ -126,6 +149,13 @@ pub trait Microsurface: Send + Sync {
     /// model over [`Microsurface::realization`]s is meaningful).
     fn is_random(&self) -> bool {
         false
+    }
+
+    /// The mirror symmetries (across x, across y) of the surface's statistics, when the surface
+    /// declares them (random surfaces, whose realizations are not exactly symmetric); `None`:
+    /// detect them from the sampled heights ([`HeightField::mirrors`]).
+    fn mirrors(&self) -> Option<[bool; 2]> {
+        None
     }
 
     /// Realization `index` of a random surface (index 0 is [`Microsurface::sample`]); other

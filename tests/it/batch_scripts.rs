@@ -104,12 +104,9 @@ fn the_scripts_declare_their_jobs() {
         patterns.into_iter().collect::<Vec<_>>(),
         ["plain", "satin", "twill"]
     );
-    let k = dry_run("kirchhoff_tables.lua", &["--arg", "cells=4,6"]);
+    let k = dry_run("kirchhoff_tables.lua", &["--arg", "lobe=12,16"]);
     assert_eq!(k.len(), 4, "reference, its noise twin and two resolutions");
-    assert_eq!(
-        k[2]["set"]["materials.cd.cells"],
-        serde_json::json!([4, 12])
-    );
+    assert_eq!(k[2]["set"]["materials.cd.lobe"], serde_json::json!(12));
 }
 
 #[test]
@@ -125,9 +122,9 @@ fn the_kirchhoff_sweep_reports_error_falling_with_resolution() {
         "--arg",
         "spp=8",
         "--arg",
-        "cells=4,10",
+        "lobe=8,24",
         "--arg",
-        "reference=14",
+        "reference=64",
     ];
     lustre(dir.path(), &args);
     let csv = std::fs::read_to_string(dir.path().join("out/kirchhoff_tables/error.csv")).unwrap();
@@ -137,7 +134,7 @@ fn the_kirchhoff_sweep_reports_error_falling_with_resolution() {
         .map(|l| l.split(',').collect())
         .collect();
     assert_eq!(rows.len(), 2, "{csv}");
-    assert_eq!((rows[0][0], rows[1][0]), ("4x12", "10x30"));
+    assert_eq!((rows[0][0], rows[1][0]), ("8", "24"));
     let rmse = |r: &[&str]| r[3].parse::<f64>().unwrap();
     let floor = rows[0][5].parse::<f64>().unwrap();
     assert!(floor > 0.0, "another seed is another image");

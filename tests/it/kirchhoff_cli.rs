@@ -11,7 +11,7 @@ return {
   film = { width = 24, height = 16, spp = 2 },
   camera = { origin = {0, 0, 4}, target = {0, 0, 0}, fov = 40 },
   lights = { { type = "constant", radiance = 1 } },
-  materials = { m = { type = "kirchhoff", cells = {6, 16},
+  materials = { m = { type = "kirchhoff", incident = {6, 16}, lobe = 16,
     microsurface = { type = "grating", amplitude = AMP, period = 2, size = 8 } } },
   shapes = { { type = "sphere", material = "m" } },
 }"#;
@@ -98,7 +98,20 @@ fn tabulate_writes_the_table_and_the_plot() {
     );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let t = lustre::film::output::read(&exr).unwrap();
-    assert_eq!((t.width, t.height), (96, 96), "6 × 16 cells squared");
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(exr.with_extension("json")).unwrap())
+            .unwrap();
+    let len = |k: &str| meta[k].as_array().unwrap().len();
+    let (nt, np) = (
+        meta["incident"]["n_theta"].as_u64().unwrap() as usize,
+        meta["incident"]["phi_nodes"].as_u64().unwrap() as usize,
+    );
+    assert_eq!(nt, 6);
+    assert_eq!(
+        (t.width as usize, t.height as usize),
+        (np * len("s_x"), nt * len("s_y")),
+        "one tile per incident node"
+    );
     assert!(t
         .pixels
         .iter()

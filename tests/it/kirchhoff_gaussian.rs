@@ -7,7 +7,7 @@ use lustre::kirchhoff::cells::Cells;
 use lustre::kirchhoff::fresnel::Fresnel;
 use lustre::kirchhoff::geometric::Facets;
 use lustre::kirchhoff::lattice::Series;
-use lustre::kirchhoff::table::transfer;
+use lustre::kirchhoff::uniform::transfer;
 use lustre::microsurface::{Grid, HeightField, MicrosurfaceRef, MICROSURFACES};
 use lustre::params::value::Value;
 use lustre::params::Params;

@@ -1,32 +1,42 @@
-//! Tabulated lighting models: a flat conductor's table reflects everything into the mirror cell,
-//! tables are exactly reciprocal, never create energy, pass the χ² test of their sampling, and
-//! the cache returns the same table and rebuilds a corrupt entry.
+//! Tabulated lighting models: a flat conductor's table keeps all its energy, a flat dielectric's
+//! reflects exactly its Fresnel reflectance at every angle (the factor is taken out of the table),
+//! tables are close to reciprocal and never create energy, their sampling passes the χ² test
+//! against their pdf, mirror symmetries are found, and the cache returns the same table and
+//! rebuilds a corrupt entry.
 
-use glam::DVec3;
-use lustre::brdf::check::{direction, weight_matches_eval, white_furnace};
+use lustre::brdf::check::{chi2_test, direction, white_furnace};
 use lustre::brdf::tabulated::TableBrdf;
-use lustre::brdf::Brdf;
+use lustre::brdf::{Brdf, BrdfSample};
 use lustre::kirchhoff::cache;
-use lustre::kirchhoff::cells::Cells;
-use lustre::kirchhoff::fresnel::Fresnel;
+use lustre::kirchhoff::fresnel::{Fresnel, Unit};
+use lustre::kirchhoff::incident::{IncidentGrid, Symmetry};
 use lustre::kirchhoff::lattice::Series;
-use lustre::kirchhoff::table::{transfer, Table};
+use lustre::kirchhoff::table::Table;
+use lustre::kirchhoff::tabulate::{tabulate, Layout};
+use lustre::math::{Rgb, Vec2, Vec3};
 use lustre::microsurface::HeightField;
+use num_complex::Complex64;
 use std::f64::consts::PI;
 use std::sync::Arc;
 
-const CELLS: Cells = Cells {
-    n_theta: 8,
-    n_phi: 32,
-};
+fn layout(symmetry: Symmetry) -> Layout {
+    Layout {
+        incident: IncidentGrid::new(8, 16, symmetry),
+        lobe: 40,
+        samples: 2,
+    }
+}
 
-fn series_table(hf: &HeightField, lambda: f64, fresnel: Fresnel) -> Table {
+fn series_table_with(hf: &HeightField, lambda: f64, fresnel: Fresnel, l: Layout) -> Table {
     let k = 2.0 * PI / lambda;
     let s = Series::new(hf, 2.0 * k, (2.0 * hf.size / lambda) as usize + 1).unwrap();
-    let e = transfer(CELLS, 2, |wi, out| {
-        s.orders(wi, lambda, &fresnel, &mut *out)
-    });
-    Table::from_transfer(CELLS, [&e, &e, &e])
+    tabulate(&l, Some(fresnel), 1, &|_, with| {
+        with(&|wi, out| s.orders(wi, lambda, &Unit, &mut *out), [1.0; 3])
+    })
+}
+
+fn series_table(hf: &HeightField, lambda: f64, fresnel: Fresnel) -> Table {
+    series_table_with(hf, lambda, fresnel, layout(Symmetry::NONE))
 }
 
 /// A crossed sinusoidal grating: anisotropic lobes with many orders.
@@ -36,44 +46,64 @@ fn crossed() -> HeightField {
     })
 }
 
+fn flat() -> HeightField {
+    HeightField::from_fn(32, 8.0, |_, _| 0.0)
+}
+
 #[test]
-fn a_flat_conductor_table_keeps_all_energy_in_the_mirror_cell() {
-    let flat = HeightField::from_fn(32, 8.0, |_, _| 0.0);
-    let t = series_table(&flat, 0.5, Fresnel::Conductor);
-    for i in 0..CELLS.count() {
-        let a = t.albedo(i);
-        assert!((a.x - 1.0).abs() < 1e-3, "cell {i}: albedo {a}");
+fn a_flat_conductor_table_keeps_all_its_energy() {
+    let t = series_table(&flat(), 0.5, Fresnel::Conductor);
+    // Every node but the last band (89°, whose mirror peak straddles the horizon).
+    for s in 0..t.incident.count() - t.incident.phi_nodes() {
+        let a = t.slice_albedo(s);
+        assert!((a.x - 1.0).abs() < 2e-3, "slice {s}: albedo {a}");
     }
-    assert_eq!(t.clamped_rows(), 0);
-    // The interpolated lobe carries the same energy (integrated by sampling).
+    assert_eq!(t.clamped, 0);
     let b = TableBrdf::new(Arc::new(t));
     for theta in [0.0, 40.0, 80.0] {
-        let e = white_furnace(&b, direction(theta, 0.0), 400_000, 3);
-        assert!((e - 1.0).abs() < 0.02, "θ {theta}: {e}");
+        let e = white_furnace(&b, direction(theta, 10.0), 200_000, 3);
+        assert!((e - 1.0).abs() < 0.005, "θ {theta}: {e}");
     }
 }
 
 #[test]
-fn tables_are_reciprocal_and_conserve_energy() {
-    let t = Arc::new(series_table(&crossed(), 0.5, Fresnel::Conductor));
-    let b = TableBrdf::new(t.clone());
-    let mut rng = lustre::brdf::check::Pcg32::new(3, 1);
-    for _ in 0..2000 {
-        let (wi, wo) = (rng.hemisphere(), rng.hemisphere());
-        let (f1, f2) = (
-            b.eval(wi, wo, Default::default()),
-            b.eval(wo, wi, Default::default()),
-        );
+fn a_flat_dielectric_reflects_its_fresnel_reflectance_at_every_angle() {
+    let f = Fresnel::Complex(Complex64::new(1.5, 0.0));
+    let t = series_table(&flat(), 0.5, f);
+    let b = TableBrdf::new(Arc::new(t));
+    for theta in [0.0f64, 20.0, 45.0, 60.0, 70.0, 80.0] {
+        let want = f.reflectance(theta.to_radians().cos());
+        let got = white_furnace(&b, direction(theta, 33.0), 200_000, 5);
         assert!(
-            (f1 - f2).abs().max_element() <= 1e-6 * f1.max_element().max(1.0),
-            "{f1} vs {f2}"
+            (got - want).abs() <= 0.005 * want,
+            "θ {theta}: {got:.5} vs Fresnel {want:.5}"
         );
     }
-    for i in 0..CELLS.count() {
+}
+
+#[test]
+fn tables_are_nearly_reciprocal_and_conserve_energy() {
+    let t = Arc::new(series_table(&crossed(), 0.5, Fresnel::Conductor));
+    let b = TableBrdf::new(t.clone());
+    // Power-weighted reciprocity error: Σ |f(a, b) − f(b, a)| / Σ (f(a, b) + f(b, a)) / 2 over
+    // pairs drawn by sampling (so the lobes, not the empty space, are compared).
+    let mut rng = lustre::brdf::check::Pcg32::new(3, 1);
+    let (mut diff, mut sum) = (0.0f64, 0.0f64);
+    for _ in 0..20_000 {
+        let wi = rng.hemisphere();
+        if let Some(s) = b.sample(wi, rng.next_2d(), Default::default()) {
+            let f1 = b.eval(wi, s.wo, Default::default()).x as f64;
+            let f2 = b.eval(s.wo, wi, Default::default()).x as f64;
+            diff += (f1 - f2).abs() * s.wo.z as f64 / s.pdf as f64;
+            sum += 0.5 * (f1 + f2) * s.wo.z as f64 / s.pdf as f64;
+        }
+    }
+    assert!(diff / sum < 0.15, "reciprocity error {:.3}", diff / sum);
+    for s in 0..t.incident.count() {
         assert!(
-            t.albedo(i).max_element() <= 1.0 + 1e-5,
-            "cell {i}: {}",
-            t.albedo(i)
+            t.slice_albedo(s).max_element() <= 1.0 + 2e-3,
+            "slice {s}: {}",
+            t.slice_albedo(s)
         );
     }
     for theta in [0.0, 30.0, 60.0, 85.0, 89.9] {
@@ -82,68 +112,107 @@ fn tables_are_reciprocal_and_conserve_energy() {
     }
 }
 
-/// χ² of `sample` against `pdf` with bins that follow the table's own cells, each split into
-/// 2 × 2 sub-cells of equal solid angle: the pdf is constant on each cell, so the expected counts
-/// are exact (a generic (cos θ, φ) grid would cut cells and need quadrature of a discontinuous
-/// density). Returns (χ², degrees of freedom, p-value).
-fn table_chi2(b: &TableBrdf, wi: glam::Vec3, n: usize, seed: u64) -> (f64, usize, f64) {
-    let cells = b.table.cells;
-    let wi64 = wi.as_dvec3();
-    let sub = |w: DVec3| {
-        let j = cells.index_of(w);
-        let (t, p) = cells.split(j);
-        let (a, bb) = (t as f64 * cells.d_theta(), (t + 1) as f64 * cells.d_theta());
-        let (ca, cb) = (a.cos(), bb.cos());
-        let u0 = ((ca - w.z) / (ca - cb)).clamp(0.0, 0.999_999);
-        let (_, phi) = Cells::angles(w);
-        let u1 = (phi / cells.d_phi() - p as f64).clamp(0.0, 0.999_999);
-        j * 4 + (u0 * 2.0) as usize * 2 + (u1 * 2.0) as usize
+/// Samples with one table and reports another's pdf and eval.
+struct Mixed {
+    sample_from: TableBrdf,
+    pdf_from: TableBrdf,
+}
+
+impl Brdf for Mixed {
+    fn eval(&self, wi: Vec3, wo: Vec3, uv: Vec2) -> Rgb {
+        self.pdf_from.eval(wi, wo, uv)
+    }
+    fn pdf(&self, wi: Vec3, wo: Vec3, uv: Vec2) -> f32 {
+        self.pdf_from.pdf(wi, wo, uv)
+    }
+    fn sample(&self, wi: Vec3, u: Vec2, uv: Vec2) -> Option<BrdfSample> {
+        let s = self.sample_from.sample(wi, u, uv)?;
+        Some(BrdfSample {
+            pdf: self.pdf(wi, s.wo, uv),
+            ..s
+        })
+    }
+    fn albedo(&self, uv: Vec2) -> Rgb {
+        self.pdf_from.albedo(uv)
+    }
+}
+
+/// Length of [lo, hi] ∩ [c − r, c + r].
+fn overlap(lo: f64, hi: f64, c: f64, r: f64) -> f64 {
+    (hi.min(c + r) - lo.max(c - r)).max(0.0)
+}
+
+/// χ² of `b.sample` for `wi` with one bin per s cell of the table (in folded coordinates) that
+/// lies wholly above the horizon, and one bin for the rest (cells the horizon cuts, whose samples
+/// beyond it are dropped, and dropped samples): the table part of the density is bilinear on each
+/// cell, so its mass per bin is exact; the defensive cosine part is uniform over the disk of
+/// s = wi_xy + wo_xy, integrated per cell along x. Returns (χ², degrees of freedom, p-value).
+fn table_chi2(b: &TableBrdf, wi: Vec3, n: usize, seed: u64) -> (f64, usize, f64) {
+    let t = &b.table;
+    let fold = t.fold_of(wi);
+    let (nx, ny) = (t.axes[0].len() - 1, t.axes[1].len() - 1);
+    let (cx, cy) = fold.apply((wi.x, wi.y));
+    let inside = |ix: usize, iy: usize| {
+        [(ix, iy), (ix + 1, iy), (ix, iy + 1), (ix + 1, iy + 1)]
+            .iter()
+            .all(|&(i, j)| {
+                let (x, y) = (t.axes[0].nodes()[i] - cx, t.axes[1].nodes()[j] - cy);
+                x * x + y * y < 0.999
+            })
     };
-    let mut observed = vec![0.0f64; cells.count() * 4];
+    let mut observed = vec![0.0f64; nx * ny + 1];
     let mut rng = lustre::brdf::check::Pcg32::new(seed, 9);
     for _ in 0..n {
-        let s = b.sample(wi, rng.next_2d(), Default::default());
-        if let Some(s) = s {
-            observed[sub(s.wo.as_dvec3())] += 1.0;
+        let Some(s) = b.sample(wi, rng.next_2d(), Default::default()) else {
+            observed[nx * ny] += 1.0;
+            continue;
+        };
+        let (sx, sy) = fold.apply((wi.x + s.wo.x, wi.y + s.wo.y));
+        match (t.axes[0].locate(sx), t.axes[1].locate(sy)) {
+            (Some((ix, _)), Some((iy, _))) if inside(ix, iy) => observed[iy * nx + ix] += 1.0,
+            _ => observed[nx * ny] += 1.0,
         }
     }
-    let mut expected = vec![0.0f64; cells.count() * 4];
-    let eps = lustre::kirchhoff::table::DEFENSIVE;
-    for j in 0..cells.count() {
-        // The table part of the pdf is constant on cell j: a quarter of its mass per sub-cell;
-        // the defensive cosine part integrates analytically over each sub-cell.
-        let mass = (1.0 - eps) * b.table.cell_pdf(wi64, j) * cells.solid_angle(j);
-        let (t, _) = cells.split(j);
-        let (ca, cb) = (
-            (t as f64 * cells.d_theta()).cos(),
-            ((t + 1) as f64 * cells.d_theta()).cos(),
-        );
-        let cm = 0.5 * (ca + cb);
-        for q in 0..4 {
-            let (c0, c1) = if q / 2 == 0 { (ca, cm) } else { (cm, cb) };
-            let cosine = eps * (c0 * c0 - c1 * c1) / 2.0 * (cells.d_phi() / 2.0) / PI;
-            expected[j * 4 + q] = (mass / 4.0 + cosine) * n as f64;
+    let eps = lustre::kirchhoff::table::DEFENSIVE as f64;
+    let mut expected = vec![0.0f64; nx * ny + 1];
+    for iy in 0..ny {
+        for ix in 0..nx {
+            if !inside(ix, iy) {
+                continue;
+            }
+            let (x0, x1) = (
+                t.axes[0].nodes()[ix] as f64,
+                t.axes[0].nodes()[ix + 1] as f64,
+            );
+            let (y0, y1) = (
+                t.axes[1].nodes()[iy] as f64,
+                t.axes[1].nodes()[iy + 1] as f64,
+            );
+            let steps = 200;
+            let mut disk = 0.0;
+            for k in 0..steps {
+                let x = x0 + (k as f64 + 0.5) / steps as f64 * (x1 - x0);
+                let h = 1.0 - (x - cx as f64).powi(2);
+                if h > 0.0 {
+                    disk += overlap(y0, y1, cy as f64, h.sqrt()) * (x1 - x0) / steps as f64;
+                }
+            }
+            let table = t.cell_probability(wi, ix, iy);
+            expected[iy * nx + ix] = ((1.0 - eps) * table + eps * disk / PI) * n as f64;
         }
     }
-    // Pool bins with expected < 5 (in order), then χ².
+    let binned: f64 = expected.iter().sum();
+    expected[nx * ny] = (n as f64 - binned).max(0.0);
     let (mut chi2, mut dof, mut eo, mut ee) = (0.0, 0usize, 0.0, 0.0);
     for (o, e) in observed.iter().zip(&expected) {
-        if *e <= 0.0 {
-            assert_eq!(*o, 0.0, "a sample where the pdf is zero");
-            continue;
-        }
         eo += o;
         ee += e;
-        if ee >= 5.0 {
+        if ee >= 20.0 {
             chi2 += (eo - ee) * (eo - ee) / ee;
             dof += 1;
             eo = 0.0;
             ee = 0.0;
         }
-    }
-    if ee > 0.0 {
-        chi2 += (eo - ee) * (eo - ee) / ee;
-        dof += 1;
     }
     let dof = dof.saturating_sub(1).max(1);
     let p = statrs::function::gamma::checked_gamma_ur(dof as f64 / 2.0, chi2 / 2.0).unwrap_or(0.0);
@@ -152,8 +221,7 @@ fn table_chi2(b: &TableBrdf, wi: glam::Vec3, n: usize, seed: u64) -> (f64, usize
 
 #[test]
 fn table_sampling_passes_chi2_and_weights_match() {
-    let t = Arc::new(series_table(&crossed(), 0.5, Fresnel::Conductor));
-    let b = TableBrdf::new(t);
+    let b = TableBrdf::new(Arc::new(series_table(&crossed(), 0.5, Fresnel::Conductor)));
     let thetas = [5.0, 35.0, 70.0, 88.0];
     let threshold = lustre::brdf::check::sidak_threshold(0.01, thetas.len());
     for (i, theta) in thetas.iter().enumerate() {
@@ -163,25 +231,31 @@ fn table_sampling_passes_chi2_and_weights_match() {
             p >= threshold,
             "θ {theta}: χ² = {chi2:.1}, dof = {dof}, p = {p:.3e}"
         );
-        weight_matches_eval(&b, wi, 20_000, 5).unwrap_or_else(|e| panic!("θ {theta}: {e}"));
+        lustre::brdf::check::weight_matches_eval(&b, wi, 20_000, 5)
+            .unwrap_or_else(|e| panic!("θ {theta}: {e}"));
     }
     // The χ² test does catch a wrong density.
-    let (_, _, p) = {
-        let other = TableBrdf::new(Arc::new(series_table(&crossed(), 0.6, Fresnel::Conductor)));
-        let mixed = Mixed {
-            sample_from: &other,
-            pdf_from: &b,
-        };
-        mixed_chi2(&mixed, direction(35.0, 70.0))
+    let other = TableBrdf::new(Arc::new(series_table(&crossed(), 0.6, Fresnel::Conductor)));
+    let mixed = Mixed {
+        sample_from: other,
+        pdf_from: b,
     };
-    assert!(p < 1e-6, "a sampler/pdf mismatch must fail (p = {p})");
+    let r = chi2_test(&mixed, direction(35.0, 70.0), 200_000, 5);
+    assert!(
+        r.p_value < 1e-6,
+        "a sampler/pdf mismatch must fail: {}",
+        r.summary()
+    );
+    let (_, _, p) = table_chi2(&mixed.sample_from, direction(35.0, 70.0), 200_000, 5);
+    assert!(p > 1e-4, "its own density passes");
     // No NaN, Inf or negative for grazing or degenerate directions.
+    let b = &mixed.pdf_from;
     let g = [
-        DVec3::new(1.0, 0.0, 1e-9).normalize().as_vec3(),
-        glam::Vec3::new(0.0, 0.0, 1.0),
-        glam::Vec3::new(0.0, 0.0, -1.0),
-        glam::Vec3::ZERO,
-        glam::Vec3::splat(f32::NAN),
+        Vec3::new(1.0, 0.0, 1e-9).normalize(),
+        Vec3::new(0.0, 0.0, 1.0),
+        Vec3::new(0.0, 0.0, -1.0),
+        Vec3::ZERO,
+        Vec3::splat(f32::NAN),
     ];
     for a in g {
         for c in g {
@@ -189,41 +263,45 @@ fn table_sampling_passes_chi2_and_weights_match() {
             let p = b.pdf(a, c, Default::default());
             assert!(f.is_finite() && f.min_element() >= 0.0 && p.is_finite() && p >= 0.0);
         }
-        if let Some(s) = b.sample(a, glam::Vec2::new(0.3, 0.7), Default::default()) {
+        if let Some(s) = b.sample(a, Vec2::new(0.3, 0.7), Default::default()) {
             assert!(s.weight.is_finite() && s.pdf > 0.0);
         }
     }
 }
 
-/// Samples with one table and reports another's pdf.
-struct Mixed<'a> {
-    sample_from: &'a TableBrdf,
-    pdf_from: &'a TableBrdf,
-}
-
-fn mixed_chi2(m: &Mixed, wi: glam::Vec3) -> (f64, usize, f64) {
-    // Re-use table_chi2 with a TableBrdf whose samples come from another table: emulate by
-    // sampling `sample_from` and binning against `pdf_from`'s expected counts.
-    let cells = m.pdf_from.table.cells;
-    let n = 200_000;
-    let mut rng = lustre::brdf::check::Pcg32::new(5, 5);
-    let mut observed = vec![0.0f64; cells.count()];
-    for _ in 0..n {
-        if let Some(s) = m.sample_from.sample(wi, rng.next_2d(), Default::default()) {
-            observed[cells.index_of(s.wo.as_dvec3())] += 1.0;
+#[test]
+fn a_symmetric_table_stores_a_quarter_and_agrees_with_the_full_one() {
+    // A grating along x with a symmetric profile: mirror-symmetric across both axes.
+    let hf = HeightField::from_fn(64, 16.0, |x, _| 0.06 * (2.0 * PI * x / 4.0).cos());
+    assert_eq!(hf.mirrors(), [true, true]);
+    assert_eq!(crossed().mirrors(), [true, true]);
+    let skew = HeightField::from_fn(64, 16.0, |x, y| {
+        0.05 * (2.0 * PI * (x + y) / 4.0).sin() + 0.03 * (2.0 * PI * 2.0 * x / 16.0).sin()
+    });
+    assert_ne!(skew.mirrors(), [true, true]);
+    let full = series_table_with(&hf, 0.5, Fresnel::Conductor, layout(Symmetry::NONE));
+    let quarter = series_table_with(&hf, 0.5, Fresnel::Conductor, layout(Symmetry::BOTH));
+    assert!(quarter.incident.count() * 3 < full.incident.count());
+    let (bf, bq) = (
+        TableBrdf::new(Arc::new(full)),
+        TableBrdf::new(Arc::new(quarter)),
+    );
+    for (theta, phi) in [(10.0, 30.0), (40.0, 135.0), (60.0, 250.0), (75.0, 300.0)] {
+        let wi = direction(theta, phi);
+        let (ef, eq) = (
+            white_furnace(&bf, wi, 100_000, 1),
+            white_furnace(&bq, wi, 100_000, 1),
+        );
+        assert!((ef - eq).abs() < 0.01, "θ {theta} φ {phi}: {ef} vs {eq}");
+        // The mirrored direction sees the mirrored lobe.
+        let m = Vec3::new(-wi.x, wi.y, wi.z);
+        for k in 0..50 {
+            let wo = direction(5.0 + k as f64 * 1.6, k as f64 * 7.3);
+            let a = bq.eval(wi, wo, Default::default());
+            let b = bq.eval(m, Vec3::new(-wo.x, wo.y, wo.z), Default::default());
+            assert!((a - b).abs().max_element() <= 1e-4 * a.max_element().max(1.0));
         }
     }
-    let (mut chi2, mut dof) = (0.0, 0usize);
-    for (j, o) in observed.iter().enumerate() {
-        let e =
-            m.pdf_from.table.pdf(wi.as_dvec3(), cells.center(j)) * cells.solid_angle(j) * n as f64;
-        if e >= 5.0 {
-            chi2 += (o - e) * (o - e) / e;
-            dof += 1;
-        }
-    }
-    let p = statrs::function::gamma::checked_gamma_ur(dof as f64 / 2.0, chi2 / 2.0).unwrap_or(0.0);
-    (chi2, dof, p)
 }
 
 #[test]
@@ -243,7 +321,7 @@ fn the_cache_returns_the_table_and_rebuilds_corrupt_entries() {
         build()
     });
     assert_eq!(calls, 1, "the second lookup is a hit");
-    assert_eq!(t1.values(), t2.values());
+    assert_eq!(t1.parts().0, t2.parts().0);
     // Corrupt the entry: it is detected and rebuilt.
     let path = dir.path().join("k1.ltab");
     let mut bytes = std::fs::read(&path).unwrap();
@@ -255,7 +333,7 @@ fn the_cache_returns_the_table_and_rebuilds_corrupt_entries() {
         build()
     });
     assert_eq!(calls, 2);
-    assert_eq!(t3.values(), t1.values());
+    assert_eq!(t3.parts().0, t1.parts().0);
     // Truncated files too; and a different key never reads this entry.
     std::fs::write(&path, &bytes[..100]).unwrap();
     cache.get_or_build("k1", || {

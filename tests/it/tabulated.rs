@@ -1,5 +1,6 @@
 //! The `tabulated` plugin: a Lua f(wi, wo) becomes a table that reproduces it (exactly for a
-//! constant, to interpolation error for a smooth lobe), and bad Lua is a clear load error.
+//! constant up to the 9-bit storage, to interpolation error for a smooth lobe), and bad Lua is a
+//! clear load error.
 
 use crate::common;
 use common::write;
@@ -8,7 +9,7 @@ use lustre::load::{load, LoadOptions};
 
 fn scene(body: &str) -> String {
     format!(
-        "return {{ materials = {{ m = {{ type = \"tabulated\", cells = {{8, 32}}, {body} }} }}, shapes = {{ {{ type = \"sphere\", material = \"m\" }} }} }}"
+        "return {{ materials = {{ m = {{ type = \"tabulated\", incident = {{8, 32}}, lobe = 16, {body} }} }}, shapes = {{ {{ type = \"sphere\", material = \"m\" }} }} }}"
     )
 }
 
@@ -24,12 +25,14 @@ fn a_lambertian_lua_model_tabulates_exactly() {
     let b = &l.scene.materials[0];
     for (a, c) in [((0.0, 0.0), (40.0, 10.0)), ((70.0, 200.0), (85.0, 300.0))] {
         let f = b.eval(direction(a.0, a.1), direction(c.0, c.1), Default::default());
-        assert!((f.x - 0.5 / std::f32::consts::PI).abs() < 1e-6, "{f}");
-        assert!((f.z - 0.125 / std::f32::consts::PI).abs() < 1e-6, "{f}");
+        // Exact up to the storage: 9 significant bits of the largest channel.
+        let q = 0.5 / std::f32::consts::PI / 512.0;
+        assert!((f.x - 0.5 / std::f32::consts::PI).abs() <= q, "{f}");
+        assert!((f.z - 0.125 / std::f32::consts::PI).abs() <= q, "{f}");
     }
     let albedo = b.albedo(Default::default());
     assert!(
-        (albedo.x - 0.5).abs() < 1e-5 && (albedo.y - 0.25).abs() < 1e-5,
+        (albedo.x - 0.5).abs() < 0.015 && (albedo.y - 0.25).abs() < 0.008,
         "{albedo}"
     );
     assert!(b.needs_frame());

@@ -381,7 +381,7 @@ return {
   film = { width = 24, height = 16, spp = 2 },
   camera = { origin = {0, 0, 4}, target = {0, 0, 0}, fov = FOV },
   lights = { { type = "constant", radiance = 1 } },
-  materials = { m = { type = "kirchhoff", cells = {6, 16},
+  materials = { m = { type = "kirchhoff", incident = {6, 16}, lobe = 16,
     microsurface = { type = "grating", amplitude = AMP, period = 2, size = 8 } } },
   shapes = { { type = "sphere", material = "m" } },
 }"#;

@@ -164,7 +164,7 @@ end } } }, shapes = { { type = "sphere", material = "m" } } }"#,
     ),
     (
         "microsurface",
-        r#"return { materials = { m = { type = "kirchhoff", cells = {2, 4}, wavelengths = 0.5,
+        r#"return { materials = { m = { type = "kirchhoff", incident = {2, 4}, lobe = 16, wavelengths = 0.5,
   microsurface = { size = 4, resolution = 32, check_periodic = false, fn = function(x, y)
     local leak = (ATTACK)
     error("LEAK " .. tostring(leak))
@@ -172,7 +172,7 @@ end } } }, shapes = { { type = "sphere", material = "m" } } }"#,
     ),
     (
         "tabulated model",
-        r#"return { materials = { m = { type = "tabulated", cells = {2, 4}, fn = function(ax, ay, az, bx, by, bz)
+        r#"return { materials = { m = { type = "tabulated", incident = {2, 4}, lobe = 16, fn = function(ax, ay, az, bx, by, bz)
   local leak = (ATTACK)
   error("LEAK " .. tostring(leak))
 end } }, shapes = { { type = "sphere", material = "m" } } }"#,

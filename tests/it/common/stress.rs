@@ -289,32 +289,32 @@ pub fn material() -> impl Strategy<Value = MaterialSpec> {
 pub const TABLES: [(&str, &str); 7] = [
     (
         "grating_fft",
-        r#"{ type = "kirchhoff", cells = {4, 12}, method = "fft",
+        r#"{ type = "kirchhoff", incident = {4, 12}, lobe = 16, method = "fft",
              microsurface = { type = "grating", amplitude = 0.08, period = 2, size = 8 } }"#,
     ),
     (
         "threads_geometric_dielectric",
-        r#"{ type = "kirchhoff", cells = {4, 12}, ior = 1.5, fresnel = "kajiya", diffuse = {0.6, 0.2, 0.1},
+        r#"{ type = "kirchhoff", incident = {4, 12}, lobe = 16, ior = 1.5, fresnel = "kajiya", diffuse = {0.6, 0.2, 0.1},
              microsurface = { type = "threads", radius = 5, spacing = 10, size = 40 } }"#,
     ),
     (
         "gaussian_metal_spectral",
-        r#"{ type = "kirchhoff", cells = {3, 8}, ior = {0.2, 3.9}, spectral = 4, realizations = 1,
+        r#"{ type = "kirchhoff", incident = {3, 8}, lobe = 16, ior = {0.2, 3.9}, spectral = 4, realizations = 1,
              microsurface = { type = "gaussian", sigma = 0.05, correlation = 1, size = 8, seed = 3 } }"#,
     ),
     (
         "flat_near_one_ior",
-        r#"{ type = "kirchhoff", cells = {4, 8}, ior = 1.0001, wavelengths = 0.55,
+        r#"{ type = "kirchhoff", incident = {4, 8}, lobe = 16, ior = 1.0001, wavelengths = 0.55,
              microsurface = { type = "flat", size = 8 } }"#,
     ),
     (
         "lua_heights_quadrature",
-        r#"{ type = "kirchhoff", cells = {2, 4}, method = "quadrature", wavelengths = 0.6, samples = 1,
+        r#"{ type = "kirchhoff", incident = {2, 4}, lobe = 16, method = "quadrature", wavelengths = 0.6, samples = 1,
              microsurface = { fn = function(x, y) return 0.05 * math.sin(math.pi * x / 2) * math.cos(math.pi * y / 2) end, size = 4, resolution = 32 } }"#,
     ),
     (
         "tabulated_spiky",
-        r#"{ type = "tabulated", cells = {4, 12},
+        r#"{ type = "tabulated", incident = {4, 12}, lobe = 16,
              fn = function(ax, ay, az, bx, by, bz)
                local d = (ax + bx)^2 + (ay + by)^2
                return 50 * math.exp(-200 * d), 1e-30, 0
@@ -322,7 +322,7 @@ pub const TABLES: [(&str, &str); 7] = [
     ),
     (
         "tabulated_zero",
-        r#"{ type = "tabulated", cells = {2, 4}, fn = function() return 0 end }"#,
+        r#"{ type = "tabulated", incident = {2, 4}, lobe = 16, fn = function() return 0 end }"#,
     ),
 ];
 
