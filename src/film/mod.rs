@@ -8,6 +8,7 @@
 //! - `output` (string, default none: `SCENE.png`): the output image, PNG or EXR.
 
 pub mod output;
+pub mod text;
 
 use crate::math::sampling::tent;
 use crate::math::{Rgb, Vec2};
