@@ -4,6 +4,7 @@
 mod batch;
 mod bench;
 mod brdf;
+pub mod lobes;
 mod plugins;
 mod render;
 mod tabulate;

@@ -2,16 +2,18 @@
 //! table as an EXR — one row per incident cell, one column per outgoing cell, linear RGB f values,
 //! cells numbered θ-band-major (cell = band · n_phi + sector) — and a PNG plot of its lobes.
 //!
-//! The plot shows, for incident directions at θ = 0°, 30°, 60° and 80° (φ = 0), f · cos θo over the
-//! outgoing hemisphere seen from above (orthographic: the centre is the normal, the rim the
-//! horizon, +x to the right along the tangent, +y up along the binormal), on a logarithmic scale
-//! spanning 4 decades below each panel's peak; the mirror direction is marked with a small cross.
+//! The plot (`super::lobes`) has one panel for each incident direction θi = 0°, 30°, 60° and 80°
+//! (φi = 0): f · cos θo over the outgoing hemisphere seen from above (orthographic: the centre is
+//! the normal, the rim the horizon, +x to the right along the tangent t, +y up along the binormal
+//! b), on a logarithmic scale spanning 4 decades below each panel's peak, with guide circles at
+//! θo = 30° and 60°, a ring at the incident direction's projection and a cross at the mirror
+//! direction; each panel is titled and has t and b axes, and a colour bar labels the decades.
+//! `--plot-size` is the diameter of each panel's disc.
 
 use super::SceneArgs;
 use crate::film::{output, Image};
 use crate::math::Rgb;
 use anyhow::{anyhow, Context, Result};
-use glam::DVec3;
 use std::path::PathBuf;
 
 /// Arguments of `lustre tabulate`.
@@ -28,7 +30,7 @@ pub struct TabulateArgs {
     /// A PNG plot of the lobes for a few incident directions.
     #[arg(long, value_name = "LOBES.png")]
     plot: Option<PathBuf>,
-    /// Side of each plot panel in pixels.
+    /// Diameter of each plot panel's disc in pixels (32 to 2048).
     #[arg(long, default_value_t = 256)]
     plot_size: u32,
 }
@@ -79,61 +81,8 @@ pub fn run(a: TabulateArgs) -> Result<()> {
         output::write(&img, out).with_context(|| format!("{}: cannot write", out.display()))?;
     }
     if let Some(plot) = &a.plot {
-        let s = a.plot_size.clamp(32, 2048);
-        let thetas = [0.0f64, 30.0, 60.0, 80.0];
-        let mut img = Image::new(s * thetas.len() as u32, s);
-        for (k, theta) in thetas.iter().enumerate() {
-            let t = theta.to_radians();
-            let wi = DVec3::new(t.sin(), 0.0, t.cos());
-            let mut vals = vec![Rgb::ZERO; (s * s) as usize];
-            let mut peak = 0.0f32;
-            for y in 0..s {
-                for x in 0..s {
-                    let px = (x as f64 + 0.5) / s as f64 * 2.0 - 1.0;
-                    let py = 1.0 - (y as f64 + 0.5) / s as f64 * 2.0;
-                    let r2 = px * px + py * py;
-                    if r2 >= 1.0 {
-                        continue;
-                    }
-                    let wo = DVec3::new(px, py, (1.0 - r2).sqrt());
-                    let v = table.eval(wi, wo) * wo.z as f32;
-                    peak = peak.max(v.max_element());
-                    vals[(y * s + x) as usize] = v;
-                }
-            }
-            let mirror = (-wi.x, -wi.y);
-            for y in 0..s {
-                for x in 0..s {
-                    let px = (x as f64 + 0.5) / s as f64 * 2.0 - 1.0;
-                    let py = 1.0 - (y as f64 + 0.5) / s as f64 * 2.0;
-                    let v = vals[(y * s + x) as usize];
-                    let mut c = if px * px + py * py >= 1.0 {
-                        Rgb::splat(0.02)
-                    } else if peak > 0.0 {
-                        // 4 decades below the peak map to [0, 1], per channel.
-                        v.map(|c| ((c / peak).max(1e-4).log10() / 4.0 + 1.0).clamp(0.0, 1.0))
-                    } else {
-                        Rgb::ZERO
-                    };
-                    let (dx, dy) = ((px - mirror.0).abs(), (py - mirror.1).abs());
-                    let arm = 0.04;
-                    let w = 1.5 / s as f64;
-                    if (dx < w && dy < arm) || (dy < w && dx < arm) {
-                        c = Rgb::new(0.0, 1.0, 0.0);
-                    }
-                    img.pixels[(y * s * thetas.len() as u32 + k as u32 * s + x) as usize] = c;
-                }
-            }
-        }
-        // The panels hold display values: write them through the sRGB encoder as they are.
-        let img = Image {
-            pixels: img
-                .pixels
-                .iter()
-                .map(|c| c.map(crate::film::output::srgb_decode))
-                .collect(),
-            ..img
-        };
+        let eval = |wi, wo| table.eval(wi, wo);
+        let img = super::lobes::lobe_plot(&eval, a.plot_size, &[0.0, 30.0, 60.0, 80.0]);
         output::write(&img, plot).with_context(|| format!("{}: cannot write", plot.display()))?;
     }
     Ok(())

@@ -104,7 +104,12 @@ fn tabulate_writes_the_table_and_the_plot() {
         .iter()
         .all(|p| p.is_finite() && p.min_element() >= 0.0));
     let p = lustre::film::output::read(&png).unwrap();
-    assert_eq!((p.width, p.height), (256, 64));
+    let plot = lustre::cli::lobes::Layout::new(64, 4).size();
+    assert_eq!(
+        (p.width, p.height),
+        plot,
+        "4 panels of 64 pixels with axes and a colour bar"
+    );
     let bad = lustre(
         &["tabulate", scene.to_str().unwrap(), "--material", "n"],
         &cache,
