@@ -1,6 +1,8 @@
 //! Helpers shared by the benches that are plain binaries (`harness = false`).
 #![allow(dead_code)]
 
+pub mod chart;
+
 use lustre::film::Image;
 
 /// The value after `--name` on the command line, or `default`.

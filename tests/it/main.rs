@@ -7,6 +7,7 @@ mod aov;
 mod bad_scenes;
 mod batch;
 mod batch_scripts;
+mod bench_chart;
 mod bench_cli;
 mod brdf;
 mod cli;
