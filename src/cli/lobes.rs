@@ -6,10 +6,12 @@
 //! (orthographic: the centre is the normal, the rim the horizon, +x to the right along the
 //! tangent "t", +y up along the binormal "b"), each channel on a logarithmic scale spanning
 //! [`DECADES`] decades below the panel's peak (black below). On it: the horizon circle, dashed
-//! guide circles at θo = 30° and 60°, a magenta ring at the projection of wi and a green cross
-//! (open at its centre, so the peak stays visible) at the mirror direction. Around it: the title
-//! `θi = 30°` above, the t axis below and the b axis to the left, ticked at −1, −½, 0, ½, 1. A
-//! colour bar labelled in decades relative to the peak and a legend of the marks close the row.
+//! guide circles at θo = 30° and 60° (labelled at 45° on the incident side; they only lighten, so
+//! they never hide the lobe), a magenta ring at the projection of wi and a green cross (open at
+//! its centre, so the peak stays visible) at the mirror direction. Around it: the title
+//! `θi = 30°` above, the t axis below and the b axis to the left, ticked at −1, −½, 0, ½, 1 and
+//! labelled at −1, 0, 1. A colour bar labelled in decades relative to the peak (1, 0.1, 0.01,
+//! 1e-3, 1e-4) and a legend of the marks close the row.
 //!
 //! The image is `n · (LEFT + panel + RIGHT) + BAR` pixels wide and `title + panel + BOTTOM` high
 //! ([`Layout`] has the numbers), on a white background, returned as linear RGB for
