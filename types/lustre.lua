@@ -37,6 +37,7 @@
 ---| lustre.material.phong_aniso
 ---| lustre.material.kirchhoff
 ---| lustre.material.tabulated
+---| lustre.material.measured
 
 ---Any shape plugin table.
 ---@alias lustre.Shape
@@ -195,6 +196,11 @@
 ---@field fn lustre.ModelFunction the model f(wi, wo) without the cosine, directions in the surface frame
 ---@field cells? number[] table cells per hemisphere: latitude bands × azimuth sectors; {theta, phi} (default {16, 64})
 ---@field samples? integer directions per cell side averaged for each cell pair (samples⁴ calls per pair); in [1, 8] (default 1)
+
+---Material `measured`: a measured BRDF from an RGL .bsdf file (Dupuy & Jakob 2018).
+---@class lustre.material.measured
+---@field type "measured" which plugin
+---@field filename string the RGL material file (.bsdf, RGB or spectral)
 
 ---Shape `sphere`: analytic sphere (pole +z).
 ---@class lustre.shape.sphere: lustre.ShapeKeys

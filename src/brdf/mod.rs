@@ -8,6 +8,7 @@
 pub mod check;
 pub mod kirchhoff;
 pub mod lambert;
+pub mod measured;
 pub mod microfacet;
 pub mod mirror;
 pub mod phong_aniso;
@@ -82,6 +83,7 @@ pub static BRDFS: Registry<BrdfRef> = Registry {
         phong_aniso::ENTRY,
         kirchhoff::ENTRY,
         tabulated::ENTRY,
+        measured::ENTRY,
     ],
 };
 

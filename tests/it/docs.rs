@@ -87,7 +87,7 @@ fn luals_annotations_are_generated_from_the_declarations_and_parse() {
     }
 }
 
-/// A folder with what the examples refer to: meshes and small images.
+/// A folder with what the examples refer to: meshes, small images and a measured material.
 fn example_dir() -> tempfile::TempDir {
     let dir = tempfile::tempdir().unwrap();
     std::fs::create_dir_all(dir.path().join("meshes")).unwrap();
@@ -107,6 +107,7 @@ fn example_dir() -> tempfile::TempDir {
     }
     output::write(&img, &dir.path().join("texture.png")).unwrap();
     output::write(&img, &dir.path().join("heights.png")).unwrap();
+    lustre::brdf::measured::synth::write_example(&dir.path().join("measured.bsdf")).unwrap();
     dir
 }
 

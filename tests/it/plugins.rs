@@ -276,6 +276,7 @@ fn out_of_range_values_are_errors_that_quote_the_meaning_and_range() {
     for name in ["texture.png", "heights.png"] {
         lustre::film::output::write(&img, &dir.path().join(name)).unwrap();
     }
+    lustre::brdf::measured::synth::write_example(&dir.path().join("measured.bsdf")).unwrap();
     // Parameters whose factory checks a combination first, with the message it gives instead.
     let combined = [
         (
