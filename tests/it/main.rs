@@ -21,6 +21,7 @@ mod kirchhoff_cli;
 mod kirchhoff_gaussian;
 mod kirchhoff_table;
 mod layers;
+mod measured;
 mod microsurface;
 mod phong_aniso;
 mod plugins;
