@@ -317,7 +317,7 @@ fn values_are_reciprocal_positive_and_finite() {
         (measured(&aniso_file()).unwrap(), ggx(0.15, 0.4)),
     ] {
         let r = reciprocity_error(b.as_ref(), &model, 70.0, 4);
-        // Measured: 3 % (isotropic), 8 % (anisotropic): the tables are per incident direction.
+        // Measured: 3.1 % (isotropic), 7.2 % (anisotropic): the tables are per incident direction.
         assert!(r < 0.15, "reciprocity error {r}");
         let mut rng = Pcg32::new(9, 9);
         for wi in [
@@ -404,6 +404,7 @@ fn symmetric_files_fold_directions_into_their_range() {
     ] {
         let b = measured(&path).unwrap();
         let (median, p95, max) = eval_errors(b.as_ref(), &ggx(0.15, 0.4), 70.0, 6);
+        // Measured: 0.6 %, 2.0 %, 6.5 % (quarter) and 5.6 % (half).
         assert!(
             median < 0.015 && p95 < 0.04 && max < 0.08,
             "{name}: relative errors: median {median}, 95 % {p95}, max {max}"
@@ -419,6 +420,7 @@ fn files_without_the_jacobian_flag_evaluate_alike() {
     };
     let b = measured(&file("plain.bsdf", &ggx(0.3, 0.3), &layout)).unwrap();
     let (median, p95, max) = eval_errors(b.as_ref(), &ggx(0.3, 0.3), 70.0, 7);
+    // Measured: 0.3 %, 0.8 %, 1.8 %.
     assert!(
         median < 0.01 && p95 < 0.03 && max < 0.1,
         "relative errors: median {median}, 95 % {p95}, max {max}"
