@@ -37,6 +37,7 @@
 ---| lustre.material.phong_aniso
 ---| lustre.material.kirchhoff
 ---| lustre.material.tabulated
+---| lustre.material.measured
 
 ---Any shape plugin table.
 ---@alias lustre.Shape
@@ -199,6 +200,11 @@
 ---@field lobe? integer nodes per axis of each lobe, over s = wi_xy + wo_xy; in [8, 256] (default 48)
 ---@field symmetry? "none"|"x"|"y"|"xy" mirror symmetries of the model, stored once (default "none")
 ---@field samples? integer evaluations per node side averaged (samples² calls per node); in [1, 8] (default 1)
+
+---Material `measured`: a measured BRDF from an RGL .bsdf file (Dupuy & Jakob 2018).
+---@class lustre.material.measured
+---@field type "measured" which plugin
+---@field filename string the RGL material file (.bsdf, RGB or spectral)
 
 ---Shape `sphere`: analytic sphere (pole +z).
 ---@class lustre.shape.sphere: lustre.ShapeKeys

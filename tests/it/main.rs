@@ -23,6 +23,7 @@ mod kirchhoff_gaussian;
 mod kirchhoff_table;
 mod layers;
 mod lobes;
+mod measured;
 mod microsurface;
 mod phong_aniso;
 mod plugins;
