@@ -1,6 +1,7 @@
-//! Image error of `scenes/fig6_weave.lua` against the Kirchhoff table resolution (both materials),
-//! from the paper's 5 × 20 cells up to 32 × 128, against the finest table; with the noise floor
-//! (the finest table rendered with another seed) so differences below it mean "converged".
+//! Image error of `scenes/fig6_weave.lua` against the Kirchhoff table layout (both materials:
+//! incident θ × φ nodes and lobe nodes per axis), against the finest layout; with the noise floor
+//! (the finest table rendered with another seed) so differences below it mean "converged", and
+//! the tables' size in memory.
 //!
 //!     cargo bench --bench fig6_tables [-- --size 256 --spp 64]
 //!
@@ -19,12 +20,14 @@ fn main() {
     std::env::set_var("LUSTRE_CACHE", "off");
     let size = arg("--size", 256);
     let spp = arg("--spp", 64);
-    let run = |cells: (u32, u32), seed: u64| -> (Image, f64, f64) {
+    let run = |cells: (u32, u32, u32), seed: u64| -> (Image, f64, f64, f64) {
         let c = format!("{{{}, {}}}", cells.0, cells.1);
         let opts = LoadOptions {
             overrides: vec![
-                format!("materials.silk.cells={c}"),
-                format!("materials.steel.cells={c}"),
+                format!("materials.silk.incident={c}"),
+                format!("materials.steel.incident={c}"),
+                format!("materials.silk.lobe={}", cells.2),
+                format!("materials.steel.lobe={}", cells.2),
                 format!("film.width={size}"),
                 format!("film.height={size}"),
             ],
@@ -32,6 +35,13 @@ fn main() {
         };
         let l = load(Path::new("scenes/fig6_weave.lua"), &opts).unwrap_or_else(|e| panic!("{e:#}"));
         let tab = l.tables.seconds;
+        let mb: f64 = l
+            .scene
+            .materials
+            .iter()
+            .filter_map(|m| m.table())
+            .map(|t| t.bytes() as f64 / 1e6)
+            .sum();
         let t0 = Instant::now();
         let ro = RenderOptions {
             spp,
@@ -41,32 +51,33 @@ fn main() {
         };
         let (img, st) = render(&l.scene, &l.camera, &l.integrator, size, size, &ro);
         assert_eq!(st.nan_samples, 0);
-        (img, tab, t0.elapsed().as_secs_f64())
+        (img, tab, t0.elapsed().as_secs_f64(), mb)
     };
     println!(
         "fig6_weave.lua at {size}², {spp} spp, {} threads",
         rayon::current_num_threads()
     );
-    let finest = (32, 128);
-    let (reference, tab_ref, r_ref) = run(finest, 1);
-    let (noise, _, _) = run(finest, 2);
+    let finest = (24, 48, 96);
+    let (reference, tab_ref, r_ref, mb_ref) = run(finest, 1);
+    let (noise, _, _, _) = run(finest, 2);
     let floor = rmse(&noise, &reference);
     println!(
-        "| cells | tabulate s (2 tables) | render s | RMSE vs {}×{} |",
-        finest.0, finest.1
+        "| incident, lobe | MB (2 tables) | tabulate s (2 tables) | render s | RMSE vs {}×{}, {} |",
+        finest.0, finest.1, finest.2
     );
-    println!("| --- | ---: | ---: | ---: |");
-    for cells in [(5, 20), (8, 32), (12, 48), (16, 64), (24, 96)] {
-        let (img, tab, r) = run(cells, 1);
+    println!("| --- | ---: | ---: | ---: | ---: |");
+    for cells in [(6, 12, 24), (8, 16, 32), (12, 24, 48), (16, 32, 64)] {
+        let (img, tab, r, mb) = run(cells, 1);
         println!(
-            "| {}×{} | {tab:.2} | {r:.2} | {:.4} |",
+            "| {}×{}, {} | {mb:.2} | {tab:.2} | {r:.2} | {:.4} |",
             cells.0,
             cells.1,
+            cells.2,
             rmse(&img, &reference)
         );
     }
     println!(
-        "| {}×{} | {tab_ref:.2} | {r_ref:.2} | (reference; noise floor, seed 2 vs 1: {floor:.4}) |",
-        finest.0, finest.1
+        "| {}×{}, {} | {mb_ref:.2} | {tab_ref:.2} | {r_ref:.2} | (reference; noise floor, seed 2 vs 1: {floor:.4}) |",
+        finest.0, finest.1, finest.2
     );
 }
