@@ -2,8 +2,10 @@
 //! on a conductor grating (wave optics, the series) and on fig6's steel threads (geometric
 //! optics). The ground truth is the scatterer itself: for 160 incident directions (θ ≤ 80°) the
 //! power it sends into each of 24 × 24 bins of the projected outgoing disk, against the power the
-//! table puts there (∫ f cos dω over the bin, by 8 × 8 points). Error = Σ |P_table − P_true| /
-//! Σ P_true: the share of the reflected power a table puts in the wrong place.
+//! table puts there (∫ f cos dω over the bin, estimated by the table's own importance sampling,
+//! 40 000 samples per direction, which resolves peaks of any width). Error = Σ |P_table − P_true|
+//! / Σ P_true: the share of the reflected power a table puts in the wrong place (the sampling
+//! noise adds a floor of about 0.01).
 //!
 //!     cargo bench --bench table_error    # prints a table, writes docs/images/table_error.svg
 
@@ -60,33 +62,30 @@ fn truth(scatter: Scatter, fresnel: &Fresnel) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// Σ |P_table − P_true| / Σ P_true for a table given as f(wi, wo).
-fn error(f: &(dyn Fn(Vec3, Vec3) -> f64 + Sync), truth: &[Vec<f64>]) -> f64 {
+/// One importance sample of a table: (wo, f·cos/pdf).
+type Sampler<'a> = &'a (dyn Fn(Vec3, f32, f32) -> Option<(Vec3, f64)> + Sync);
+
+/// Σ |P_table − P_true| / Σ P_true for a table given by its sampler.
+fn error(sample: Sampler, truth: &[Vec<f64>]) -> f64 {
     use rayon::prelude::*;
+    let n = 40_000;
     let (num, den) = incident()
         .par_iter()
         .zip(truth)
-        .map(|(wi, t)| {
-            let mut num = 0.0;
-            let mut den = 0.0;
-            for b in 0..BINS * BINS {
-                let (bx, by) = (b % BINS, b / BINS);
-                let mut p = 0.0;
-                for k in 0..64 {
-                    let x = (bx as f64 + ((k % 8) as f64 + 0.5) / 8.0) / BINS as f64 * 2.0 - 1.0;
-                    let y = (by as f64 + ((k / 8) as f64 + 0.5) / 8.0) / BINS as f64 * 2.0 - 1.0;
-                    let r2 = x * x + y * y;
-                    if r2 < 1.0 {
-                        let wo = DVec3::new(x, y, (1.0 - r2).sqrt());
-                        p += f(wi.as_vec3(), wo.as_vec3());
+        .enumerate()
+        .map(|(i, (wi, t))| {
+            let mut rng = lustre::brdf::check::Pcg32::new(i as u64, 3);
+            let mut p = vec![0.0f64; BINS * BINS];
+            for _ in 0..n {
+                let u = rng.next_2d();
+                if let Some((wo, w)) = sample(wi.as_vec3(), u.x, u.y) {
+                    if let Some(b) = bin_of(wo.as_dvec3()) {
+                        p[b] += w / n as f64;
                     }
                 }
-                let area = (2.0 / BINS as f64).powi(2);
-                p *= area / 64.0;
-                num += (p - t[b]).abs();
-                den += t[b];
             }
-            (num, den)
+            let num: f64 = p.iter().zip(t).map(|(a, b)| (a - b).abs()).sum();
+            (num, t.iter().sum::<f64>())
         })
         .reduce(|| (0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1));
     num / den
@@ -131,7 +130,12 @@ fn main() {
             let table = uniform::Table::from_transfer(cells, [&e, &e, &e]);
             let mb = (table.values().len() * 4) as f64 / 1e6;
             let err = error(
-                &|wi, wo| table.eval(wi.as_dvec3(), wo.as_dvec3()).x as f64 * wo.z as f64,
+                &|wi, u0, u1| {
+                    let a = wi.as_dvec3();
+                    let wo = table.sample(a, u0 as f64, u1 as f64)?;
+                    let pdf = table.pdf(a, wo);
+                    (pdf > 0.0).then(|| (wo.as_vec3(), table.eval(a, wo).x as f64 * wo.z / pdf))
+                },
                 &t,
             );
             println!("| {name} | uniform cells | {nt}×{np} | {mb:.2} | {err:.4} |");
@@ -148,7 +152,14 @@ fn main() {
                 with(&|wi, out| scatter(wi, &Unit, out), [1.0; 3])
             });
             let mb = table.bytes() as f64 / 1e6;
-            let err = error(&|wi, wo| table.eval(wi, wo).x as f64 * wo.z as f64, &t);
+            let err = error(
+                &|wi, u0, u1| {
+                    let wo = table.sample(wi, u0, u1)?;
+                    let pdf = table.pdf(wi, wo) as f64;
+                    (pdf > 0.0).then(|| (wo, table.eval(wi, wo).x as f64 * wo.z as f64 / pdf))
+                },
+                &t,
+            );
             println!("| {name} | lobe table | {nt}×{np}, {lobe} | {mb:.2} | {err:.4} |");
             new.push((mb, err));
         }

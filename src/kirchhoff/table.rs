@@ -22,7 +22,7 @@
 //!   are cosine-weighted (a defensive mixture).
 
 use super::fresnel::Fresnel;
-use super::incident::IncidentGrid;
+use super::incident::{Fold, IncidentGrid};
 use crate::math::grid2d::{self, Axis, Slices};
 use crate::math::{shared_exp, Rgb, Vec3};
 use std::f32::consts::FRAC_1_PI;
@@ -262,6 +262,12 @@ impl Table {
     #[inline]
     pub fn lobe(&self, w: Vec3, s: (f32, f32)) -> Rgb {
         let (fold, nb) = self.incident.neighbours(w);
+        self.blend(fold, &nb, s)
+    }
+
+    /// T at `s` blended over the slices `nb` (weights) after folding `s` by `fold`.
+    #[inline]
+    fn blend(&self, fold: Fold, nb: &[(usize, f32); 4], s: (f32, f32)) -> Rgb {
         let Some([(ix, tx), (iy, ty)]) = self.locate(fold.apply(s)) else {
             return Rgb::ZERO;
         };
@@ -275,7 +281,7 @@ impl Table {
             (base + nx + 1, tx * ty),
         ];
         let mut acc = Rgb::ZERO;
-        for (slice, w) in nb {
+        for &(slice, w) in nb {
             if w == 0.0 {
                 continue;
             }
@@ -301,31 +307,20 @@ impl Table {
         t * self.fresnel_at(cos_d)
     }
 
-    /// The table part of the density per unit area of s (without the defensive share).
+    /// The table part of the density per unit area of s (without the defensive share): the
+    /// luminance of the blended lobe over the blended energy, which is the mixture of the slices'
+    /// own densities that [`Table::sample`] draws from (Σ w_k T_k / Σ w_k ∫T_k).
     fn s_pdf(&self, wi: Vec3, s: (f32, f32)) -> f32 {
         let (fold, nb) = self.incident.neighbours(wi);
-        let Some(cells) = self.locate(fold.apply(s)) else {
+        let den: f32 = nb
+            .iter()
+            .map(|&(slice, w)| w * self.sampling.total(slice).max(0.0))
+            .sum();
+        if !(den > 0.0) {
             return 0.0;
-        };
-        let nodes = self.nodes();
-        let (mut num, mut den) = (0.0f32, 0.0f32);
-        for (slice, w) in nb {
-            let total = self.sampling.total(slice);
-            if w == 0.0 || !(total > 0.0) {
-                continue;
-            }
-            let lum = |n: usize| {
-                let [r, g, b] = shared_exp::decode(self.values[slice * nodes + n]);
-                (r + g + b) / 3.0 * self.scale[slice]
-            };
-            num += w * total * self.sampling.pdf(slice, cells[0], cells[1], lum);
-            den += w * total;
         }
-        if den > 0.0 {
-            num / den
-        } else {
-            0.0
-        }
+        let t = self.blend(fold, &nb, s);
+        (t.x + t.y + t.z) / 3.0 / den
     }
 
     /// Density (per solid angle) of [`Table::sample`] choosing `wo` given `wi`.
