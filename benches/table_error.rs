@@ -142,7 +142,13 @@ fn main() {
             old.push((mb, err));
         }
         let mut new = Vec::new();
-        for (nt, np, lobe) in [(6, 12, 24), (8, 16, 32), (12, 24, 48), (16, 32, 64), (24, 48, 96)] {
+        for (nt, np, lobe) in [
+            (6, 12, 24),
+            (8, 16, 32),
+            (12, 24, 48),
+            (16, 32, 64),
+            (24, 48, 96),
+        ] {
             let layout = Layout {
                 incident: IncidentGrid::new(nt, np, Symmetry::BOTH),
                 lobe,
