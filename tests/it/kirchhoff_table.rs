@@ -1,7 +1,8 @@
 //! Tabulated lighting models: a flat conductor's table keeps all its energy, a flat dielectric's
 //! reflects exactly its Fresnel reflectance at every angle (the factor is taken out of the table),
 //! tables are close to reciprocal and never create energy, their sampling passes the χ² test
-//! against their pdf, mirror symmetries are found, and the cache returns the same table and
+//! against their pdf, mirror symmetries are found, a grating's order powers come out of the
+//! renderer's sampling as the Bessel series says, and the cache returns the same table and
 //! rebuilds a corrupt entry.
 
 use lustre::brdf::check::{chi2_test, direction, white_furnace};
@@ -359,4 +360,75 @@ fn the_cache_returns_the_table_and_rebuilds_corrupt_entries() {
     // Two sessions do not share memory or counters.
     let other = cache::TableCache::in_dir(None, 2);
     assert_eq!(other.stats(), cache::TableStats::default());
+}
+
+/// J_m(x) by its power series (|m| ≤ 8, x ≤ 10 here).
+fn bessel_j(m: i32, x: f64) -> f64 {
+    let m = m.unsigned_abs() as i32;
+    let mut term = (x / 2.0).powi(m) / (1..=m).map(f64::from).product::<f64>();
+    let mut sum = 0.0;
+    for k in 0..80 {
+        sum += term;
+        let k = k as f64;
+        term *= -(x / 2.0).powi(2) / ((k + 1.0) * (k + 1.0 + m as f64));
+    }
+    sum
+}
+
+#[test]
+fn grating_order_powers_through_the_renderers_sampling_match_bessel() {
+    // A conductor grating (amplitude 0.1 µm, period 2 µm along x, λ 0.5 µm) at the default
+    // layout: each order's power, as the mean sample weight of the samples near the order in s,
+    // against F3² J_m(v_z a)² cos θ1 / cos θ2, within 0.005 + 2% of it.
+    let (lambda, d, a) = (0.5, 2.0, 0.1);
+    let hf = HeightField::from_fn(128, 16.0, |x, _| a * (2.0 * PI * x / d).cos());
+    let default = Layout {
+        incident: IncidentGrid::new(12, 24, Symmetry::BOTH),
+        lobe: 48,
+        samples: 2,
+    };
+    let b = TableBrdf::new(Arc::new(series_table_with(
+        &hf,
+        lambda,
+        Fresnel::Conductor,
+        default,
+    )));
+    let mut checked = 0;
+    for (theta, phi) in [(0.0, 0.0), (30.0, 0.0), (60.0, 0.0), (30.0, 45.0)] {
+        let wi = direction(theta, phi);
+        let n = 400_000;
+        let mut got = std::collections::HashMap::new();
+        let mut rng = lustre::brdf::check::Pcg32::new(7, 7);
+        for _ in 0..n {
+            if let Some(s) = b.sample(wi, rng.next_2d(), Default::default()) {
+                let sx = (wi.x + s.wo.x) as f64;
+                let m = (sx / (lambda / d)).round() as i32;
+                if (sx - m as f64 * lambda / d).abs() < 0.1 && (wi.y + s.wo.y).abs() < 0.1 {
+                    *got.entry(m).or_insert(0.0) += s.weight.x as f64 / n as f64;
+                }
+            }
+        }
+        let wi = wi.as_dvec3();
+        for m in -4i32..=4 {
+            let (ox, oy) = (-wi.x + m as f64 * lambda / d, -wi.y);
+            let s2 = ox * ox + oy * oy;
+            if s2 >= 1.0 {
+                continue;
+            }
+            let wo = glam::DVec3::new(ox, oy, (1.0 - s2).sqrt());
+            let f3 = (1.0 + wi.dot(wo)) / (wi.z * (wi.z + wo.z));
+            let vz = 2.0 * PI / lambda * (wi.z + wo.z);
+            let want = f3 * f3 * bessel_j(m, vz * a).powi(2) * wi.z / wo.z;
+            if want < 1e-3 {
+                continue;
+            }
+            let g = got.get(&m).copied().unwrap_or(0.0);
+            assert!(
+                (g - want).abs() <= 0.005 + 0.02 * want,
+                "θ {theta} φ {phi} order {m}: table {g:.4} vs {want:.4}"
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked >= 20, "{checked} orders");
 }
