@@ -41,7 +41,6 @@ fn settings(cells: Cells, method: Method, fresnel: Fresnel) -> Settings {
             samples: 1,
         },
         method,
-        samples: 1,
     }
 }
 

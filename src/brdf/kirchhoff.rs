@@ -87,8 +87,6 @@ pub struct Settings {
     pub layout: Layout,
     /// Method.
     pub method: Method,
-    /// Incident samples per cell side.
-    pub samples: usize,
 }
 
 impl Settings {
@@ -110,7 +108,7 @@ impl Settings {
             )
             .text("symmetry", self.layout.incident.symmetry.name())
             .text("method", &format!("{:?}", self.method))
-            .numbers("samples", &[self.samples as f64]);
+            .numbers("samples", &[self.layout.samples as f64]);
         for hf in surfaces {
             k = k
                 .numbers("size", &[hf.size, hf.n as f64])
@@ -465,7 +463,6 @@ pub fn build(p: &mut Params) -> Result<BrdfRef> {
         weights,
         layout,
         method,
-        samples,
     };
     let key = settings.key(&surfaces);
     // The session's cache (a bag built without a scene gets a cache of its own).

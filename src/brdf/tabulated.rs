@@ -396,11 +396,7 @@ pub fn build(p: &mut Params) -> Result<BrdfRef> {
         Ok(call(sb, f, slice, s)?.map(|v| (s, v)))
     })?;
     let mut hist = Histograms::default();
-    for slice in 0..count {
-        let wi = grid.direction(slice);
-        hist.reach((wi.x - 1.0, wi.y - 1.0));
-        hist.reach((wi.x + 1.0, wi.y + 1.0));
-    }
+    hist.reach_grid(&grid);
     for (s, v) in vals.into_iter().flatten() {
         hist.add(s, (v[0] + v[1] + v[2]) / 3.0);
     }

@@ -147,13 +147,19 @@ impl IncidentGrid {
         )
     }
 
+    /// The fold that brings a direction with planar part (x, y) into the stored domain.
+    #[inline]
+    fn fold_for(&self, x: f64, y: f64) -> Fold {
+        Fold {
+            x: self.symmetry.mirror_x && x < 0.0,
+            y: self.symmetry.mirror_y && y < 0.0,
+        }
+    }
+
     /// Folds `w` into the stored domain.
     #[inline]
     pub fn fold(&self, w: DVec3) -> (DVec3, Fold) {
-        let f = Fold {
-            x: self.symmetry.mirror_x && w.x < 0.0,
-            y: self.symmetry.mirror_y && w.y < 0.0,
-        };
+        let f = self.fold_for(w.x, w.y);
         let w = DVec3::new(
             if f.x { -w.x } else { w.x },
             if f.y { -w.y } else { w.y },
@@ -166,10 +172,7 @@ impl IncidentGrid {
     /// Angles come from a fast atan2 (error below 2 · 10⁻⁵ rad, far below a node spacing).
     #[inline]
     pub fn neighbours(&self, w: Vec3) -> (Fold, [(usize, f32); 4]) {
-        let fold = Fold {
-            x: self.symmetry.mirror_x && w.x < 0.0,
-            y: self.symmetry.mirror_y && w.y < 0.0,
-        };
+        let fold = self.fold_for(w.x as f64, w.y as f64);
         let (x, y) = fold.apply((w.x, w.y));
         let theta = approx::atan2((x * x + y * y).sqrt(), w.z);
         let ft = (theta / self.d_theta() as f32).clamp(0.0, (self.n_theta - 1) as f32);

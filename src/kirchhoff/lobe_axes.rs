@@ -4,6 +4,7 @@
 //! thread highlights get fine cells and empty regions coarse ones — but no cell is narrower than
 //! 1/32 of a uniform one (a table resolves a lobe to that width and no finer).
 
+use super::incident::IncidentGrid;
 use crate::math::grid2d::Axis;
 
 /// Bins of the energy histograms over s ∈ [−2, 2].
@@ -58,6 +59,15 @@ impl Histograms {
             let (lo, hi) = &mut self.support[k];
             *lo = lo.min(x);
             *hi = hi.max(x);
+        }
+    }
+
+    /// Marks the s that every node of `grid` can reach (wi_xy ± 1 on each axis).
+    pub fn reach_grid(&mut self, grid: &IncidentGrid) {
+        for slice in 0..grid.count() {
+            let wi = grid.direction(slice);
+            self.reach((wi.x - 1.0, wi.y - 1.0));
+            self.reach((wi.x + 1.0, wi.y + 1.0));
         }
     }
 

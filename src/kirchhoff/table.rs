@@ -70,6 +70,18 @@ pub struct Raw {
     pub deposited: bool,
 }
 
+/// The reflectance in `lut` at `cos_d` (linear between entries); 1 for an empty table.
+#[inline]
+fn lut_at(lut: &[f32], cos_d: f32) -> f32 {
+    if lut.is_empty() {
+        return 1.0;
+    }
+    let x = cos_d.clamp(0.0, 1.0) * FRESNEL_LUT as f32;
+    let i = (x as usize).min(FRESNEL_LUT - 1);
+    let t = x - i as f32;
+    lut[i] * (1.0 - t) + lut[i + 1] * t
+}
+
 /// Reflectance of `f` on a grid of cos θd.
 fn fresnel_lut(f: Option<Fresnel>) -> Vec<f32> {
     match f {
@@ -140,10 +152,7 @@ impl Table {
         clamped: usize,
     ) -> Table {
         let nodes = axes[0].len() * axes[1].len();
-        let lum = |s: usize, n: usize| {
-            let [r, g, b] = shared_exp::decode(values[s * nodes + n]);
-            (r + g + b) / 3.0 * scale[s]
-        };
+        let lum = |s: usize, n: usize| lum_of(values[s * nodes + n], scale[s]);
         let sampling = Slices::new(&axes[0], &axes[1], incident.count(), lum);
         let lut = fresnel_lut(fresnel);
         let albedo = (0..incident.count())
@@ -207,13 +216,13 @@ impl Table {
     /// F(cos θd) of the factored Fresnel model.
     #[inline]
     fn fresnel_at(&self, cos_d: f32) -> f32 {
-        if self.fresnel_lut.is_empty() {
-            return 1.0;
-        }
-        let x = cos_d.clamp(0.0, 1.0) * FRESNEL_LUT as f32;
-        let i = (x as usize).min(FRESNEL_LUT - 1);
-        let t = x - i as f32;
-        self.fresnel_lut[i] * (1.0 - t) + self.fresnel_lut[i + 1] * t
+        lut_at(&self.fresnel_lut, cos_d)
+    }
+
+    /// The sampling luminance of `node` in `slice`: the mean of its decoded RGB, scaled.
+    #[inline]
+    fn lum(&self, slice: usize, node: usize) -> f32 {
+        lum_of(self.values[slice * self.nodes() + node], self.scale[slice])
     }
 
     /// The probability that [`Table::sample`] (without its defensive share) lands in the s cell
@@ -222,7 +231,6 @@ impl Table {
     pub fn cell_probability(&self, wi: Vec3, ix: usize, iy: usize) -> f64 {
         let (_, nb) = self.incident.neighbours(wi);
         let nx = self.axes[0].len();
-        let nodes = self.nodes();
         let area = (self.axes[0].width(ix) * self.axes[1].width(iy)) as f64;
         let (mut num, mut den) = (0.0f64, 0.0f64);
         for (slice, w) in nb {
@@ -230,10 +238,7 @@ impl Table {
             if w == 0.0 || !(total > 0.0) {
                 continue;
             }
-            let lum = |n: usize| {
-                let [r, g, b] = shared_exp::decode(self.values[slice * nodes + n]);
-                ((r + g + b) / 3.0 * self.scale[slice]) as f64
-            };
+            let lum = |n: usize| self.lum(slice, n) as f64;
             let k = iy * nx + ix;
             let cell = 0.25 * (lum(k) + lum(k + 1) + lum(k + nx) + lum(k + nx + 1)) * area;
             num += w as f64 * cell;
@@ -247,8 +252,8 @@ impl Table {
     }
 
     /// The fold of `w` (which mirrors its s coordinates into the stored ones).
-    pub fn fold_of(&self, w: Vec3) -> crate::kirchhoff::incident::Fold {
-        self.incident.neighbours(w).0
+    pub fn fold_of(&self, w: Vec3) -> Fold {
+        self.incident.fold(w.as_dvec3()).1
     }
 
     /// The cells of folded `s` on the axes.
@@ -369,11 +374,7 @@ impl Table {
         }
         let slice = pick?;
         let x = x.clamp(0.0, 1.0 - f32::EPSILON);
-        let nodes = self.nodes();
-        let lum = |n: usize| {
-            let [r, g, b] = shared_exp::decode(self.values[slice * nodes + n]);
-            (r + g + b) / 3.0 * self.scale[slice]
-        };
+        let lum = |n: usize| self.lum(slice, n);
         let [cx, cy] = self
             .sampling
             .sample(slice, &self.axes[0], &self.axes[1], (x, u1), lum)?;
@@ -385,6 +386,13 @@ impl Table {
         }
         Some(Vec3::new(ox, oy, (1.0 - r2).sqrt()))
     }
+}
+
+/// The sampling luminance of a stored node: the mean of its decoded RGB times the slice scale.
+#[inline]
+fn lum_of(word: u32, scale: f32) -> f32 {
+    let [r, g, b] = shared_exp::decode(word);
+    (r + g + b) / 3.0 * scale
 }
 
 /// ∫ F · T dA(s) of incident node `s` (per channel), by the interpolant's node weights: each
@@ -423,14 +431,7 @@ fn slice_albedo(
             let cos_d = (0.5 * (1.0 + w.x * ox + w.y * oy + w.z * oz))
                 .max(0.0)
                 .sqrt();
-            let f = if lut.is_empty() {
-                1.0
-            } else {
-                let x = cos_d.clamp(0.0, 1.0) * FRESNEL_LUT as f64;
-                let i = (x as usize).min(FRESNEL_LUT - 1);
-                let t = x - i as f64;
-                lut[i] as f64 * (1.0 - t) + lut[i + 1] as f64 * t
-            };
+            let f = lut_at(lut, cos_d as f32) as f64;
             let area = (axes[0].tent(ix) * axes[1].tent(iy)) as f64 * f;
             for c in 0..3 {
                 a[c] += v[c] * area;

@@ -70,15 +70,8 @@ pub fn tabulate(
     let grid = layout.incident;
     let lum = |rgb: [f64; 3]| (rgb[0] + rgb[1] + rgb[2]) / 3.0;
     // Pass 1: where the power goes, at the nodes themselves.
-    let mut hist = (0..grid.count())
-        .map(|slice| {
-            let mut h = Histograms::default();
-            let wi = grid.direction(slice);
-            h.reach((wi.x - 1.0, wi.y - 1.0));
-            h.reach((wi.x + 1.0, wi.y + 1.0));
-            h
-        })
-        .fold(Histograms::default(), Histograms::merge);
+    let mut hist = Histograms::default();
+    hist.reach_grid(&grid);
     for i in 0..count {
         sources(i, &mut |scatter, rgb| {
             let w = lum(rgb);
