@@ -6,12 +6,14 @@
 //! from the surface. `uv` is the surface parameterization, for color maps.
 
 pub mod check;
+pub mod hit;
 pub mod kirchhoff;
 pub mod lambert;
 pub mod measured;
 pub mod microfacet;
 pub mod mirror;
 pub mod phong_aniso;
+pub mod table;
 pub mod tabulated;
 
 use crate::math::{Rgb, Vec2, Vec3};
@@ -63,6 +65,12 @@ pub trait Brdf: Send + Sync {
     }
     /// The hemispherical reflectance at normal incidence, roughly (for AOVs and Russian roulette).
     fn albedo(&self, uv: Vec2) -> Rgb;
+    /// This BRDF bound to one vertex, when it has per-vertex work to share between the vertex's
+    /// lookups (see [`hit`]); `None` (the default): [`hit::HitBrdf::Any`] forwards to the
+    /// methods above.
+    fn bind(&self, _wi: Vec3, _uv: Vec2) -> Option<hit::HitBrdf<'_>> {
+        None
+    }
     /// The lookup table behind a tabulated model (for `lustre tabulate`).
     fn table(&self) -> Option<&crate::kirchhoff::table::Table> {
         None

@@ -2,6 +2,7 @@
 //! sampling), next-event estimation, and the BRDF-sampled continuation with Russian roulette.
 
 use super::{surface_frame, Counters, Integrator, Kind, Strategy};
+use crate::brdf::hit::HitBrdf;
 use crate::brdf::Brdf;
 use crate::geometry::{spawn_ray, Hit, Ray};
 use crate::light::select::{LightChoice, Selection};
@@ -22,14 +23,14 @@ struct PrevVertex {
     choice: LightChoice,
 }
 
-/// A surface vertex ready for shading: the hit, its material, oriented geometric normal, shading
-/// frame and the incident direction in that frame.
+/// A surface vertex ready for shading: the hit, its material (and that material bound to the
+/// vertex to the incident direction), oriented geometric normal and shading frame.
 struct Vertex<'a> {
     hit: Hit,
     brdf: &'a dyn Brdf,
+    bsdf: HitBrdf<'a>,
     ng: Vec3,
     frame: Frame,
-    wi: Vec3,
 }
 
 impl Integrator {
@@ -176,11 +177,11 @@ impl Integrator {
         let (ng, frame) = surface_frame(scene, &mut hit, brdf, wi_world, false, counters);
         let wi = frame.to_local(wi_world);
         Some(Vertex {
+            bsdf: HitBrdf::new(brdf, wi, hit.uv),
             hit,
             brdf,
             ng,
             frame,
-            wi,
         })
     }
 
@@ -207,7 +208,7 @@ impl Integrator {
         if !(ls.wi.dot(v.ng) > 0.0 && wo.z > 0.0) {
             return None;
         }
-        let f = v.brdf.eval(v.wi, wo, v.hit.uv);
+        let (f, pdf) = v.bsdf.eval_with_pdf(wo);
         if f == Rgb::ZERO {
             return None;
         }
@@ -220,7 +221,7 @@ impl Integrator {
         } else {
             let pl = ls.pdf * select_pdf;
             let w = if use_brdf_hits {
-                power_heuristic(pl, v.brdf.pdf(v.wi, wo, v.hit.uv))
+                power_heuristic(pl, pdf.unwrap_or_else(|| v.bsdf.pdf(wo)))
             } else {
                 1.0
             };
@@ -239,7 +240,7 @@ impl Integrator {
             0.0
         };
         let response = |w: Vec3| {
-            let f = luminance(brdf.eval(v.wi, v.frame.to_local(w), v.hit.uv));
+            let f = v.bsdf.response(v.frame.to_local(w));
             (f * std::f32::consts::PI / albedo).min(1e6)
         };
         let response: Option<&dyn Fn(Vec3) -> f32> =
@@ -257,7 +258,7 @@ impl Integrator {
     /// Samples the BRDF at `v` for the continuation: (weight f·cos/pdf, pdf, world direction),
     /// or `None` when the path ends (no sample, or one below the geometric surface).
     fn bounce(v: &mut Vertex, sampler: &mut Sampler) -> Option<(Rgb, f32, Vec3)> {
-        let bs = v.brdf.sample(v.wi, sampler.next_2d(), v.hit.uv)?;
+        let bs = v.bsdf.sample(sampler.next_2d())?;
         let wo_world = v.frame.to_world(bs.wo);
         if wo_world.dot(v.ng) <= 0.0 || bs.weight == Rgb::ZERO {
             return None; // below the geometric surface: no transmission, no light leaks

@@ -169,26 +169,69 @@ impl IncidentGrid {
     }
 
     /// The fold of `w` and the four stored slices around it with bilinear weights (summing to 1).
+    /// For repeated lookups, [`Locator`] keeps the grid's constants.
+    pub fn neighbours(&self, w: Vec3) -> (Fold, [(usize, f32); 4]) {
+        Locator::new(self).neighbours(w)
+    }
+}
+
+/// An [`IncidentGrid`]'s constants in f32, for the lookups of a table (no divisions or symmetry
+/// tests of the grid's integers per call).
+#[derive(Clone, Copy, Debug)]
+pub struct Locator {
+    mirror_x: bool,
+    mirror_y: bool,
+    wraps: bool,
+    n_theta: usize,
+    phi_nodes: usize,
+    inv_d_theta: f32,
+    inv_d_phi: f32,
+    phi0: f32,
+}
+
+impl Locator {
+    /// The constants of `grid`.
+    pub fn new(grid: &IncidentGrid) -> Locator {
+        Locator {
+            mirror_x: grid.symmetry.mirror_x,
+            mirror_y: grid.symmetry.mirror_y,
+            wraps: grid.wraps(),
+            n_theta: grid.n_theta,
+            phi_nodes: grid.phi_nodes(),
+            inv_d_theta: (1.0 / grid.d_theta()) as f32,
+            inv_d_phi: (1.0 / grid.d_phi()) as f32,
+            phi0: grid.phi0() as f32,
+        }
+    }
+
+    /// The fold of `w` and the four stored slices around it with bilinear weights (summing to 1).
     /// Angles come from a fast atan2 (error below 2 · 10⁻⁵ rad, far below a node spacing).
     #[inline]
     pub fn neighbours(&self, w: Vec3) -> (Fold, [(usize, f32); 4]) {
-        let fold = self.fold_for(w.x as f64, w.y as f64);
+        let fold = Fold {
+            x: self.mirror_x && w.x < 0.0,
+            y: self.mirror_y && w.y < 0.0,
+        };
         let (x, y) = fold.apply((w.x, w.y));
         let theta = approx::atan2((x * x + y * y).sqrt(), w.z);
-        let ft = (theta / self.d_theta() as f32).clamp(0.0, (self.n_theta - 1) as f32);
+        let ft = (theta * self.inv_d_theta).clamp(0.0, (self.n_theta - 1) as f32);
         let t0 = (ft as usize).min(self.n_theta - 2);
         let at = ft - t0 as f32;
-        let np = self.phi_nodes();
-        let mut phi = approx::atan2(y, x) - self.phi0() as f32;
-        if self.wraps() && phi < 0.0 {
+        let np = self.phi_nodes;
+        let mut phi = approx::atan2(y, x) - self.phi0;
+        if self.wraps && phi < 0.0 {
             phi += std::f32::consts::TAU;
         }
-        let (p0, p1, ap) = if self.wraps() {
-            let fp = phi / self.d_phi() as f32;
-            let p0 = (fp.floor() as i64).rem_euclid(np as i64) as usize;
-            (p0, (p0 + 1) % np, fp - fp.floor())
+        let fp = phi * self.inv_d_phi;
+        let (p0, p1, ap) = if self.wraps {
+            let p0 = (fp.max(0.0) as usize).min(np - 1);
+            (
+                p0,
+                if p0 + 1 == np { 0 } else { p0 + 1 },
+                (fp - p0 as f32).clamp(0.0, 1.0),
+            )
         } else {
-            let fp = (phi / self.d_phi() as f32).clamp(0.0, (np - 1) as f32);
+            let fp = fp.clamp(0.0, (np - 1) as f32);
             let p0 = (fp as usize).min(np - 2);
             (p0, p0 + 1, fp - p0 as f32)
         };

@@ -22,9 +22,10 @@
 //!   are cosine-weighted (a defensive mixture).
 
 use super::fresnel::Fresnel;
-use super::incident::{Fold, IncidentGrid};
+use super::incident::{Fold, IncidentGrid, Locator};
 use crate::math::grid2d::{self, Axis, Slices};
 use crate::math::{shared_exp, Rgb, Vec3};
+use glam::{UVec3, Vec3A};
 use std::f32::consts::FRAC_1_PI;
 
 /// The share of cosine-weighted hemisphere sampling mixed into the table's sampling.
@@ -47,11 +48,29 @@ pub struct Table {
     /// Per slice, the value of full scale.
     scale: Vec<f32>,
     sampling: Slices,
+    /// Per slice, its sampling mass (as `sampling.total`, kept together for the lookups).
+    totals: Vec<f32>,
     /// Per slice, the directional albedo (with the Fresnel factor).
     albedo: Vec<Rgb>,
     fresnel_lut: Vec<f32>,
+    locator: Locator,
     /// Slices scaled down so their albedo does not exceed 1.
     pub clamped: usize,
+}
+
+/// An incident direction located among a table's nodes once, for every lookup that shares it
+/// (one shading vertex's eval, pdf and sample).
+#[derive(Clone, Copy, Debug)]
+pub struct Incident {
+    /// The unit direction (above the horizon when `total > 0`).
+    w: Vec3,
+    fold: Fold,
+    /// The four slices around `w` and their blend weights.
+    nb: [(usize, f32); 4],
+    /// Per slice, its blend weight times its sampling mass.
+    mass: [f32; 4],
+    /// Σ mass: the blended lobe's sampling mass (0: nothing leaves, or `w` is below the horizon).
+    total: f32,
 }
 
 /// What a table is made of before encoding: per slice, per node, linear RGB T values.
@@ -169,9 +188,13 @@ impl Table {
             fresnel,
             values,
             scale,
+            totals: (0..incident.count())
+                .map(|s| sampling.total(s).max(0.0))
+                .collect(),
             sampling,
             albedo,
             fresnel_lut: lut,
+            locator: Locator::new(&incident),
             clamped,
         }
     }
@@ -186,6 +209,7 @@ impl Table {
         self.values.len() * 4
             + self.scale.len() * 4
             + self.sampling.bytes()
+            + self.totals.len() * 4
             + self.albedo.len() * 12
             + (self.axes[0].len() + self.axes[1].len()) * 6
             + self.fresnel_lut.len() * 4
@@ -209,7 +233,7 @@ impl Table {
 
     /// Directional albedo at `w`, blended from the nodes around it.
     pub fn albedo(&self, w: Vec3) -> Rgb {
-        let (_, nb) = self.incident.neighbours(w);
+        let (_, nb) = self.locator.neighbours(w);
         nb.iter().map(|&(s, wt)| self.albedo[s] * wt).sum()
     }
 
@@ -229,7 +253,7 @@ impl Table {
     /// (`ix`, `iy`) of the folded coordinates for `wi` (for exact χ² bins: the density is bilinear
     /// on each cell, so this is exact).
     pub fn cell_probability(&self, wi: Vec3, ix: usize, iy: usize) -> f64 {
-        let (_, nb) = self.incident.neighbours(wi);
+        let (_, nb) = self.locator.neighbours(wi);
         let nx = self.axes[0].len();
         let area = (self.axes[0].width(ix) * self.axes[1].width(iy)) as f64;
         let (mut num, mut den) = (0.0f64, 0.0f64);
@@ -262,11 +286,30 @@ impl Table {
         Some([self.axes[0].locate(s.0)?, self.axes[1].locate(s.1)?])
     }
 
+    /// Locates the unit direction `w` among the incident nodes, for the lookups that share it.
+    #[inline]
+    pub fn incident_at(&self, w: Vec3) -> Incident {
+        let (fold, nb) = self.locator.neighbours(w);
+        let mass = if w.z > 0.0 {
+            nb.map(|(s, wt)| wt * self.totals[s])
+        } else {
+            [0.0; 4]
+        };
+        let total = mass.iter().sum::<f32>();
+        Incident {
+            w,
+            fold,
+            nb,
+            mass,
+            total: if total > 0.0 { total } else { 0.0 },
+        }
+    }
+
     /// T at planar sum `s` for the incident direction `w` (blended from its four nodes), without
     /// the Fresnel factor.
     #[inline]
     pub fn lobe(&self, w: Vec3, s: (f32, f32)) -> Rgb {
-        let (fold, nb) = self.incident.neighbours(w);
+        let (fold, nb) = self.locator.neighbours(w);
         self.blend(fold, &nb, s)
     }
 
@@ -279,67 +322,116 @@ impl Table {
         let nx = self.axes[0].len();
         let nodes = self.nodes();
         let base = iy * nx + ix;
-        let corners = [
-            (base, (1.0 - tx) * (1.0 - ty)),
-            (base + 1, tx * (1.0 - ty)),
-            (base + nx, (1.0 - tx) * ty),
-            (base + nx + 1, tx * ty),
+        // The four corners' bilinear weights, applied to each slice's decoded words in SIMD.
+        let c = [
+            (1.0 - tx) * (1.0 - ty),
+            tx * (1.0 - ty),
+            (1.0 - tx) * ty,
+            tx * ty,
         ];
-        let mut acc = Rgb::ZERO;
+        let mut acc = Vec3A::ZERO;
         for &(slice, w) in nb {
             if w == 0.0 {
                 continue;
             }
-            let row = &self.values[slice * nodes..(slice + 1) * nodes];
-            let mut v = Rgb::ZERO;
-            for (n, c) in corners {
-                v += Rgb::from(shared_exp::decode(row[n])) * c;
-            }
+            let row = &self.values[slice * nodes + base..];
+            let v = decode_a(row[0]) * c[0]
+                + decode_a(row[1]) * c[1]
+                + decode_a(row[nx]) * c[2]
+                + decode_a(row[nx + 1]) * c[3];
             acc += v * (w * self.scale[slice]);
         }
-        acc
+        acc.into()
+    }
+
+    /// The Fresnel factor F(wi · h) for a pair of unit directions.
+    #[inline]
+    fn fresnel_pair(&self, wi: Vec3, wo: Vec3) -> f32 {
+        if self.fresnel_lut.is_empty() {
+            return 1.0;
+        }
+        let cos_d = (0.5 * (1.0 + wi.dot(wo))).max(0.0).sqrt();
+        self.fresnel_at(cos_d)
     }
 
     /// The interpolated BRDF (without the cosine) for unit directions above the horizon.
     #[inline]
     pub fn eval(&self, wi: Vec3, wo: Vec3) -> Rgb {
+        self.eval_pdf(&self.incident_at(wi), wo).0
+    }
+
+    /// f(wi, wo) and the density (per solid angle) of [`Table::sample_at`] choosing `wo`, for
+    /// the located `wi`: both from one blend at wi (the pdf is the luminance of T(wi, s)).
+    #[inline]
+    pub fn eval_pdf(&self, q: &Incident, wo: Vec3) -> (Rgb, f32) {
+        let wi = q.w;
+        if !(wi.z > 0.0 && wo.z > 0.0) {
+            return (Rgb::ZERO, 0.0);
+        }
+        let s = (wi.x + wo.x, wi.y + wo.y);
+        let ti = self.blend(q.fold, &q.nb, s);
+        let f = if ti == Rgb::ZERO {
+            Rgb::ZERO
+        } else {
+            ti.min(self.lobe(wo, s)) * self.fresnel_pair(wi, wo)
+        };
+        (f, self.density(q, ti, wo))
+    }
+
+    /// The solid-angle density at `wo` given T(wi, s) = `ti`.
+    #[inline]
+    fn density(&self, q: &Incident, ti: Rgb, wo: Vec3) -> f32 {
+        let table = if q.total > 0.0 {
+            (ti.x + ti.y + ti.z) / 3.0 / q.total
+        } else {
+            0.0
+        };
+        ((1.0 - DEFENSIVE) * table + DEFENSIVE * FRAC_1_PI) * wo.z
+    }
+
+    /// An upper bound of f(wi, wo) that costs one blend: F · T(wi, s) (f takes the minimum of
+    /// T(wi, s) and T(wo, s)), zero exactly where T(wi, s) is.
+    #[inline]
+    pub fn bound(&self, q: &Incident, wo: Vec3) -> Rgb {
+        let wi = q.w;
         if !(wi.z > 0.0 && wo.z > 0.0) {
             return Rgb::ZERO;
         }
         let s = (wi.x + wo.x, wi.y + wo.y);
-        let t = self.lobe(wi, s).min(self.lobe(wo, s));
-        let cos_d = (0.5 * (1.0 + wi.dot(wo))).max(0.0).sqrt();
-        t * self.fresnel_at(cos_d)
-    }
-
-    /// The table part of the density per unit area of s (without the defensive share): the
-    /// luminance of the blended lobe over the blended energy, which is the mixture of the slices'
-    /// own densities that [`Table::sample`] draws from (Σ w_k T_k / Σ w_k ∫T_k).
-    fn s_pdf(&self, wi: Vec3, s: (f32, f32)) -> f32 {
-        let (fold, nb) = self.incident.neighbours(wi);
-        let den: f32 = nb
-            .iter()
-            .map(|&(slice, w)| w * self.sampling.total(slice).max(0.0))
-            .sum();
-        if !(den > 0.0) {
-            return 0.0;
-        }
-        let t = self.blend(fold, &nb, s);
-        (t.x + t.y + t.z) / 3.0 / den
+        self.blend(q.fold, &q.nb, s) * self.fresnel_pair(wi, wo)
     }
 
     /// Density (per solid angle) of [`Table::sample`] choosing `wo` given `wi`.
     pub fn pdf(&self, wi: Vec3, wo: Vec3) -> f32 {
+        self.pdf_at(&self.incident_at(wi), wo)
+    }
+
+    /// Density (per solid angle) of [`Table::sample_at`] choosing `wo` for the located `wi`.
+    #[inline]
+    pub fn pdf_at(&self, q: &Incident, wo: Vec3) -> f32 {
+        let wi = q.w;
         if !(wi.z > 0.0 && wo.z > 0.0) {
             return 0.0;
         }
         let s = (wi.x + wo.x, wi.y + wo.y);
-        ((1.0 - DEFENSIVE) * self.s_pdf(wi, s) + DEFENSIVE * FRAC_1_PI) * wo.z
+        let ti = if q.total > 0.0 {
+            self.blend(q.fold, &q.nb, s)
+        } else {
+            Rgb::ZERO
+        };
+        self.density(q, ti, wo)
     }
 
     /// Samples an outgoing direction for `wi` from a uniform point of [0, 1)²; `None` when no
     /// light leaves or the sample falls below the horizon.
     pub fn sample(&self, wi: Vec3, u0: f32, u1: f32) -> Option<Vec3> {
+        self.sample_at(&self.incident_at(wi), u0, u1)
+    }
+
+    /// [`Table::sample`] for the located `wi`: one of its four slices, chosen by blend weight
+    /// times energy, then s from that slice's bilinear density.
+    pub fn sample_at(&self, q: &Incident, u0: f32, u1: f32) -> Option<Vec3> {
+        let wi = q.w;
         if !(wi.z > 0.0) {
             return None;
         }
@@ -352,20 +444,17 @@ impl Table {
                 (1.0 - a).max(0.0).sqrt(),
             ));
         }
-        let u0 = (u0 - DEFENSIVE) / (1.0 - DEFENSIVE);
-        let (fold, nb) = self.incident.neighbours(wi);
-        let mass = nb.map(|(s, w)| w * self.sampling.total(s).max(0.0));
-        let sum: f32 = mass.iter().sum();
-        if !(sum > 0.0) {
+        if !(q.total > 0.0) {
             return None;
         }
-        let mut x = u0 * sum;
+        let u0 = (u0 - DEFENSIVE) / (1.0 - DEFENSIVE);
+        let mut x = u0 * q.total;
         let mut pick = None;
-        for (k, m) in mass.iter().enumerate() {
+        for (k, m) in q.mass.iter().enumerate() {
             if *m <= 0.0 {
                 continue;
             }
-            pick = Some(nb[k].0);
+            pick = Some(q.nb[k].0);
             if x < *m {
                 x /= m;
                 break;
@@ -378,7 +467,9 @@ impl Table {
         let [cx, cy] = self
             .sampling
             .sample(slice, &self.axes[0], &self.axes[1], (x, u1), lum)?;
-        let s = fold.apply((grid2d::at(&self.axes[0], cx), grid2d::at(&self.axes[1], cy)));
+        let s = q
+            .fold
+            .apply((grid2d::at(&self.axes[0], cx), grid2d::at(&self.axes[1], cy)));
         let (ox, oy) = (s.0 - wi.x, s.1 - wi.y);
         let r2 = ox * ox + oy * oy;
         if !(r2 < 1.0) {
@@ -386,6 +477,13 @@ impl Table {
         }
         Some(Vec3::new(ox, oy, (1.0 - r2).sqrt()))
     }
+}
+
+/// A stored word decoded into SIMD lanes (as [`shared_exp::decode`]).
+#[inline]
+fn decode_a(bits: u32) -> Vec3A {
+    let step = f32::from_bits(((bits >> 27) + 87) << 23);
+    UVec3::new(bits & 0x1ff, bits >> 9 & 0x1ff, bits >> 18 & 0x1ff).as_vec3a() * step
 }
 
 /// The sampling luminance of a stored node: the mean of its decoded RGB times the slice scale.
@@ -439,4 +537,24 @@ fn slice_albedo(
         }
     }
     a
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_simd_decode_matches_the_shared_exponent_decode() {
+        let mut x = 0x2545_f491u32;
+        for e in 0..32u32 {
+            for _ in 0..2000 {
+                x ^= x << 13;
+                x ^= x >> 17;
+                x ^= x << 5;
+                let word = (x & 0x07ff_ffff) | e << 27;
+                let a = decode_a(word);
+                assert_eq!([a.x, a.y, a.z], shared_exp::decode(word), "{word:#x}");
+            }
+        }
+    }
 }

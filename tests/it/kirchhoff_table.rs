@@ -432,3 +432,53 @@ fn grating_order_powers_through_the_renderers_sampling_match_bessel() {
     }
     assert!(checked >= 20, "{checked} orders");
 }
+
+#[test]
+fn a_table_bound_to_a_vertex_agrees_with_the_per_call_lookups() {
+    use lustre::brdf::hit::HitBrdf;
+    use lustre::math::luminance;
+    let table = Arc::new(series_table(
+        &crossed(),
+        0.5,
+        Fresnel::Complex(Complex64::new(1.5, 0.0)),
+    ));
+    let plain = TableBrdf::new(table.clone());
+    let based = TableBrdf::new(table).with_diffuse(Rgb::new(0.5, 0.2, 0.1).into());
+    let mut rng = lustre::brdf::check::Pcg32::new(3, 4);
+    let uv = Vec2::new(0.3, 0.7);
+    let (mut nonzero, mut bounded) = (0, 0);
+    for b in [&plain, &based] {
+        for _ in 0..4000 {
+            let (wi, wo, u) = (rng.hemisphere(), rng.hemisphere(), rng.next_2d());
+            let h = HitBrdf::new(b, wi, uv);
+            assert!(
+                matches!(h, HitBrdf::Table(_)),
+                "tables bind their own vertex form"
+            );
+            // The per-call methods normalize `wo`; the vertex form takes it as given.
+            let wn = wo.normalize_or_zero();
+            let (f, pdf) = (b.eval(wi, wo, uv), b.pdf(wi, wo, uv));
+            assert_eq!(h.eval(wn), f, "wi {wi} wo {wo}");
+            assert_eq!(h.eval_with_pdf(wn), (f, Some(pdf)));
+            assert_eq!(h.pdf(wn), pdf);
+            let (s1, s2) = (h.sample(u), b.sample(wi, u, uv));
+            assert_eq!(
+                s1.map(|s| (s.wo, s.weight, s.pdf)),
+                s2.map(|s| (s.wo, s.weight, s.pdf))
+            );
+            let wo = wn;
+            // The light-choice response bounds f and is zero only where f is.
+            let (r, f) = (h.response(wo), h.eval(wo));
+            assert!(r >= luminance(f), "{r} < {f}");
+            assert!(r > 0.0 || f == Rgb::ZERO);
+            if luminance(f) > 0.0 {
+                nonzero += 1;
+                bounded += usize::from(r > luminance(f) * 1.001);
+            }
+        }
+    }
+    assert!(
+        nonzero > 1000 && bounded > 0,
+        "{nonzero} pairs with f > 0, {bounded} bounded strictly"
+    );
+}
