@@ -43,7 +43,7 @@ use crate::kirchhoff::incident::Symmetry;
 use crate::kirchhoff::lattice::{Series, MAX_SERIES_X};
 use crate::kirchhoff::quadrature;
 use crate::kirchhoff::table::Table;
-use crate::kirchhoff::tabulate::{tabulate as fill, Layout};
+use crate::kirchhoff::tabulate::{tabulate_built as fill, Layout, Source};
 use crate::math::spectrum;
 use crate::microsurface::{self, HeightField};
 use crate::params::value::{show_number, Value};
@@ -173,41 +173,48 @@ pub fn tabulate(surfaces: &[HeightField], s: &Settings) -> Table {
         }
         w
     };
-    let sources =
-        |i: usize, with: &mut dyn FnMut(crate::kirchhoff::tabulate::Scatter, [f64; 3])| match &parts
-            [i]
-        {
-            Part::Geometric { surface, ls } => {
-                let facets = Facets::new(&surfaces[*surface]);
-                with(&|wi, out| facets.scatter(wi, &Unit, &mut *out), weight(ls));
-            }
+    let geometric = |hf: &'_ HeightField, rgb| {
+        let facets = Facets::new(hf);
+        Source {
+            bytes: facets.bytes(),
+            scatter: Box::new(move |wi, out| facets.scatter(wi, &Unit, &mut *out)),
+            rgb,
+        }
+    };
+    let build = |i: usize| -> Source<'_> {
+        match &parts[i] {
+            Part::Geometric { surface, ls } => geometric(&surfaces[*surface], weight(ls)),
             Part::Wave { surface, l } => {
                 let hf = &surfaces[*surface];
                 let lambda = s.wavelengths[*l];
                 let k = 2.0 * PI / lambda;
                 let half = (2.0 * hf.size / lambda).ceil() as usize + 1;
-                let w = weight(&[*l]);
+                let rgb = weight(&[*l]);
                 if method_for(hf, lambda, s) == Method::Quadrature {
                     let step = lambda / hf.size;
                     let fresnel = s.fresnel;
-                    with(
-                        &|wi, out| quadrature_orders(hf, lambda, step, &fresnel, wi, out),
-                        w,
-                    );
-                } else {
-                    match Series::new(hf, 2.0 * k, half) {
-                        Some(series) => {
-                            with(&|wi, out| series.orders(wi, lambda, &Unit, &mut *out), w)
-                        }
-                        None => {
-                            let facets = Facets::new(hf);
-                            with(&|wi, out| facets.scatter(wi, &Unit, &mut *out), w);
-                        }
-                    }
+                    return Source {
+                        scatter: Box::new(move |wi, out| {
+                            quadrature_orders(hf, lambda, step, &fresnel, wi, out)
+                        }),
+                        rgb,
+                        bytes: 0,
+                    };
+                }
+                match Series::new(hf, 2.0 * k, half) {
+                    Some(series) => Source {
+                        bytes: series.bytes(),
+                        scatter: Box::new(move |wi, out| {
+                            series.orders(wi, lambda, &Unit, &mut *out)
+                        }),
+                        rgb,
+                    },
+                    None => geometric(hf, rgb),
                 }
             }
-        };
-    fill(&s.layout, Some(s.fresnel), parts.len(), &sources)
+        }
+    };
+    fill(&s.layout, Some(s.fresnel), parts.len(), &build)
 }
 
 /// Every propagating order of eq. 5 summed directly (per-point Fresnel), divided by the Fresnel

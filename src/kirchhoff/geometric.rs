@@ -97,6 +97,11 @@ impl Facets {
         self.facets.len()
     }
 
+    /// Heap bytes held (facets and the masking grid).
+    pub fn bytes(&self) -> usize {
+        self.facets.len() * std::mem::size_of::<Facet>() + self.g1_grid.len() * 8
+    }
+
     /// Whether there are no facets.
     pub fn is_empty(&self) -> bool {
         self.facets.is_empty()

@@ -10,6 +10,7 @@ use super::fresnel::Fresnel;
 use super::incident::IncidentGrid;
 use super::lobe_axes::Histograms;
 use super::table::{Raw, Table};
+use crate::math::grid2d::Axis;
 use glam::DVec3;
 use rayon::prelude::*;
 
@@ -60,6 +61,23 @@ fn incident_samples(grid: &IncidentGrid, slice: usize, k: usize) -> Vec<(DVec3, 
 /// RGB weight of its power.
 pub type Sources<'a> = &'a (dyn Fn(usize, &mut dyn FnMut(Scatter, [f64; 3])) + Sync);
 
+/// An owned scatterer (see [`Scatter`]).
+pub type BoxedScatter<'a> = Box<dyn Fn(DVec3, &mut dyn FnMut(DVec3, f64)) + Sync + 'a>;
+
+/// A built source: its scatterer, the RGB weight of its power and the heap bytes it holds.
+pub struct Source<'a> {
+    /// The scatterer (see [`Scatter`]).
+    pub scatter: BoxedScatter<'a>,
+    /// RGB weight of its power.
+    pub rgb: [f64; 3],
+    /// Heap bytes it holds (decides whether it is kept between the two passes).
+    pub bytes: usize,
+}
+
+/// Built sources are kept from the first pass to the second while they hold at most this many
+/// bytes in all; the others are built again.
+pub const KEEP_BYTES: usize = 24 << 20;
+
 /// Tabulates `count` sources on `layout`, factoring out `fresnel`.
 pub fn tabulate(
     layout: &Layout,
@@ -68,83 +86,148 @@ pub fn tabulate(
     sources: Sources,
 ) -> Table {
     let grid = layout.incident;
-    let lum = |rgb: [f64; 3]| (rgb[0] + rgb[1] + rgb[2]) / 3.0;
-    // Pass 1: where the power goes, at the nodes themselves.
     let mut hist = Histograms::default();
     hist.reach_grid(&grid);
     for i in 0..count {
         sources(i, &mut |scatter, rgb| {
-            let w = lum(rgb);
-            let h = (0..grid.count())
-                .into_par_iter()
-                .map(|slice| {
-                    let mut h = Histograms::default();
-                    let wi = grid.direction(slice);
-                    scatter(wi, &mut |wo, p| h.add((wi.x + wo.x, wi.y + wo.y), p * w));
-                    h
-                })
-                .reduce(Histograms::default, Histograms::merge);
-            hist = std::mem::take(&mut hist).merge(h);
+            node_histogram(&grid, &mut hist, scatter, rgb)
         });
     }
-    let sym = grid.symmetry;
-    let axes = hist.axes(layout.lobe, [sym.mirror_x, sym.mirror_y]);
-    let (nx, ny) = (axes[0].len(), axes[1].len());
-    let tents: Vec<f64> = (0..ny)
-        .flat_map(|iy| {
-            let axes = &axes;
-            (0..nx).map(move |ix| (axes[0].tent(ix) * axes[1].tent(iy)) as f64)
-        })
-        .collect();
-    // Pass 2: deposit every sample's power with the interpolation weights.
-    let mut values = vec![[0.0f64; 3]; grid.count() * nx * ny];
-    let (rx, ry) = (axes[0].range(), axes[1].range());
+    let mut fill = Fill::new(layout, &hist);
     for i in 0..count {
-        sources(i, &mut |scatter, rgb| {
-            values
-                .par_chunks_mut(nx * ny)
-                .enumerate()
-                .for_each(|(slice, acc)| {
-                    for (wi, ws) in incident_samples(&grid, slice, layout.samples) {
-                        if !(wi.z > 0.0) {
-                            continue;
+        sources(i, &mut |scatter, rgb| fill.deposit(scatter, rgb));
+    }
+    fill.finish(fresnel)
+}
+
+/// Tabulates the `count` sources `build` makes on `layout`, factoring out `fresnel`: each is
+/// built once and used by both passes unless the sources kept would exceed [`KEEP_BYTES`].
+pub fn tabulate_built<'a>(
+    layout: &Layout,
+    fresnel: Option<Fresnel>,
+    count: usize,
+    build: &(dyn Fn(usize) -> Source<'a> + Sync),
+) -> Table {
+    let grid = layout.incident;
+    let mut hist = Histograms::default();
+    hist.reach_grid(&grid);
+    let mut kept: Vec<Option<Source>> = Vec::with_capacity(count);
+    let mut bytes = 0;
+    for i in 0..count {
+        let s = build(i);
+        node_histogram(&grid, &mut hist, &*s.scatter, s.rgb);
+        let keep = bytes + s.bytes <= KEEP_BYTES;
+        if keep {
+            bytes += s.bytes;
+        }
+        kept.push(keep.then_some(s));
+    }
+    let mut fill = Fill::new(layout, &hist);
+    for (i, s) in kept.into_iter().enumerate() {
+        let s = s.unwrap_or_else(|| build(i));
+        fill.deposit(&*s.scatter, s.rgb);
+    }
+    fill.finish(fresnel)
+}
+
+/// Pass 1: adds where the power of `scatter` goes, at the nodes themselves, to `hist`.
+fn node_histogram(grid: &IncidentGrid, hist: &mut Histograms, scatter: Scatter, rgb: [f64; 3]) {
+    let w = (rgb[0] + rgb[1] + rgb[2]) / 3.0;
+    let h = (0..grid.count())
+        .into_par_iter()
+        .map(|slice| {
+            let mut h = Histograms::default();
+            let wi = grid.direction(slice);
+            scatter(wi, &mut |wo, p| h.add((wi.x + wo.x, wi.y + wo.y), p * w));
+            h
+        })
+        .reduce(Histograms::default, Histograms::merge);
+    *hist = std::mem::take(hist).merge(h);
+}
+
+/// Pass 2: the lobe axes and the node values being deposited.
+struct Fill {
+    layout: Layout,
+    axes: [Axis; 2],
+    tents: Vec<f64>,
+    values: Vec<[f64; 3]>,
+}
+
+impl Fill {
+    /// Axes placed by the histograms of pass 1, and empty values.
+    fn new(layout: &Layout, hist: &Histograms) -> Fill {
+        let grid = layout.incident;
+        let sym = grid.symmetry;
+        let axes = hist.axes(layout.lobe, [sym.mirror_x, sym.mirror_y]);
+        let (nx, ny) = (axes[0].len(), axes[1].len());
+        let tents: Vec<f64> = (0..ny)
+            .flat_map(|iy| {
+                let axes = &axes;
+                (0..nx).map(move |ix| (axes[0].tent(ix) * axes[1].tent(iy)) as f64)
+            })
+            .collect();
+        Fill {
+            layout: *layout,
+            axes,
+            tents,
+            values: vec![[0.0f64; 3]; grid.count() * nx * ny],
+        }
+    }
+
+    /// Deposits every sample's power with the interpolation weights.
+    fn deposit(&mut self, scatter: Scatter, rgb: [f64; 3]) {
+        let grid = self.layout.incident;
+        let samples = self.layout.samples;
+        let (axes, tents) = (&self.axes, &self.tents);
+        let (nx, ny) = (axes[0].len(), axes[1].len());
+        let (rx, ry) = (axes[0].range(), axes[1].range());
+        self.values
+            .par_chunks_mut(nx * ny)
+            .enumerate()
+            .for_each(|(slice, acc)| {
+                for (wi, ws) in incident_samples(&grid, slice, samples) {
+                    if !(wi.z > 0.0) {
+                        continue;
+                    }
+                    scatter(wi, &mut |wo: DVec3, p: f64| {
+                        if !(wo.z > 0.0 && p > 0.0 && p.is_finite()) {
+                            return;
                         }
-                        scatter(wi, &mut |wo: DVec3, p: f64| {
-                            if !(wo.z > 0.0 && p > 0.0 && p.is_finite()) {
-                                return;
-                            }
-                            let sx = ((wi.x + wo.x) as f32).clamp(rx.0, rx.1);
-                            let sy = ((wi.y + wo.y) as f32).clamp(ry.0, ry.1);
-                            let (Some((ix, tx)), Some((iy, ty))) =
-                                (axes[0].locate(sx), axes[1].locate(sy))
-                            else {
-                                return;
-                            };
-                            let (tx, ty) = (tx as f64, ty as f64);
-                            let base = iy * nx + ix;
-                            for (n, w) in [
-                                (base, (1.0 - tx) * (1.0 - ty)),
-                                (base + 1, tx * (1.0 - ty)),
-                                (base + nx, (1.0 - tx) * ty),
-                                (base + nx + 1, tx * ty),
-                            ] {
-                                if w > 0.0 {
-                                    let q = p * ws * w / tents[n];
-                                    for c in 0..3 {
-                                        acc[n][c] += q * rgb[c];
-                                    }
+                        let sx = ((wi.x + wo.x) as f32).clamp(rx.0, rx.1);
+                        let sy = ((wi.y + wo.y) as f32).clamp(ry.0, ry.1);
+                        let (Some((ix, tx)), Some((iy, ty))) =
+                            (axes[0].locate(sx), axes[1].locate(sy))
+                        else {
+                            return;
+                        };
+                        let (tx, ty) = (tx as f64, ty as f64);
+                        let base = iy * nx + ix;
+                        for (n, w) in [
+                            (base, (1.0 - tx) * (1.0 - ty)),
+                            (base + 1, tx * (1.0 - ty)),
+                            (base + nx, (1.0 - tx) * ty),
+                            (base + nx + 1, tx * ty),
+                        ] {
+                            if w > 0.0 {
+                                let q = p * ws * w / tents[n];
+                                for c in 0..3 {
+                                    acc[n][c] += q * rgb[c];
                                 }
                             }
-                        });
-                    }
-                });
-        });
+                        }
+                    });
+                }
+            });
     }
-    Table::encode(Raw {
-        incident: grid,
-        axes,
-        fresnel,
-        values,
-        deposited: true,
-    })
+
+    /// The table.
+    fn finish(self, fresnel: Option<Fresnel>) -> Table {
+        Table::encode(Raw {
+            incident: self.layout.incident,
+            axes: self.axes,
+            fresnel,
+            values: self.values,
+            deposited: true,
+        })
+    }
 }

@@ -172,3 +172,85 @@ fn the_series_agrees_with_the_quadrature_on_a_rough_patch() {
         }
     }
 }
+
+/// (1/N²) Σ exp(i v_z (h − mean)) exp(+2πi (m i + n j) / N): the integral the series expands,
+/// summed directly.
+fn direct_integral(hf: &HeightField, m: i64, n: i64, vz: f64) -> Complex64 {
+    let mean = hf.mean();
+    let nn = hf.n;
+    let mut acc = Complex64::new(0.0, 0.0);
+    for j in 0..nn {
+        for i in 0..nn {
+            let phase = vz * (hf.h[j * nn + i] - mean)
+                + 2.0 * PI * (m * i as i64 + n * j as i64) as f64 / nn as f64;
+            acc += Complex64::from_polar(1.0, phase);
+        }
+    }
+    acc / (nn * nn) as f64
+}
+
+/// Σ_{k ≥ from} x^k / k!, the bound on the series' truncation error at x.
+fn tail(x: f64, from: usize) -> f64 {
+    let mut term: f64 = (1..=from).map(|k| x / k as f64).product();
+    let mut sum = 0.0;
+    for k in from..from + 200 {
+        sum += term;
+        term *= x / (k + 1) as f64;
+    }
+    sum
+}
+
+#[test]
+fn the_series_keeps_the_active_orders_and_matches_the_direct_sum() {
+    // A crossed grating (every order of a few rows and columns) and parallel threads along x
+    // (cylinder caps, h depends on y only: the orders (0, n) alone), both with x = 2k·max|h − h̄|
+    // between 10 and 20, where the series cancels most.
+    let lambda = 0.5;
+    let k = 2.0 * PI / lambda;
+    let crossed = HeightField::from_fn(64, 8.0, |x, y| {
+        0.3 * (2.0 * PI * x / 4.0).cos() + 0.2 * (2.0 * PI * y / 2.0).sin()
+    });
+    let threads = HeightField::from_fn(64, 8.0, |_, y| {
+        let d = (y.rem_euclid(2.0) - 1.0).abs();
+        (1.1f64 * 1.1 - d * d).max(0.0).sqrt()
+    });
+    for (name, hf, half) in [("crossed", &crossed, 20usize), ("threads", &threads, 20)] {
+        let x = 2.0 * k * hf.max_deviation();
+        assert!((10.0..=20.0).contains(&x), "{name}: x = {x}");
+        let s = Series::new(hf, 2.0 * k, half).unwrap();
+        let k_max = (std::f64::consts::E * x + 10.0).ceil() as usize;
+        let h = half as i64;
+        let mut active = 0;
+        for n in -h..=h {
+            for m in -h..=h {
+                for vz in [-2.0 * k, -1.3 * k, -0.4 * k] {
+                    let got = s.integral(m, n, vz);
+                    let want = direct_integral(hf, m, n, vz);
+                    if got == Complex64::new(0.0, 0.0) {
+                        // A dropped order carries no power.
+                        let tol = 1e-7 + tail(2.0 * k * hf.max_deviation(), k_max + 1);
+                        assert!(want.norm() < tol, "{name} ({m}, {n}) vz {vz}: {want}");
+                    } else {
+                        // Within the truncation bound of the k_max + 1 terms kept.
+                        let xv = vz.abs() * hf.max_deviation();
+                        let tol = tail(xv, k_max + 1) + 1e-10;
+                        assert!(
+                            (got - want).norm() <= tol,
+                            "{name} ({m}, {n}) vz {vz}: series {got} vs direct {want}"
+                        );
+                        active += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(active, 3 * s.active_orders(), "{name}");
+        if name == "threads" {
+            // Only the orders (0, n) are kept: the terms of one row instead of the whole block.
+            assert!(s.active_orders() <= 2 * half + 1, "{}", s.active_orders());
+            let full = (2 * half + 1).pow(2) * (k_max + 1) * 16;
+            assert!(s.bytes() * 20 < full, "{} of {full} bytes", s.bytes());
+        } else {
+            assert!(s.active_orders() >= 20, "{}", s.active_orders());
+        }
+    }
+}
