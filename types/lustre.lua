@@ -50,6 +50,7 @@
 ---| lustre.light.point
 ---| lustre.light.area
 ---| lustre.light.constant
+---| lustre.light.envmap
 
 ---Any integrator plugin table.
 ---@alias lustre.Integrator
@@ -110,12 +111,19 @@
 ---@field frame_map? lustre.FrameMapPlugin|lustre.FrameFunction|lustre.LuaFrameMap perturbs the shading frame (tangent and normal) over the surface
 ---@field to_world? lustre.ToWorldStep[]|lustre.ToWorldStep the shape's placement: steps applied to points in the order written (default {} (the identity))
 
----One step of a shape's placement: exactly one of scale, rotate, translate, matrix.
+---One step of a placement: exactly one of scale, rotate, translate, matrix, look_at.
 ---@class lustre.ToWorldStep
 ---@field scale? number|lustre.Vec3 scale by one factor or per axis
 ---@field rotate? number[] rotate about an axis through the origin; {ax, ay, az, degrees}
 ---@field translate? lustre.Vec3 move by a vector
 ---@field matrix? number[] an affine 4×4 matrix, row-major (last row 0 0 0 1); {m11, m12, …, m44}
+---@field look_at? lustre.LookAt turn +z towards a target and move the origin there (Mitsuba 3's look_at)
+
+---+z turns towards `target`, +y towards `up`, and the origin moves to `origin`.
+---@class lustre.LookAt
+---@field origin lustre.Vec3 where the local origin goes
+---@field target lustre.Vec3 the point local +z looks at
+---@field up? lustre.Vec3 the direction local +y leans towards (default {0, 1, 0})
 
 ---A frame map written in Lua, with its options (a bare function takes the defaults).
 ---@class lustre.LuaFrameMap
@@ -237,6 +245,13 @@
 ---@class lustre.light.constant
 ---@field type "constant" which plugin
 ---@field radiance? lustre.Color emitted radiance (linear RGB); components ≥ 0 (default {1, 1, 1})
+
+---Light `envmap`: an environment map: radiance at infinity from a latitude–longitude image.
+---@class lustre.light.envmap
+---@field type "envmap" which plugin
+---@field file string the image (PNG or EXR), latitude–longitude
+---@field scale? number multiplies the radiance; in [0, 1000000000] (default 1)
+---@field to_world? lustre.ToWorldStep[]|lustre.ToWorldStep rotation steps that turn the map (default none: +y up, as Mitsuba 3)
 
 ---Integrator `path`: unidirectional path tracing with next-event estimation and MIS.
 ---@class lustre.integrator.path

@@ -14,6 +14,9 @@ Translation (Lustre contract, shared/design.md §2  ->  Mitsuba 3):
   light area {shape rectangle, radiance}     -> 'rectangle' shape with an 'area' emitter and a black
                                                  'diffuse' bsdf (Lustre's light shapes do not reflect)
   light constant {radiance}                  -> 'constant' {radiance}
+  light envmap {file, scale, to_world}       -> 'envmap' {filename (resolved against scenes/), scale,
+                                                 to_world}: the same lat-long orientation (+y up)
+  to_world look_at {origin, target, up}      -> ScalarTransform4f().look_at(origin, target, up)
   lambert {reflectance}         -> twosided(diffuse)
   microfacet {ggx, alpha_u, alpha_v, reflectance}
         -> twosided(roughconductor, material 'none', distribution 'ggx', sample_visible,
@@ -28,12 +31,38 @@ Lustre surfaces are two-sided (the shading frame flips toward the viewer); Mitsu
 hence the 'twosided' wrappers. Emission stays one-sided in both (along the rectangle's +z normal).
 """
 
+import os
 
 # ---------------------------------------------------------------------------------------------------
 # The scenes, mirroring the Lua files.
 # ---------------------------------------------------------------------------------------------------
 
 SCENES = {
+    # scenes/envmap.lua: a brushed-metal and a matte sphere on a floor under an HDR sky.
+    "envmap": {
+        "film": {"width": 512, "height": 320, "spp": 64, "filter": "box"},
+        "camera": {"type": "perspective", "origin": [0, 1.4, 6], "target": [0, 0.8, 0],
+                   "up": [0, 1, 0], "fov": 42, "fov_axis": "x"},
+        "integrator": {"type": "path", "max_depth": 6},
+        "lights": [
+            {"type": "envmap", "file": "envmaps/sky.exr", "scale": 1,
+             "to_world": [{"rotate": [0, 1, 0, 150]}]},
+        ],
+        "materials": {
+            "floor": {"type": "lambert", "reflectance": [0.45, 0.45, 0.45]},
+            "matte": {"type": "lambert", "reflectance": [0.7, 0.25, 0.15]},
+            "steel": {"type": "microfacet", "distribution": "ggx", "alpha_u": 0.04, "alpha_v": 0.3,
+                      "reflectance": [0.92, 0.9, 0.88]},
+        },
+        "shapes": [
+            {"type": "rectangle", "to_world": [{"scale": 8}, {"rotate": [1, 0, 0, -90]}],
+             "material": "floor"},
+            {"type": "sphere", "radius": 0.9, "material": "steel",
+             "to_world": [{"rotate": [1, 0, 0, -90]}, {"translate": [-1.05, 0.9, 0]}]},
+            {"type": "sphere", "radius": 0.7, "material": "matte",
+             "to_world": [{"translate": [1.15, 0.7, 0.3]}]},
+        ],
+    },
     # scenes/spheres.lua: Lambert spheres on a floor, lit by a point light, a rectangular area light
     # and a dim sky.
     "spheres": {
@@ -128,6 +157,9 @@ def to_world(steps):
             t = T().rotate([ax, ay, az], deg)
         elif kind == "translate":
             t = T().translate(list(val))
+        elif kind == "look_at":
+            t = T().look_at(origin=list(val["origin"]), target=list(val["target"]),
+                            up=list(val.get("up", [0, 1, 0])))
         elif kind == "matrix":
             if len(val) != 16:
                 raise ValueError("matrix step needs 16 numbers (row-major)")
@@ -211,6 +243,12 @@ def build(name, spp=None, sampler="independent", width=None, height=None, seed=0
                               "intensity": _rgb(L["intensity"])}
         elif t == "constant":
             d[f"light{i}"] = {"type": "constant", "radiance": _rgb(L["radiance"])}
+        elif t == "envmap":
+            scenes = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scenes")
+            d[f"light{i}"] = {"type": "envmap",
+                              "filename": os.path.normpath(os.path.join(scenes, L["file"])),
+                              "scale": float(L.get("scale", 1)),
+                              "to_world": to_world(L.get("to_world"))}
         elif t == "area":
             shape = _shape(L["shape"])
             shape["emitter"] = {"type": "area", "radiance": _rgb(L["radiance"])}

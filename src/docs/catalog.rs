@@ -18,6 +18,7 @@ pub fn tables() -> Vec<&'static Schema> {
         &crate::camera::CAMERA,
         &crate::load::shapes::SHAPE_KEYS,
         &crate::geometry::transform::TO_WORLD_STEP,
+        &crate::geometry::transform::LOOK_AT,
         &crate::framemap::lua::TABLE,
         &crate::framemap::rotate::ANGLE_TABLE,
         &crate::texture::lua::TABLE,

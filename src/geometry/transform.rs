@@ -1,4 +1,4 @@
-//! `to_world` transforms: lists of scale / rotate / translate / matrix steps.
+//! `to_world` transforms: lists of scale / rotate / translate / matrix / look_at steps.
 
 use crate::math::Vec3;
 use crate::params::value::Value;
@@ -10,7 +10,7 @@ use glam::{Affine3A, Mat3, Mat4, Quat};
 pub static TO_WORLD_STEP: Schema = Schema {
     name: "to_world_step",
     title: "`to_world` steps",
-    doc: "one step of a shape's placement: exactly one of scale, rotate, translate, matrix",
+    doc: "one step of a placement: exactly one of scale, rotate, translate, matrix, look_at",
     params: &[
         Param::optional(
             "scale",
@@ -28,9 +28,45 @@ pub static TO_WORLD_STEP: Schema = Schema {
             Type::Numbers(16, "{m11, m12, …, m44}"),
             "an affine 4×4 matrix, row-major (last row 0 0 0 1)",
         ),
+        Param::optional(
+            "look_at",
+            Type::Table(&LOOK_AT),
+            "turn +z towards a target and move the origin there (Mitsuba 3's look_at)",
+        ),
     ],
     example: r#"{ {scale = 0.5}, {rotate = {1, 0, 0, -90}}, {translate = {0, 1, 0}} }"#,
 };
+
+/// The `look_at` step's table.
+pub static LOOK_AT: Schema = Schema {
+    name: "look_at",
+    title: "`look_at` step",
+    doc: "+z turns towards `target`, +y towards `up`, and the origin moves to `origin`",
+    params: &[
+        Param::required("origin", Type::Vec3, "where the local origin goes"),
+        Param::required("target", Type::Vec3, "the point local +z looks at"),
+        Param::new(
+            "up",
+            Type::Vec3,
+            crate::params::Default::Numbers(&[0.0, 1.0, 0.0]),
+            "the direction local +y leans towards",
+        ),
+    ],
+    example: r#"{ look_at = { origin = {0, 4, 2}, target = {0, 0, 0}, up = {0, 1, 0} } }"#,
+};
+
+/// The `look_at` matrix: +z → the unit direction to `target`, +x → up × z (normalized),
+/// +y → z × x, origin → `origin` (Mitsuba 3's convention); `None` when the direction is zero or
+/// parallel to `up`.
+pub fn look_at(origin: Vec3, target: Vec3, up: Vec3) -> Option<Affine3A> {
+    let z = (target - origin).try_normalize()?;
+    let x = up.cross(z).try_normalize()?;
+    let y = z.cross(x);
+    Some(Affine3A::from_mat3_translation(
+        Mat3::from_cols(x, y, z),
+        origin,
+    ))
+}
 
 /// An affine object-to-world transform with its normal matrix.
 #[derive(Clone, Copy, Debug)]
@@ -129,13 +165,13 @@ impl Transform {
 }
 
 fn step_matrix(sp: &mut Params) -> Result<Affine3A> {
-    let keys = ["scale", "rotate", "translate", "matrix"];
+    let keys = ["scale", "rotate", "translate", "matrix", "look_at"];
     let present: Vec<&str> = keys.iter().copied().filter(|k| sp.has(k)).collect();
     if present.len() != 1 {
         sp.finish()?;
         return Err(sp.error_at(
             "",
-            "each step needs exactly one of scale, rotate, translate, matrix",
+            "each step needs exactly one of scale, rotate, translate, matrix, look_at",
         ));
     }
     let m = match present[0] {
@@ -152,6 +188,19 @@ fn step_matrix(sp: &mut Params) -> Result<Affine3A> {
             ))
         }
         "translate" => Affine3A::from_translation(sp.vec3_opt("translate")?.unwrap_or_default()),
+        "look_at" => {
+            let mut lp = sp.child_or_empty("look_at")?;
+            let origin = lp.vec3_opt("origin")?.ok_or_else(|| lp.missing("origin"))?;
+            let target = lp.vec3_opt("target")?.ok_or_else(|| lp.missing("target"))?;
+            let up = lp.vec3("up")?;
+            lp.finish()?;
+            look_at(origin, target, up).ok_or_else(|| {
+                lp.error_at(
+                    "",
+                    "origin and target must differ, and up must not be parallel to target − origin",
+                )
+            })?
+        }
         _ => {
             let v = sp.numbers("matrix")?.unwrap_or_default();
             let a: Vec<f32> = v.iter().map(|x| *x as f32).collect();

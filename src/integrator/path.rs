@@ -6,7 +6,6 @@ use crate::brdf::hit::HitBrdf;
 use crate::brdf::Brdf;
 use crate::geometry::{spawn_ray, Hit, Ray};
 use crate::light::select::{LightChoice, Selection};
-use crate::light::Light;
 use crate::math::sampler::Sampler;
 use crate::math::sampling::power_heuristic;
 use crate::math::{luminance, max_channel, Frame, Rgb, Vec2, Vec3};
@@ -115,14 +114,14 @@ impl Integrator {
         }
     }
 
-    /// Radiance of the constant environment seen by a ray that left the scene, and its MIS
-    /// weight.
+    /// Radiance of the environment seen by a ray that left the scene, and its MIS weight.
     fn environment_hit(&self, scene: &Scene, ray: &Ray, prev: &PrevVertex) -> Option<(Rgb, f32)> {
         let env = scene.environment?;
         let light = &scene.lights[env as usize];
-        let Light::Constant { radiance } = light else {
+        let le = light.environment(ray.d);
+        if le == Rgb::ZERO {
             return None;
-        };
+        }
         let w = self.emitter_weight(prev, || {
             let lp = light.pdf(
                 &scene.geometry,
@@ -134,7 +133,7 @@ impl Integrator {
             );
             lp * prev.choice.prob(env as usize)
         });
-        Some((*radiance, w))
+        Some((le, w))
     }
 
     /// Emission of an area light the ray hit (when not zero), and its MIS weight.

@@ -1,5 +1,7 @@
-//! Lights: point lights, one-sided area lights on rectangles and spheres, constant environments.
+//! Lights: point lights, one-sided area lights on rectangles and spheres, constant environments
+//! and environment maps.
 
+pub mod envmap;
 pub mod select;
 
 use crate::geometry::bvh::{Geometry, ShapeRef};
@@ -31,6 +33,8 @@ pub enum Light {
         /// Environment radiance.
         radiance: Rgb,
     },
+    /// Radiance at infinity from a latitude–longitude image.
+    Envmap(std::sync::Arc<envmap::Envmap>),
 }
 
 /// A light sample seen from a shading point.
@@ -70,6 +74,18 @@ impl Light {
                     li: *intensity / dist2,
                     pdf: f32::INFINITY,
                     shadow,
+                })
+            }
+            Light::Envmap(map) => {
+                let (wi, li, pdf) = map.sample((u.x, u.y))?;
+                if !(wi.dot(ng) > 0.0) || li == Rgb::ZERO {
+                    return None; // below the surface, or a black texel
+                }
+                Some(LightSample {
+                    wi,
+                    li,
+                    pdf,
+                    shadow: crate::geometry::spawn_ray(p, ng, wi),
                 })
             }
             Light::Constant { radiance } => {
@@ -123,6 +139,7 @@ impl Light {
         match self {
             Light::Point { .. } => 0.0,
             Light::Constant { .. } => cosine_hemisphere_pdf(wi.dot(ng)),
+            Light::Envmap(map) => map.pdf(wi),
             Light::Area { shape, .. } => {
                 let cos_l = -wi.dot(nl);
                 if cos_l <= 0.0 {
@@ -146,6 +163,16 @@ impl Light {
                     ShapeRef::Mesh(_) => 0.0,
                 }
             }
+        }
+    }
+
+    /// Radiance arriving from infinity along world direction `d` (towards the light), for the
+    /// environment lights; zero for the others.
+    pub fn environment(&self, d: Vec3) -> Rgb {
+        match self {
+            Light::Constant { radiance } => *radiance,
+            Light::Envmap(map) => map.eval(d),
+            _ => Rgb::ZERO,
         }
     }
 

@@ -190,6 +190,12 @@ pub enum Estimator {
         /// Luminance of the radiance times π.
         lum_pi: f32,
     },
+    /// An environment map: π × its mean luminance (its mean unoccluded irradiance); never left
+    /// to BRDF sampling alone.
+    Envmap {
+        /// Mean luminance times π.
+        lum_pi: f32,
+    },
     /// Never chosen (not sampled by next-event estimation: BRDF sampling finds it).
     Never,
 }
@@ -211,6 +217,9 @@ impl Estimator {
             },
             Light::Constant { radiance } => Estimator::Constant {
                 lum_pi: luminance(*radiance) * PI,
+            },
+            Light::Envmap(map) => Estimator::Envmap {
+                lum_pi: map.mean_luminance() * PI,
             },
             Light::Area { shape, radiance } => match geo.shapes[*shape as usize] {
                 ShapeRef::Rect(i) => {
@@ -251,7 +260,7 @@ impl Estimator {
                 }
                 lum * cos / (d2 * d2.sqrt())
             }
-            Estimator::Constant { lum_pi } => lum_pi,
+            Estimator::Constant { lum_pi } | Estimator::Envmap { lum_pi } => lum_pi,
             Estimator::Rect {
                 c,
                 n,

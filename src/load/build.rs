@@ -252,13 +252,12 @@ fn add_lights(
     shapes: &mut Shapes,
 ) -> Result<Lights> {
     let file = top.file().to_string();
-    let scene_dir = top.dir().to_path_buf();
     let mut lights = Lights::default();
     for (i, v) in list_of(top, "lights")?.into_iter().enumerate() {
         let path = format!("lights[{}]", i + 1);
         let light_key = digest::Digester::new(shading.sandbox.lua()).value(&v);
         shapes.key(light_key.map(|k| digest::combine("light", &[k])));
-        let mut lp = Params::from_value(&file, &path, v)?.with_dir(&scene_dir);
+        let mut lp = Params::from_value(&file, &path, v)?.inherit(top);
         let light = LIGHTS.build(&mut lp, None)?;
         let index = lights.list.len() as u32;
         let light = match light {
@@ -269,14 +268,19 @@ fn add_lights(
                 position,
                 intensity,
             },
-            LightDesc::Constant { radiance } => {
+            LightDesc::Constant { .. } | LightDesc::Envmap(_) => {
                 if lights.environment.is_some() {
-                    return Err(
-                        lp.error_at("type", "only one constant environment light is supported")
-                    );
+                    return Err(lp.error_at(
+                        "type",
+                        "only one environment light (constant or envmap) is supported",
+                    ));
                 }
                 lights.environment = Some(index);
-                Light::Constant { radiance }
+                match light {
+                    LightDesc::Constant { radiance } => Light::Constant { radiance },
+                    LightDesc::Envmap(map) => Light::Envmap(map),
+                    _ => unreachable!("matched above"),
+                }
             }
             LightDesc::Area {
                 shape,

@@ -2,8 +2,9 @@
 //! of the scene's `shapes` list takes.
 //!
 //! Parameters (every shape):
-//! - `to_world` (list of steps, default `{}`, the identity): `scale`, `rotate`, `translate` or
-//!   `matrix` steps applied to points in the order written (see [`crate::geometry::transform`]).
+//! - `to_world` (list of steps, default `{}`, the identity): `scale`, `rotate`, `translate`,
+//!   `matrix` or `look_at` steps applied to points in the order written (see
+//!   [`crate::geometry::transform`]).
 //! - `material` (a material name or an inline material table, default a grey `lambert`; read by
 //!   the scene loader; on an area light's shape the default is none: black).
 //! - `tangent` (degrees, a direction {x, y, z} or a frame map, default none) and `frame_map`
@@ -34,7 +35,8 @@ pub enum ShapeDesc {
 }
 
 static STEP: Type = Type::Table(&TO_WORLD_STEP);
-static TO_WORLD_TYPES: [Type; 2] = [Type::List(&STEP), Type::Table(&TO_WORLD_STEP)];
+/// What a `to_world` key accepts: a list of steps, or one step.
+pub static TO_WORLD_TYPES: [Type; 2] = [Type::List(&STEP), Type::Table(&TO_WORLD_STEP)];
 static MATERIAL_TYPES: [Type; 2] = [Type::Str, Type::Plugin(Kind::Material)];
 static TANGENT_TYPES: [Type; 3] = [
     Type::Number(Range::ANY),

@@ -1,6 +1,7 @@
 //! Small numeric building blocks: frames, sampling warps, the quasi-random sampler, colors.
 
 pub mod approx;
+pub mod distribution;
 pub mod frame;
 pub mod grid2d;
 pub mod sampler;

@@ -108,6 +108,7 @@ fn example_dir() -> tempfile::TempDir {
     output::write(&img, &dir.path().join("texture.png")).unwrap();
     output::write(&img, &dir.path().join("heights.png")).unwrap();
     lustre::brdf::measured::synth::write_example(&dir.path().join("measured.bsdf")).unwrap();
+    std::fs::copy("scenes/envmaps/sky.exr", dir.path().join("sky.exr")).unwrap();
     dir
 }
 

@@ -14,6 +14,7 @@ mod cli;
 mod common;
 mod digest;
 mod docs;
+mod envmap;
 mod faults;
 mod framemap;
 mod geometry;

@@ -277,6 +277,7 @@ fn out_of_range_values_are_errors_that_quote_the_meaning_and_range() {
         lustre::film::output::write(&img, &dir.path().join(name)).unwrap();
     }
     lustre::brdf::measured::synth::write_example(&dir.path().join("measured.bsdf")).unwrap();
+    std::fs::copy("scenes/envmaps/sky.exr", dir.path().join("sky.exr")).unwrap();
     // Parameters whose factory checks a combination first, with the message it gives instead.
     let combined = [
         (
