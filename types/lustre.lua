@@ -50,6 +50,8 @@
 ---| lustre.light.point
 ---| lustre.light.area
 ---| lustre.light.constant
+---| lustre.light.spot
+---| lustre.light.directional
 ---| lustre.light.envmap
 
 ---Any integrator plugin table.
@@ -245,6 +247,23 @@
 ---@class lustre.light.constant
 ---@field type "constant" which plugin
 ---@field radiance? lustre.Color emitted radiance (linear RGB); components ≥ 0 (default {1, 1, 1})
+
+---Light `spot`: a point light with a cone (Mitsuba 3's spot), aimed by position and target.
+---@class lustre.light.spot
+---@field type "spot" which plugin
+---@field position? lustre.Vec3 where the light is (with target)
+---@field target? lustre.Vec3 the point the axis aims at
+---@field up? lustre.Vec3 which way the light's local +y leans (with target) (default {0, 1, 0})
+---@field to_world? lustre.ToWorldStep[]|lustre.ToWorldStep placement instead of position and target (the axis is local +z) (default none: at the origin, aimed along +z)
+---@field intensity? lustre.Color radiant intensity on the axis in W/sr (linear RGB); components ≥ 0 (default {1, 1, 1})
+---@field cutoff_angle? number half-angle of the cone, degrees: no light beyond; in (0, 90) (default 20)
+---@field beam_width? number half-angle of full intensity, degrees (at most cutoff_angle); in (0, 90] (default ¾ of cutoff_angle)
+
+---Light `directional`: parallel light from infinity (irradiance in W/m²).
+---@class lustre.light.directional
+---@field type "directional" which plugin
+---@field direction? lustre.Vec3 the direction the light travels in (default {0, 0, 1})
+---@field irradiance? lustre.Color irradiance on a surface facing the light, W/m² (linear RGB); components ≥ 0 (default {1, 1, 1})
 
 ---Light `envmap`: an environment map: radiance at infinity from a latitude–longitude image.
 ---@class lustre.light.envmap

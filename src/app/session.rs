@@ -65,6 +65,9 @@ pub struct LoadInfo {
     pub dependencies: Vec<PathBuf>,
     /// The film.
     pub film: FilmInfo,
+    /// Warnings about the scene (a light that reaches no shape).
+    #[serde(default)]
+    pub warnings: Vec<String>,
 }
 
 impl LoadInfo {
@@ -135,6 +138,7 @@ impl Session {
                 spp: loaded.film.spp,
                 output: loaded.film.output.clone(),
             },
+            warnings: loaded.warnings.clone(),
         };
         Ok((loaded, info))
     }

@@ -58,6 +58,9 @@ pub fn run(a: RenderArgs) -> Result<()> {
     req.load_options()?;
     let session = Session::new();
     let (loaded, info) = pipeline::load(&session, &req, &mut Quiet)?;
+    for w in &info.warnings {
+        eprintln!("lustre: warning: {w}");
+    }
     let out = output_path(
         a.output.as_deref(),
         loaded.film.output.as_deref(),

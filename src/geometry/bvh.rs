@@ -146,6 +146,16 @@ pub struct Geometry {
 type ShapeHit = (f32, u32, u32, f32, f32);
 
 impl Geometry {
+    /// The bounding box (min, max) of shape `shape`; `None` for an empty mesh.
+    pub fn shape_bounds(&self, shape: usize) -> Option<(crate::math::Vec3, crate::math::Vec3)> {
+        Some(match self.shapes[shape] {
+            ShapeRef::Sphere(i) => self.spheres[i as usize].bounds(),
+            ShapeRef::Rect(i) => self.rects[i as usize].bounds(),
+            ShapeRef::Mesh(m) if self.meshes[m as usize].is_empty() => return None,
+            ShapeRef::Mesh(m) => self.meshes[m as usize].bounds(),
+        })
+    }
+
     /// Number of primitives (triangles count one each).
     pub fn primitive_count(&self) -> usize {
         self.shapes

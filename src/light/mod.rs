@@ -1,7 +1,8 @@
-//! Lights: point lights, one-sided area lights on rectangles and spheres, constant environments
-//! and environment maps.
+//! Lights: point, spot and directional lights, one-sided area lights on rectangles and spheres,
+//! constant environments and environment maps.
 
 pub mod envmap;
+pub mod reach;
 pub mod select;
 
 use crate::geometry::bvh::{Geometry, ShapeRef};
@@ -21,6 +22,25 @@ pub enum Light {
         /// Radiant intensity.
         intensity: Rgb,
     },
+    /// A point light with a cone (Mitsuba 3's `spot`): full intensity within `beam_width` of its
+    /// axis, falling linearly in angle to zero at `cutoff_angle`.
+    Spot {
+        /// Position.
+        position: Vec3,
+        /// World → the light's frame (its axis is local +z).
+        to_local: glam::Mat3,
+        /// Radiant intensity on the axis.
+        intensity: Rgb,
+        /// The cone's falloff.
+        cone: Cone,
+    },
+    /// Parallel light arriving from infinity (Mitsuba 3's `directional`).
+    Directional {
+        /// Unit direction the light travels in.
+        direction: Vec3,
+        /// Irradiance on a surface facing the light.
+        irradiance: Rgb,
+    },
     /// Uniform radiance leaving the front side (along the normal) of a shape.
     Area {
         /// Index of the emitting shape in the geometry.
@@ -37,6 +57,46 @@ pub enum Light {
     Envmap(std::sync::Arc<envmap::Envmap>),
 }
 
+/// A spot light's cone: angles in radians, cosines precomputed.
+#[derive(Clone, Copy, Debug)]
+pub struct Cone {
+    /// Half-angle where the intensity reaches zero.
+    pub cutoff: f32,
+    /// cos(cutoff).
+    pub cos_cutoff: f32,
+    /// cos(beam width): full intensity inside.
+    pub cos_beam: f32,
+    /// 1 / (cutoff − beam width).
+    pub inv_transition: f32,
+}
+
+impl Cone {
+    /// The cone of half-angles `cutoff` and `beam` (degrees, 0 < beam ≤ cutoff < 90 checked by
+    /// the caller; a beam equal to the cutoff has a hard edge).
+    pub fn new(cutoff_deg: f32, beam_deg: f32) -> Cone {
+        let (c, b) = (cutoff_deg.to_radians(), beam_deg.to_radians());
+        Cone {
+            cutoff: c,
+            cos_cutoff: c.cos(),
+            cos_beam: b.cos(),
+            inv_transition: if c > b { 1.0 / (c - b) } else { 0.0 },
+        }
+    }
+
+    /// The falloff in [0, 1] towards the unit local direction `d` (axis +z).
+    #[inline]
+    pub fn falloff(&self, d: Vec3) -> f32 {
+        let c = d.z;
+        if c <= self.cos_cutoff {
+            0.0
+        } else if c >= self.cos_beam {
+            1.0
+        } else {
+            ((self.cutoff - c.clamp(-1.0, 1.0).acos()) * self.inv_transition).clamp(0.0, 1.0)
+        }
+    }
+}
+
 /// A light sample seen from a shading point.
 #[derive(Clone, Copy, Debug)]
 pub struct LightSample {
@@ -51,9 +111,24 @@ pub struct LightSample {
 }
 
 impl Light {
+    /// The plugin name of the light (`point`, `area`, …).
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Light::Point { .. } => "point",
+            Light::Spot { .. } => "spot",
+            Light::Directional { .. } => "directional",
+            Light::Area { .. } => "area",
+            Light::Constant { .. } => "constant",
+            Light::Envmap(_) => "envmap",
+        }
+    }
+
     /// Whether the light is a delta light (cannot be hit by rays).
     pub fn is_delta(&self) -> bool {
-        matches!(self, Light::Point { .. })
+        matches!(
+            self,
+            Light::Point { .. } | Light::Spot { .. } | Light::Directional { .. }
+        )
     }
 
     /// Samples incident light at `p` (geometric normal `ng`, oriented to the side being lit).
@@ -74,6 +149,41 @@ impl Light {
                     li: *intensity / dist2,
                     pdf: f32::INFINITY,
                     shadow,
+                })
+            }
+            Light::Spot {
+                position,
+                to_local,
+                intensity,
+                cone,
+            } => {
+                let d = *position - p;
+                let dist2 = d.length_squared();
+                if dist2 == 0.0 {
+                    return None;
+                }
+                let wi = d / dist2.sqrt();
+                let falloff = cone.falloff(*to_local * -wi);
+                if falloff <= 0.0 {
+                    return None;
+                }
+                Some(LightSample {
+                    wi,
+                    li: *intensity * (falloff / dist2),
+                    pdf: f32::INFINITY,
+                    shadow: crate::geometry::spawn_ray_to(p, ng, *position),
+                })
+            }
+            Light::Directional {
+                direction,
+                irradiance,
+            } => {
+                let wi = -*direction;
+                (wi.dot(ng) > 0.0).then(|| LightSample {
+                    wi,
+                    li: *irradiance,
+                    pdf: f32::INFINITY,
+                    shadow: crate::geometry::spawn_ray(p, ng, wi),
                 })
             }
             Light::Envmap(map) => {
@@ -137,7 +247,7 @@ impl Light {
     /// escapes (environment).
     pub fn pdf(&self, geo: &Geometry, p: Vec3, ng: Vec3, wi: Vec3, q: Vec3, nl: Vec3) -> f32 {
         match self {
-            Light::Point { .. } => 0.0,
+            Light::Point { .. } | Light::Spot { .. } | Light::Directional { .. } => 0.0,
             Light::Constant { .. } => cosine_hemisphere_pdf(wi.dot(ng)),
             Light::Envmap(map) => map.pdf(wi),
             Light::Area { shape, .. } => {

@@ -48,7 +48,8 @@ impl LightChoice {
 
     /// The probabilities at `p`, whose oriented geometric normal `ng` faces the lit side.
     /// `response`, for non-diffuse BRDFs, gives the BRDF's reflectance towards a world
-    /// direction relative to its albedo (π f / albedo): point lights, whose direction is exact,
+    /// direction relative to its albedo (π f / albedo): point, spot and directional lights, whose
+    /// direction is exact,
     /// are weighted by it. `skip_environment` leaves a constant environment to BRDF sampling
     /// (when that samples the whole lobe and its hits count with MIS).
     pub fn at(
@@ -74,9 +75,9 @@ impl LightChoice {
                 Estimator::Constant { .. } if skip_environment => 0.0,
                 _ => e.estimate(p, ng),
             };
-            if let (Some(f), Estimator::Point { p: q, .. }) = (response, e) {
+            if let (Some(f), Some(dir)) = (response, e.exact_direction(p)) {
                 if *w > 0.0 {
-                    *w *= f((*q - p).normalize());
+                    *w *= f(dir);
                 }
             }
             // Keep the sum finite (a point light almost at `p`); NaN (a NaN `p`) counts as zero.
@@ -190,6 +191,24 @@ pub enum Estimator {
         /// Luminance of the radiance times π.
         lum_pi: f32,
     },
+    /// A spot light: position, axis, the cone's cosine and luminous intensity.
+    Spot {
+        /// Position.
+        p: Vec3,
+        /// Unit axis (the direction of full intensity).
+        axis: Vec3,
+        /// cos(cutoff angle).
+        cos_cutoff: f32,
+        /// Luminance of the intensity.
+        lum: f32,
+    },
+    /// A directional light: the unit direction towards it and the luminance of its irradiance.
+    Directional {
+        /// Towards the light.
+        wi: Vec3,
+        /// Luminance of the irradiance.
+        lum: f32,
+    },
     /// An environment map: π × its mean luminance (its mean unoccluded irradiance); never left
     /// to BRDF sampling alone.
     Envmap {
@@ -217,6 +236,24 @@ impl Estimator {
             },
             Light::Constant { radiance } => Estimator::Constant {
                 lum_pi: luminance(*radiance) * PI,
+            },
+            Light::Spot {
+                position,
+                to_local,
+                intensity,
+                cone,
+            } => Estimator::Spot {
+                p: *position,
+                axis: to_local.row(2),
+                cos_cutoff: cone.cos_cutoff,
+                lum: luminance(*intensity),
+            },
+            Light::Directional {
+                direction,
+                irradiance,
+            } => Estimator::Directional {
+                wi: -*direction,
+                lum: luminance(*irradiance),
             },
             Light::Envmap(map) => Estimator::Envmap {
                 lum_pi: map.mean_luminance() * PI,
@@ -246,6 +283,19 @@ impl Estimator {
         }
     }
 
+    /// The one direction a delta light arrives from at `p` (point, spot, directional), for
+    /// weighing it by the BRDF's response.
+    #[inline]
+    fn exact_direction(&self, p: Vec3) -> Option<Vec3> {
+        match *self {
+            Estimator::Point { p: q, .. } | Estimator::Spot { p: q, .. } => {
+                Some((q - p).normalize())
+            }
+            Estimator::Directional { wi, .. } => Some(wi),
+            _ => None,
+        }
+    }
+
     /// A cheap estimate of the unshadowed irradiance (luminance) at `p` with normal `ng`;
     /// zero only where the light cannot contribute at all.
     #[inline]
@@ -260,6 +310,22 @@ impl Estimator {
                 }
                 lum * cos / (d2 * d2.sqrt())
             }
+            Estimator::Spot {
+                p: q,
+                axis,
+                cos_cutoff,
+                lum,
+            } => {
+                let d = q - p;
+                let d2 = d.length_squared();
+                let cos = ng.dot(d);
+                // Outside the cone (seen from the light) nothing arrives.
+                if cos <= 0.0 || d2 == 0.0 || -axis.dot(d) <= cos_cutoff * d2.sqrt() {
+                    return 0.0;
+                }
+                lum * cos / (d2 * d2.sqrt())
+            }
+            Estimator::Directional { wi, lum } => lum * ng.dot(wi).max(0.0),
             Estimator::Constant { lum_pi } | Estimator::Envmap { lum_pi } => lum_pi,
             Estimator::Rect {
                 c,

@@ -77,7 +77,20 @@ pub(super) fn build(
     add_shapes(top, deps, shading, &mut mats, &mut shapes, &mut report)?;
     let lights = add_lights(top, shading, &mut mats, &mut shapes)?;
     let scene = assemble(shading, mats, shapes, lights, &mut report)?;
+    let warnings = crate::light::reach::unreached(&scene.lights, &scene.geometry)
+        .into_iter()
+        .map(|i| {
+            format!(
+                "{}: lights[{}]: this {} light reaches no shape (none of {} rays it sends hits one: it faces away from everything or is aimed at nothing); check its to_world, position and target",
+                top.file(),
+                i + 1,
+                scene.lights[i].kind(),
+                crate::light::reach::RAYS
+            )
+        })
+        .collect();
     Ok(Loaded {
+        warnings,
         scene,
         camera,
         integrator,
@@ -267,6 +280,24 @@ fn add_lights(
             } => Light::Point {
                 position,
                 intensity,
+            },
+            LightDesc::Spot {
+                position,
+                to_local,
+                intensity,
+                cone,
+            } => Light::Spot {
+                position,
+                to_local,
+                intensity,
+                cone,
+            },
+            LightDesc::Directional {
+                direction,
+                irradiance,
+            } => Light::Directional {
+                direction,
+                irradiance,
             },
             LightDesc::Constant { .. } | LightDesc::Envmap(_) => {
                 if lights.environment.is_some() {

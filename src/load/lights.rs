@@ -6,6 +6,14 @@
 //!   default none: the emitter reflects nothing), `radiance` (color, default {1, 1, 1});
 //!   one-sided, emitting along the shape's normal.
 //! - `constant`: `radiance` (color, default {1, 1, 1}): a uniform environment.
+//! - `spot`: `position` ({x, y, z}) and `target` ({x, y, z}), or `to_world` (steps; the light
+//!   sits at the local origin and points along local +z, as Mitsuba 3), `up` ({x, y, z}, default
+//!   {0, 1, 0}, with `target`), `intensity` (color in W/sr on the axis, default {1, 1, 1}),
+//!   `cutoff_angle` (degrees in (0, 90), default 20), `beam_width` (degrees in (0, cutoff],
+//!   default ¾ of the cutoff): full intensity within the beam width, falling linearly in angle to
+//!   zero at the cutoff.
+//! - `directional`: `direction` ({x, y, z}, default {0, 0, 1}, the direction light travels),
+//!   `irradiance` (color in W/m², default {1, 1, 1}): light from infinity, as Mitsuba 3.
 //! - `envmap`: `file` (PNG or EXR, required: a latitude–longitude image), `scale` (number ≥ 0,
 //!   default 1: multiplies the radiance), `to_world` (rotation steps, default none): an
 //!   environment map in Mitsuba 3's orientation (+y up; see [`crate::light::envmap`]).
@@ -14,6 +22,7 @@ use super::shapes::{ShapeDesc, SHAPES};
 use crate::film::output;
 use crate::geometry::transform::Transform;
 use crate::light::envmap::Envmap;
+use crate::light::Cone;
 use crate::math::{Rgb, Vec3};
 use crate::params::value::Value;
 use crate::params::Params;
@@ -46,6 +55,24 @@ pub enum LightDesc {
     },
     /// An environment map.
     Envmap(Arc<Envmap>),
+    /// A spot light.
+    Spot {
+        /// Position.
+        position: Vec3,
+        /// World → the light's frame (axis +z).
+        to_local: glam::Mat3,
+        /// W/sr on the axis.
+        intensity: Rgb,
+        /// The falloff.
+        cone: Cone,
+    },
+    /// A directional light.
+    Directional {
+        /// Unit direction of travel.
+        direction: Vec3,
+        /// W/m².
+        irradiance: Rgb,
+    },
 }
 
 const RADIANCE: Param = Param::new(
@@ -114,6 +141,69 @@ pub static LIGHTS: Registry<LightDesc> = Registry {
             build: constant,
         },
         Entry {
+            name: "spot",
+            doc: "a point light with a cone (Mitsuba 3's spot), aimed by position and target",
+            params: &[
+                Param::optional("position", Type::Vec3, "where the light is (with target)"),
+                Param::optional("target", Type::Vec3, "the point the axis aims at"),
+                Param::new(
+                    "up",
+                    Type::Vec3,
+                    Default::Numbers(&[0.0, 1.0, 0.0]),
+                    "which way the light's local +y leans (with target)",
+                ),
+                Param::new(
+                    "to_world",
+                    Type::OneOf(&super::shapes::TO_WORLD_TYPES),
+                    Default::Computed("none: at the origin, aimed along +z"),
+                    "placement instead of position and target (the axis is local +z)",
+                ),
+                Param::new(
+                    "intensity",
+                    Type::Color(Range::NON_NEGATIVE),
+                    Default::Numbers(&[1.0, 1.0, 1.0]),
+                    "radiant intensity on the axis in W/sr (linear RGB)",
+                ),
+                Param::new(
+                    "cutoff_angle",
+                    Type::Number(Range::open(0.0, 90.0)),
+                    Default::Number(20.0),
+                    "half-angle of the cone, degrees: no light beyond",
+                ),
+                Param::new(
+                    "beam_width",
+                    Type::Number(Range::left_open(0.0, 90.0)),
+                    Default::Computed("¾ of cutoff_angle"),
+                    "half-angle of full intensity, degrees (at most cutoff_angle)",
+                ),
+            ],
+            example: r#"{ type = "spot", position = {2, 4, 2}, target = {0, 0, 0},
+  intensity = {40, 40, 40}, cutoff_angle = 25 }"#,
+            source: file!(),
+            build: spot,
+        },
+        Entry {
+            name: "directional",
+            doc: "parallel light from infinity (irradiance in W/m²)",
+            params: &[
+                Param::new(
+                    "direction",
+                    Type::Vec3,
+                    Default::Numbers(&[0.0, 0.0, 1.0]),
+                    "the direction the light travels in",
+                ),
+                Param::new(
+                    "irradiance",
+                    Type::Color(Range::NON_NEGATIVE),
+                    Default::Numbers(&[1.0, 1.0, 1.0]),
+                    "irradiance on a surface facing the light, W/m² (linear RGB)",
+                ),
+            ],
+            example: r#"{ type = "directional", direction = {-1, -2, -1}, irradiance = {3, 3, 3} }"#,
+            source: file!(),
+            build: directional,
+        },
+        Entry {
             name: "envmap",
             doc: "an environment map: radiance at infinity from a latitude–longitude image",
             params: &[
@@ -142,6 +232,66 @@ pub static LIGHTS: Registry<LightDesc> = Registry {
         },
     ],
 };
+
+fn spot(p: &mut Params) -> Result<LightDesc> {
+    let intensity = p.color("intensity")?;
+    let cutoff = p.number("cutoff_angle")? as f32;
+    let beam = match p.number_opt("beam_width")? {
+        Some(b) if b as f32 > cutoff => {
+            return Err(p.error_at(
+                "beam_width",
+                &format!("the beam width ({b}°) cannot exceed cutoff_angle ({cutoff}°)"),
+            ))
+        }
+        Some(b) => b as f32,
+        None => cutoff * 0.75,
+    };
+    let (position, target) = (p.vec3_opt("position")?, p.vec3_opt("target")?);
+    let up = p.vec3("up")?;
+    let placed = p.has("to_world");
+    let m = match (position, target, placed) {
+        (Some(o), Some(t), false) => {
+            crate::geometry::transform::look_at(o, t, up).ok_or_else(|| {
+                p.error_at(
+                    "target",
+                    "position and target must differ, and up must not be parallel to the axis",
+                )
+            })?
+        }
+        (None, None, _) => Transform::from_params(p, "to_world")?.m,
+        _ => {
+            return Err(p.error_at(
+                "position",
+                "give position and target together, or to_world alone",
+            ))
+        }
+    };
+    // The frame: the axis is local +z, whatever scale to_world has.
+    let axes = glam::Mat3::from(m.matrix3);
+    let z = axes.z_axis.try_normalize();
+    let x = z.and_then(|z| (axes.x_axis - z * z.dot(axes.x_axis)).try_normalize());
+    let (Some(z), Some(x)) = (z, x) else {
+        return Err(p.error_at("to_world", "the light's frame is degenerate"));
+    };
+    let to_world = glam::Mat3::from_cols(x, z.cross(x), z);
+    Ok(LightDesc::Spot {
+        position: Vec3::from(m.translation),
+        to_local: to_world.transpose(),
+        intensity,
+        cone: Cone::new(cutoff, beam),
+    })
+}
+
+fn directional(p: &mut Params) -> Result<LightDesc> {
+    let d = p.vec3("direction")?;
+    let direction = d
+        .try_normalize()
+        .ok_or_else(|| p.error_at("direction", "the direction is zero"))?;
+    Ok(LightDesc::Directional {
+        direction,
+        irradiance: p.color("irradiance")?,
+    })
+}
 
 fn envmap(p: &mut Params) -> Result<LightDesc> {
     let scale = p.number("scale")? as f32;

@@ -116,6 +116,8 @@ pub struct Loaded {
     pub exact: Arc<ExactCounters>,
     /// What this load built and what it reused from earlier loads ([`load_with`]).
     pub rebuild: RebuildReport,
+    /// Things the scene probably did not mean (a light that reaches no shape), for people.
+    pub warnings: Vec<String>,
 }
 
 /// How to load a scene.

@@ -163,6 +163,9 @@ impl Supervisor {
                 self.deps = info.dependencies.iter().map(|d| canonical(d)).collect();
                 self.deps.insert(canonical(&self.opts.scene));
                 say(&info.line())?;
+                for w in &info.warnings {
+                    say(&format!("warning: {w}"))?;
+                }
                 if let Some(live) = &self.live {
                     let (r, ms) = (info.rebuild.clone(), info.seconds * 1e3);
                     serve::update(live, |p| {

@@ -23,6 +23,7 @@ mod kirchhoff_cli;
 mod kirchhoff_gaussian;
 mod kirchhoff_table;
 mod layers;
+mod lights;
 mod lobes;
 mod measured;
 mod microsurface;
