@@ -2,12 +2,18 @@
 //! lighting model, for the uniform-cell tables of session 5 (`kirchhoff::uniform`, 24 × 96 cells
 //! per hemisphere, the old default) and the lobe tables (`kirchhoff::table`, the new default
 //! layout), both from the fig6 steel microsurface (conductor threads, geometric optics).
-//! Prints each table's size first.
+//! Prints each table's size first. The `vertex` pair costs one shading vertex's table work as the
+//! path tracer does it (light-choice response, next-event eval and pdf, a BRDF sample with its
+//! eval and pdf): through the per-call `Brdf` methods, as before session 7, and through the
+//! vertex-bound form (`brdf::hit`), which locates wi once and shares blends.
 //!
 //! Run: `cargo bench --bench table_lookup`
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use lustre::brdf::check::Pcg32;
+use lustre::brdf::hit::HitBrdf;
+use lustre::brdf::tabulated::TableBrdf;
+use lustre::brdf::Brdf;
 use lustre::kirchhoff::cells::Cells;
 use lustre::kirchhoff::fresnel::{Fresnel, Unit};
 use lustre::kirchhoff::geometric::Facets;
@@ -100,6 +106,41 @@ fn lookups(c: &mut Criterion) {
         b.iter(|| {
             let (wi, _, u) = next();
             black_box(new.sample(wi, u.x, u.y))
+        })
+    });
+    // Vertices see their lobes: wo (the light's direction) drawn from the table itself.
+    let lobe_pairs: Vec<_> = pairs
+        .iter()
+        .map(|&(wi, wo, u)| {
+            let w = new.sample(wi, u.y, u.x).unwrap_or(wo);
+            (wi, w, u)
+        })
+        .collect();
+    let brdf = TableBrdf::new(std::sync::Arc::new(new));
+    let uv = lustre::math::Vec2::ZERO;
+    let mut k = 0usize;
+    let mut next = || {
+        k = (k + 1) & 4095;
+        lobe_pairs[k]
+    };
+    g.bench_function("vertex/per-call", |b| {
+        b.iter(|| {
+            let (wi, wo, u) = next();
+            let r = brdf.eval(wi, wo, uv);
+            let f = brdf.eval(wi, wo, uv);
+            let p = brdf.pdf(wi, wo, uv);
+            let s = brdf.sample(wi, u, uv);
+            black_box((r, f, p, s))
+        })
+    });
+    g.bench_function("vertex/bound", |b| {
+        b.iter(|| {
+            let (wi, wo, u) = next();
+            let h = HitBrdf::new(&brdf, wi, uv);
+            let r = h.response(wo);
+            let fp = h.eval_with_pdf(wo);
+            let s = h.sample(u);
+            black_box((r, fp, s))
         })
     });
     g.finish();

@@ -19,14 +19,14 @@ fn main() -> anyhow::Result<()> {
     };
     let w: u32 = args.get(1).map_or(Ok(256), |s| s.parse())?;
     let h: u32 = args.get(2).map_or(Ok(128), |s| s.parse())?;
-    // The sun: 35° above the horizon, towards local −z rotated 60° about y; angular radius 2.5°.
+    // The sun: 35° above the horizon, towards local −z rotated 60° about y; angular radius 4°.
     let (elev, azim) = (35f32.to_radians(), 60f32.to_radians());
     let sun = Vec3::new(
         azim.sin() * elev.cos(),
         elev.sin(),
         -azim.cos() * elev.cos(),
     );
-    let cos_sun = 2.5f32.to_radians().cos();
+    let cos_sun = 4f32.to_radians().cos();
     let mut pixels = Vec::with_capacity((w * h) as usize);
     for j in 0..h {
         let theta = PI * j as f32 / (h - 1) as f32;
@@ -44,7 +44,7 @@ fn main() -> anyhow::Result<()> {
                 let cos = d.dot(sun);
                 let glow = Rgb::new(4.0, 3.2, 2.2) * ((cos - 1.0) * 40.0).exp();
                 let disk = if cos >= cos_sun {
-                    Rgb::new(900.0, 820.0, 700.0)
+                    Rgb::new(350.0, 320.0, 275.0)
                 } else {
                     Rgb::ZERO
                 };

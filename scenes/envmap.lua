@@ -1,7 +1,8 @@
 -- Look-development under an HDR sky (scenes/envmaps/sky.exr, written by
 -- `cargo run --release --example sky_envmap -- scenes/envmaps/sky.exr`): a brushed-metal sphere
 -- (anisotropic GGX, smooth along the tangent that runs around its pole), a matte sphere and a grey
--- floor, lit only by the environment map — a small bright sun 35° up, a blue sky, a brown ground.
+-- floor, lit only by the environment map — a small bright sun 35° up (turned to the left, so its
+-- glint on the metal is a streak from pole to pole), a blue sky, a brown ground.
 -- The map is importance-sampled (its sun is a few pixels wide) and weighed by MIS against BRDF
 -- sampling. `to_world` turns the sky about +y (Mitsuba 3's envmap orientation: +y up).
 return {
@@ -10,7 +11,7 @@ return {
   integrator = { type = "path", max_depth = 6 },
   lights = {
     { type = "envmap", file = "envmaps/sky.exr", scale = 1,
-      to_world = { {rotate = {0, 1, 0, 150}} } },
+      to_world = { {rotate = {0, 1, 0, 270}} } },
   },
   materials = {
     floor = { type = "lambert", reflectance = {0.45, 0.45, 0.45} },

@@ -46,7 +46,7 @@ SCENES = {
         "integrator": {"type": "path", "max_depth": 6},
         "lights": [
             {"type": "envmap", "file": "envmaps/sky.exr", "scale": 1,
-             "to_world": [{"rotate": [0, 1, 0, 150]}]},
+             "to_world": [{"rotate": [0, 1, 0, 270]}]},
         ],
         "materials": {
             "floor": {"type": "lambert", "reflectance": [0.45, 0.45, 0.45]},
