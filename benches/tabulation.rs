@@ -41,6 +41,7 @@ fn settings(cells: Cells, method: Method, fresnel: Fresnel) -> Settings {
             samples: 1,
         },
         method,
+        random: false,
     }
 }
 

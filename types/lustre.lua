@@ -198,7 +198,7 @@
 ---@field lobe? integer nodes per axis of each lobe, over s = wi_xy + wo_xy; in [8, 256] (default 48)
 ---@field symmetry? "auto"|"none"|"x"|"y"|"xy" mirror symmetries stored once: auto takes the microsurface's (default "auto")
 ---@field method? "auto"|"fft"|"geometric"|"quadrature" how the integral is computed: series, geometric optics or direct quadrature (default "auto")
----@field realizations? integer surface realizations averaged (random surfaces: removes speckle); in [1, 256] (default 1; 4 for random surfaces)
+---@field realizations? integer surface realizations averaged (random surfaces: removes speckle); in [1, 256] (default 1; for random surfaces 4, or 32 where every wavelength takes the rough limit)
 ---@field samples? integer incident directions per node side averaged; in [1, 8] (default 2)
 ---@field diffuse? lustre.ColorParam a Lambertian base under the microsurface (dyed fibres, paint); components in [0, 1] (default 0)
 

@@ -27,9 +27,11 @@
 //! - `method` (`"auto"` | `"fft"` | `"geometric"` | `"quadrature"`, default `"auto"`): the FFT +
 //!   Taylor series over diffraction orders (wave optics; needs 2k·max|h − mean| ≤ 22), the
 //!   geometric-optics limit (rough surfaces), or the direct quadrature of eq. 5 with per-point
-//!   Fresnel (the slow reference). `auto` takes the series where it converges, else geometric.
-//! - `realizations` (integer in [1, 256], default 1, 4 for random surfaces): surface realizations
-//!   averaged (random surfaces only: removes speckle).
+//!   Fresnel (the slow reference). `auto` takes the series where it converges, else geometric;
+//!   a random surface takes the geometric limit where g = (2kσ)² ≥ 30 ([`ROUGH_G`]).
+//! - `realizations` (integer in [1, 256], default 1; for random surfaces 4, or 32 where every
+//!   wavelength takes the rough limit): surface realizations averaged (random surfaces only:
+//!   removes speckle and the slope statistics' sampling noise).
 //! - `samples` (integer in [1, 8], default 2): incident directions per node side averaged.
 //! - `diffuse` (color or color map, default 0): a Lambertian base (dyed fibres, paint) that
 //!   receives the light the microsurface does not reflect (see [`TableBrdf::with_diffuse`]).
@@ -87,6 +89,9 @@ pub struct Settings {
     pub layout: Layout,
     /// Method.
     pub method: Method,
+    /// The surfaces are realizations of a random surface: `auto` takes the geometric limit where
+    /// g = (2kσ)² ≥ [`ROUGH_G`] (see [`method_for`]).
+    pub random: bool,
 }
 
 impl Settings {
@@ -108,7 +113,15 @@ impl Settings {
             )
             .text("symmetry", self.layout.incident.symmetry.name())
             .text("method", &format!("{:?}", self.method))
-            .numbers("samples", &[self.layout.samples as f64]);
+            .numbers("samples", &[self.layout.samples as f64])
+            .numbers(
+                "facet slope bins",
+                &[crate::kirchhoff::geometric::SLOPE_BINS],
+            );
+        if self.random {
+            // Pooled facets, and `auto` choosing the rough limit by g.
+            k = k.numbers("random: pooled facets, rough limit from g", &[ROUGH_G]);
+        }
         for hf in surfaces {
             k = k
                 .numbers("size", &[hf.size, hf.n as f64])
@@ -117,6 +130,12 @@ impl Settings {
         k.finish()
     }
 }
+
+/// Default realizations of a random surface that takes the geometric limit at every wavelength
+/// (pooled facets: the cost barely grows with them; see docs/benchmarks.md).
+pub const ROUGH_REALIZATIONS: u64 = 32;
+/// Default realizations of a random surface that takes the series (each costs a series).
+pub const WAVE_REALIZATIONS: u64 = 4;
 
 /// The method `auto` picks for a surface at wavelength `lambda`.
 pub fn auto_method(hf: &HeightField, lambda: f64) -> Method {
@@ -128,9 +147,24 @@ pub fn auto_method(hf: &HeightField, lambda: f64) -> Method {
     }
 }
 
-/// The method used for `hf` at wavelength `lambda`.
-fn method_for(hf: &HeightField, lambda: f64, s: &Settings) -> Method {
+/// A random surface whose g = (2kσ)² (σ the realization's rms height) reaches this takes the
+/// geometric limit under `auto`: its ensemble lobe is then the rough limit within a few percent
+/// near the mirror direction up to θ = 60° (`benches/gaussian_error.rs --theory`), the coherent
+/// part e^{−g} is gone, and the series would only add speckle at many times the cost.
+pub const ROUGH_G: f64 = 30.0;
+
+/// Whether a realization of a random surface is rough enough for the geometric limit at
+/// wavelength `lambda` (g = (2kσ)² ≥ [`ROUGH_G`]).
+pub fn rough_enough(hf: &HeightField, lambda: f64) -> bool {
+    let k = 2.0 * PI / lambda;
+    (2.0 * k * hf.rms()).powi(2) >= ROUGH_G
+}
+
+/// The method used for `hf` at wavelength `lambda`: for realizations of a random surface, `auto`
+/// decides by g (the same for every realization, from the first), else by the series' reach.
+fn method_for(hf: &HeightField, first: &HeightField, lambda: f64, s: &Settings) -> Method {
     match s.method {
+        Method::Auto if s.random && rough_enough(first, lambda) => Method::Geometric,
         Method::Auto => auto_method(hf, lambda),
         m => m,
     }
@@ -141,30 +175,43 @@ fn method_for(hf: &HeightField, lambda: f64, s: &Settings) -> Method {
 enum Part {
     /// The series at wavelength index `l` for surface `surface`.
     Wave { surface: usize, l: usize },
-    /// The geometric limit of `surface`, for the wavelengths listed.
-    Geometric { surface: usize, ls: Vec<usize> },
+    /// The geometric limit of `surfaces` (their facets pooled), for the wavelengths listed.
+    Geometric {
+        surfaces: Vec<usize>,
+        ls: Vec<usize>,
+    },
 }
 
 /// Tabulates `surfaces` (realizations, averaged) with `s`, the Fresnel term factored out.
 pub fn tabulate(surfaces: &[HeightField], s: &Settings) -> Table {
     let mut parts = Vec::new();
-    for (si, hf) in surfaces.iter().enumerate() {
-        let mut geometric = Vec::new();
-        for (l, &lambda) in s.wavelengths.iter().enumerate() {
-            match method_for(hf, lambda, s) {
-                Method::Geometric => geometric.push(l),
+    // Per wavelength, the surfaces that take the geometric limit; wavelengths with the same set
+    // share one pooled part.
+    let mut geometric: Vec<(Vec<usize>, Vec<usize>)> = Vec::new();
+    for (l, &lambda) in s.wavelengths.iter().enumerate() {
+        let mut set = Vec::new();
+        for (si, hf) in surfaces.iter().enumerate() {
+            match method_for(hf, &surfaces[0], lambda, s) {
+                Method::Geometric => set.push(si),
                 _ => parts.push(Part::Wave { surface: si, l }),
             }
         }
-        if !geometric.is_empty() {
-            parts.push(Part::Geometric {
-                surface: si,
-                ls: geometric,
-            });
+        if set.is_empty() {
+            continue;
+        }
+        match geometric.iter_mut().find(|(g, _)| *g == set) {
+            Some((_, ls)) => ls.push(l),
+            None => geometric.push((set, vec![l])),
         }
     }
-    let share = 1.0 / surfaces.len() as f64;
-    let weight = |ls: &[usize]| {
+    parts.extend(
+        geometric
+            .into_iter()
+            .map(|(surfaces, ls)| Part::Geometric { surfaces, ls }),
+    );
+    // A part averaging `count` of the surfaces carries count / len of their weight.
+    let weight = |ls: &[usize], count: usize| {
+        let share = count as f64 / surfaces.len() as f64;
         let mut w = [0.0; 3];
         for &l in ls {
             for (c, x) in w.iter_mut().enumerate() {
@@ -173,8 +220,8 @@ pub fn tabulate(surfaces: &[HeightField], s: &Settings) -> Table {
         }
         w
     };
-    let geometric = |hf: &'_ HeightField, rgb| {
-        let facets = Facets::new(hf);
+    let geometric = |hfs: &[&'_ HeightField], rgb| {
+        let facets = Facets::pooled(hfs);
         Source {
             bytes: facets.bytes(),
             scatter: Box::new(move |wi, out| facets.scatter(wi, &Unit, &mut *out)),
@@ -183,14 +230,17 @@ pub fn tabulate(surfaces: &[HeightField], s: &Settings) -> Table {
     };
     let build = |i: usize| -> Source<'_> {
         match &parts[i] {
-            Part::Geometric { surface, ls } => geometric(&surfaces[*surface], weight(ls)),
+            Part::Geometric { surfaces: set, ls } => {
+                let hfs: Vec<&HeightField> = set.iter().map(|&i| &surfaces[i]).collect();
+                geometric(&hfs, weight(ls, set.len()))
+            }
             Part::Wave { surface, l } => {
                 let hf = &surfaces[*surface];
                 let lambda = s.wavelengths[*l];
                 let k = 2.0 * PI / lambda;
                 let half = (2.0 * hf.size / lambda).ceil() as usize + 1;
-                let rgb = weight(&[*l]);
-                if method_for(hf, lambda, s) == Method::Quadrature {
+                let rgb = weight(&[*l], 1);
+                if method_for(hf, &surfaces[0], lambda, s) == Method::Quadrature {
                     let step = lambda / hf.size;
                     let fresnel = s.fresnel;
                     return Source {
@@ -209,7 +259,7 @@ pub fn tabulate(surfaces: &[HeightField], s: &Settings) -> Table {
                         }),
                         rgb,
                     },
-                    None => geometric(hf, rgb),
+                    None => geometric(&[hf], rgb),
                 }
             }
         }
@@ -306,7 +356,9 @@ pub const ENTRY: Entry<BrdfRef> = Entry {
         Param::new(
             "realizations",
             Type::Integer(Range::closed(1.0, 256.0)),
-            Default::Computed("1; 4 for random surfaces"),
+            Default::Computed(
+                "1; for random surfaces 4, or 32 where every wavelength takes the rough limit",
+            ),
             "surface realizations averaged (random surfaces: removes speckle)",
         ),
         Param::integer(
@@ -431,8 +483,19 @@ pub fn build(p: &mut Params) -> Result<BrdfRef> {
     let diffuse = p.texture("diffuse")?;
     let lambda_min = wavelengths.iter().copied().fold(f64::INFINITY, f64::min);
     let ms = microsurface::read(p, "microsurface", lambda_min)?;
-    let default_real = if ms.surface.is_random() { 4 } else { 1 };
-    let realizations = p.integer_opt("realizations")?.unwrap_or(default_real) as u64;
+    let random = ms.surface.is_random();
+    let rough = |m: Method| {
+        matches!(m, Method::Auto | Method::Geometric)
+            && wavelengths.iter().all(|&l| rough_enough(&ms.heights, l))
+    };
+    let default_real = match random {
+        false => 1,
+        true if rough(method) => ROUGH_REALIZATIONS,
+        true => WAVE_REALIZATIONS,
+    };
+    let realizations = p
+        .integer_opt("realizations")?
+        .map_or(default_real, |r| r as u64);
     if method == Method::Fft {
         let k = 2.0 * PI / lambda_min;
         let x = 2.0 * k * ms.heights.max_deviation();
@@ -470,6 +533,7 @@ pub fn build(p: &mut Params) -> Result<BrdfRef> {
         weights,
         layout,
         method,
+        random,
     };
     let key = settings.key(&surfaces);
     // The session's cache (a bag built without a scene gets a cache of its own).

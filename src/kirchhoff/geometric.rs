@@ -8,16 +8,20 @@
 //! no shadowing, so Lustre adds Smith-style masking derived from the facets themselves:
 //! G1(ω) = min(1, cos θ / mean_f (ω·n_f)⁺) makes the visible projected area exactly the patch's,
 //! and outgoing light is weighted by G1(ωo) (separable form). A conductor then never reflects more
-//! than it receives. Facet normals are binned (at most `MAX_BINS` bins in slope space) so the cost
-//! per incident direction does not grow with the height-field resolution.
+//! than it receives. Facet normals are binned ([`SLOPE_BINS`]² bins at most in slope space) so the
+//! cost per incident direction does not grow with the height-field resolution, nor with the
+//! number of realizations pooled ([`Facets::pooled`]).
 
 use super::fresnel::Reflectance;
 use crate::microsurface::HeightField;
 use glam::DVec3;
 use std::collections::HashMap;
 
-/// Bins per axis of the slope-space histogram of facet normals.
-const SLOPE_BINS: f64 = 160.0;
+/// Bins per axis of the slope-space histogram of facet normals. Each bin reflects from its mean
+/// normal, so the reflected power is a comb in s; 160 bins made that comb as fine as a table's
+/// lobe nodes and showed as 5–16% error on a Gaussian surface (48 and 96 lobe nodes), 320 bins
+/// 3.7–4.4% (`benches/gaussian_error.rs`).
+pub const SLOPE_BINS: f64 = 320.0;
 
 /// A binned facet: mean unnormalized normal and its share of the patch.
 #[derive(Clone, Copy, Debug)]
@@ -40,14 +44,23 @@ const G1_P: usize = 96;
 impl Facets {
     /// Bins the facet normals of `hf`.
     pub fn new(hf: &HeightField) -> Facets {
-        let n = hf.n as isize;
-        let mut slopes = Vec::with_capacity(hf.h.len());
+        Facets::pooled(&[hf])
+    }
+
+    /// Bins the facet normals of several height fields together (realizations of one random
+    /// surface): the facets of the ensemble, each field weighted by its sample count, so the
+    /// scattering is the realizations' average at the cost of one.
+    pub fn pooled(fields: &[&HeightField]) -> Facets {
+        let mut slopes = Vec::with_capacity(fields.iter().map(|hf| hf.h.len()).sum());
         let mut max_s: f64 = 1e-12;
-        for j in 0..n {
-            for i in 0..n {
-                let (hx, hy) = hf.slopes(i, j);
-                max_s = max_s.max(hx.abs()).max(hy.abs());
-                slopes.push((hx, hy));
+        for hf in fields {
+            let n = hf.n as isize;
+            for j in 0..n {
+                for i in 0..n {
+                    let (hx, hy) = hf.slopes(i, j);
+                    max_s = max_s.max(hx.abs()).max(hy.abs());
+                    slopes.push((hx, hy));
+                }
             }
         }
         let scale = SLOPE_BINS / (2.0 * max_s);

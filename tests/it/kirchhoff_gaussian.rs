@@ -213,3 +213,91 @@ fn the_rough_limit_is_the_beckmann_microfacet_lobe() {
         }
     }
 }
+
+#[test]
+fn a_rough_gaussian_material_is_within_5_percent_of_the_rough_limit_at_the_defaults() {
+    // σ = 0.3 µm, T = 3 µm on a 48 µm patch, a conductor, every table default: g = (2kσ)² is
+    // 34 to 70 at the three wavelengths, so `auto` takes the geometric limit with 32 pooled
+    // realizations. Through `lustre brdf` (the renderer's eval) at 3000 pairs near the mirror
+    // direction (θi ≤ 60°, h drawn from D(h) cos θh, θo ≤ 70°, where masking is negligible),
+    // the power-weighted error against D(h) / (4 cos θi cos θo), m = 2σ/T, is within 5%.
+    let (sigma, t) = (0.3, 3.0);
+    let m = 2.0 * sigma / t;
+    let dir = tempfile::tempdir().unwrap();
+    let scene = crate::common::write(
+        dir.path(),
+        "g.lua",
+        r#"return {
+  film = { width = 8, height = 8, spp = 1 },
+  camera = { origin = {0, 0, 4}, target = {0, 0, 0}, fov = 40 },
+  lights = { { type = "constant", radiance = 1 } },
+  materials = { g = { type = "kirchhoff", conductor = true,
+    microsurface = { type = "gaussian", sigma = 0.3, correlation = 3, size = 48 } } },
+  shapes = { { type = "sphere", material = "g" } },
+}"#,
+    );
+    let mut rng = lustre::brdf::check::Pcg32::new(2024, 14);
+    let mut pairs = Vec::new();
+    while pairs.len() < 3000 {
+        let ci = 1.0 - rng.next_f64() * (1.0 - 60f64.to_radians().cos());
+        let pi = 2.0 * PI * rng.next_f64();
+        let si = (1.0 - ci * ci).sqrt();
+        let wi = DVec3::new(si * pi.cos(), si * pi.sin(), ci);
+        let t2 = -m * m * (1.0 - rng.next_f64()).ln();
+        let ph = 2.0 * PI * rng.next_f64();
+        let ch = 1.0 / (1.0 + t2).sqrt();
+        let sh = (1.0 - ch * ch).sqrt();
+        let h = DVec3::new(sh * ph.cos(), sh * ph.sin(), ch);
+        let wo = 2.0 * wi.dot(h) * h - wi;
+        if wo.z >= 70f64.to_radians().cos() {
+            pairs.push((wi, wo));
+        }
+    }
+    let input: String = pairs
+        .iter()
+        .map(|(a, b)| {
+            format!(
+                "{{\"wi\": [{}, {}, {}], \"wo\": [{}, {}, {}]}}\n",
+                a.x, a.y, a.z, b.x, b.y, b.z
+            )
+        })
+        .collect();
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_lustre"))
+        .args(["brdf", scene.to_str().unwrap(), "--material", "g"])
+        .env("LUSTRE_CACHE", "off")
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Written from a thread: the output fills its pipe while the input is still being read.
+    let mut stdin = child.stdin.take().unwrap();
+    let writer = std::thread::spawn(move || {
+        use std::io::Write;
+        stdin.write_all(input.as_bytes()).unwrap();
+    });
+    let out = child.wait_with_output().unwrap();
+    writer.join().unwrap();
+    assert!(out.status.success());
+    let lines: Vec<serde_json::Value> = String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), pairs.len());
+    let (mut diff, mut bias, mut sum) = (0.0, 0.0, 0.0);
+    for ((wi, wo), l) in pairs.iter().zip(&lines) {
+        let f: Vec<f64> = l["f"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        let got = (f[0] + f[1] + f[2]) / 3.0;
+        let want = beckmann_d((*wi + *wo).normalize(), m) / (4.0 * wi.z * wo.z);
+        diff += (got - want).abs();
+        bias += got - want;
+        sum += want;
+    }
+    assert!(diff / sum <= 0.05, "error {:.4}", diff / sum);
+    assert!(bias.abs() / sum <= 0.04, "bias {:.4}", bias / sum);
+}
