@@ -242,7 +242,14 @@ impl LuaContext {
         // One deadline over the whole bake: its total time is bounded by the time limit per
         // BAKE_TEXELS texels (at least the limit), not by the limit per call.
         let end = t0 + bake_budget(self.origin.time_limit, res * res);
-        let what = format!("the `{key_path}` bake");
+        // The file too: a watchdog's message for an uninterruptible call has no other place.
+        let file = self
+            .origin
+            .scene
+            .file_name()
+            .unwrap_or_default()
+            .to_string_lossy();
+        let what = format!("the `{key_path}` bake ({file})");
         let uv = |i: usize, y: usize| {
             Vec2::new((i as f32 + 0.5) / res as f32, (y as f32 + 0.5) / res as f32)
         };

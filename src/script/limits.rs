@@ -382,7 +382,7 @@ pub fn install(lua: &Lua, deadline: Arc<Deadline>) -> mlua::Result<()> {
             _ => String::new(),
         };
         let what = deadline.what();
-        let message = if what.ends_with(" bake") {
+        let message = if what.contains("` bake") {
             format!(
                 "{place}script ran longer than {} in all (the time limit of {what}, over all its calls: the limit per 256² texels; an endless loop or too slow a map?)",
                 format_duration(deadline.armed_for())

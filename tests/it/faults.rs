@@ -265,7 +265,7 @@ return {
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(
         err.contains("script ran longer than 0.3 s")
-            && err.contains("`shapes[1].frame_map.fn` bake, over all its calls"),
+            && err.contains("`shapes[1].frame_map.fn` bake (scene.lua), over all its calls"),
         "{err}"
     );
     assert!(err.contains("scene.lua:"), "{err}");
