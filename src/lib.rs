@@ -33,3 +33,4 @@ pub mod scene;
 pub mod script;
 pub mod texture;
 pub mod watch;
+pub mod weave;

@@ -1,9 +1,10 @@
-//! The `lustre` command line: `render`, `brdf`, `tabulate`, `watch`, `batch`, `bench` and
-//! `plugins`.
+//! The `lustre` command line: `render`, `brdf`, `tabulate`, `watch`, `batch`, `bench`, `draft`
+//! and `plugins`.
 
 mod batch;
 mod bench;
 mod brdf;
+mod draft;
 pub mod lobes;
 mod plugins;
 mod render;
@@ -39,6 +40,8 @@ enum Command {
     /// Measure error against time: RMSE to a high-spp reference over a ladder of sample counts,
     /// for each variant (sampling strategy, table or bake resolution, …), as CSV.
     Bench(bench::BenchArgs),
+    /// Write a weaving draft's drawdown (a WIF file) as a PNG and print its size.
+    Draft(draft::DraftArgs),
     /// List the plugins, or show one's parameters; generate the Lua API docs and editor types.
     Plugins(plugins::PluginsArgs),
     /// Internal: run pipeline requests from stdin (used by watch and batch).
@@ -123,6 +126,7 @@ pub fn main() -> i32 {
         Command::Watch(a) => watch::run(a),
         Command::Batch(a) => batch::run(a),
         Command::Bench(a) => bench::run(a),
+        Command::Draft(a) => draft::run(a),
         Command::Plugins(a) => plugins::run(a),
         Command::Worker(a) => worker::run(a),
     };

@@ -1,14 +1,21 @@
-//! `weave`: a woven cloth. A pattern matrix says, cell by cell, whether the warp thread (running
-//! along v) or the weft thread (along u) lies on top; threads are round in cross-section (the
+//! `weave`: a woven cloth. A pattern says, cell by cell, whether the warp thread (running along v)
+//! or the weft thread (along u) lies on top: a named pattern, a 0/1 matrix or a weaving draft
+//! (a WIF file or a Lua table, see [`super::draft`]). Threads are round in cross-section (the
 //! normal tilts across them) and rise over and dive under their crossings (the tangent and the
 //! normal tilt along them), so both the tangent *and* the normal are mapped (the paper's Fig. 6).
+//! Warp end i is column i of the pattern, across u; pick j is row j, across v.
 //!
 //! Parameters:
 //! - `pattern` (string or matrix, default `"plain"`): `"plain"`, `"twill"` (2/2 twill),
-//!   `"satin"` (5-harness satin), or a list of rows of 0/1 (1 = warp on top); rows run along v,
-//!   columns along u.
-//! - `tiles` (number or {u, v}, default {8, 8}): pattern repeats per unit of u and v.
-//! - `width` (number in [0.001, 1], default 0.85): thread width as a fraction of a cell.
+//!   `"satin"` (5-harness satin), or a list of rows of 0/1 (1 = warp on top); row j is pick j
+//!   (rows follow each other along v), column i is end i (columns follow each other along u).
+//! - `draft` (file name or table, instead of `pattern`): a WIF file relative to the scene's
+//!   folder, or `{ threading = …, tieup = …, treadling = … }` / `{ threading = …, liftplan = … }`;
+//!   its yarn spacing sets the cell sizes and its thickness the yarn widths.
+//! - `tiles` (number or {u, v}, default 8): pattern repeats per unit of u; a number lets v follow
+//!   so that cells keep their shape (square without a draft's spacing), a pair sets both.
+//! - `width` (number in [0.001, 1], default 0.85 or the draft's thickness / spacing): thread
+//!   width as a fraction of its cell.
 //! - `bulge` (degrees in [0, 89], default 35): normal tilt at a thread's edge (its roundness).
 //! - `crossing` (degrees in [0, 60], default 12): tilt of a thread where it dives under.
 
@@ -17,19 +24,48 @@ use crate::math::{Vec2, Vec3, PI};
 use crate::params::value::Value;
 use crate::params::Params;
 use crate::params::{Default, Entry, Param, Range, Type};
+use crate::weave::cloth::{Cloth, DEFAULT_WIDTH};
 use anyhow::{anyhow, Result};
 use std::sync::Arc;
 
-/// A weave pattern with thread shape parameters.
+/// A weave pattern laid out in cells, with thread shape parameters.
 pub struct Weave {
-    rows: usize,
-    cols: usize,
-    /// Row-major, `true` = warp (along v) on top.
-    warp_up: Vec<bool>,
-    tiles: Vec2,
-    width: f32,
+    cloth: Cloth,
+    tiles: (f32, f32),
     sin_bulge: f32,
     crossing: f32,
+}
+
+/// Which yarn is seen at a point of the cloth.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Yarn {
+    /// Warp end i (0-based).
+    Warp(usize),
+    /// Pick j (0-based).
+    Weft(usize),
+    /// Neither: a gap between the yarns.
+    Gap,
+}
+
+/// What lies at a point: the cell, the yarn seen and the thread coordinates.
+struct Hit {
+    end: usize,
+    pick: usize,
+    /// Which thread is seen and whether it lies over (rises) or under (dips).
+    seen: Seen,
+    /// Across-coordinates of the warp (across u) and weft (across v), [-1, 1] on the yarn.
+    xw: f32,
+    xf: f32,
+    /// Where in the cell, across u and across v.
+    su: f32,
+    sv: f32,
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Seen {
+    Warp { over: bool },
+    Weft { over: bool },
+    Gap { warp_cell: bool },
 }
 
 /// The named patterns, as rows of 0/1 (1 = warp on top).
@@ -99,10 +135,12 @@ fn pattern(p: &mut Params) -> Result<Vec<Vec<u8>>> {
 const CELL: Type = Type::Integer(Range::closed(0.0, 1.0));
 const ROW: Type = Type::List(&CELL);
 
+static DRAFT_TYPES: [Type; 2] = [Type::File, Type::Table(&super::draft::DRAFT)];
+
 /// The registered plugin and its parameters.
 pub const ENTRY: Entry<FrameMapRef> = Entry {
     name: "weave",
-    doc: "woven threads: warp/weft pattern with bulging threads that cross over and under",
+    doc: "woven threads: a warp/weft pattern or weaving draft (WIF or Lua), threads that bulge and cross over and under",
     params: &[
         Param::new(
             "pattern",
@@ -110,17 +148,22 @@ pub const ENTRY: Entry<FrameMapRef> = Entry {
             Default::Str("plain"),
             "which thread lies on top, cell by cell: a named pattern or rows of 0/1 (1 = warp)",
         ),
+        Param::optional(
+            "draft",
+            Type::OneOf(&DRAFT_TYPES),
+            "a weaving draft instead of a pattern: a WIF file or a draft table",
+        ),
         Param::new(
             "tiles",
             Type::OneOf(&[Type::Number(Range::POSITIVE), Type::Numbers(2, "{u, v}")]),
-            Default::Numbers(&[8.0, 8.0]),
-            "pattern repeats per unit of u and v",
+            Default::Number(8.0),
+            "pattern repeats per unit of u (a number: v follows, keeping the cells' shape) or {u, v}",
         ),
-        Param::number(
+        Param::new(
             "width",
-            Range::closed(1e-3, 1.0),
-            0.85,
-            "thread width as a fraction of a cell",
+            Type::Number(Range::closed(1e-3, 1.0)),
+            Default::Computed("0.85, or the draft's thickness / spacing"),
+            "thread width as a fraction of its cell",
         ),
         Param::number(
             "bulge",
@@ -135,38 +178,88 @@ pub const ENTRY: Entry<FrameMapRef> = Entry {
             "tilt in degrees of a thread where it dives under",
         ),
     ],
-    example: r#"{ type = "weave", pattern = "twill", tiles = 20, bulge = 40 }"#,
+    example: r#"{ type = "weave", draft = { threading = {1, 2, 3, 4}, liftplan = {{1, 2, 3}, {2, 3, 4}, {3, 4, 1}, {4, 1, 2}} }, tiles = 20 }"#,
     source: file!(),
     build,
 };
 
 /// Builds a [`Weave`] from its parameters.
 pub fn build(p: &mut Params) -> Result<FrameMapRef> {
-    let pat = pattern(p)?;
-    let tiles = p.pair("tiles")?;
-    let width = p.number("width")? as f32;
+    let draft = super::draft::read(p)?;
+    if draft.is_some() && p.peek("pattern").is_some() {
+        return Err(p.error_at("pattern", "give a pattern or a draft, not both"));
+    }
+    let width = p.number_opt("width")?.map(|w| w as f32);
+    let cloth = match draft {
+        Some(d) => Cloth::from_draft(&d, width),
+        None => Cloth::from_rows(&pattern(p)?, width.unwrap_or(DEFAULT_WIDTH)),
+    };
+    let tiles = match p.peek("tiles") {
+        Some(Value::List(_)) => {
+            let t = p.pair("tiles")?;
+            (t.x, t.y)
+        }
+        _ => cloth.tiles(p.number("tiles")? as f32),
+    };
     let bulge = p.number("bulge")? as f32;
     let crossing = p.number("crossing")? as f32;
-    Ok(Arc::new(Weave::new(&pat, tiles, width, bulge, crossing)))
+    Ok(Arc::new(Weave::new(cloth, tiles, bulge, crossing)))
 }
 
 impl Weave {
-    /// A weave from a 0/1 matrix (1 = warp on top), repeats, width and angles in degrees.
-    pub fn new(
-        pattern: &[Vec<u8>],
-        tiles: Vec2,
-        width: f32,
-        bulge_deg: f32,
-        crossing_deg: f32,
-    ) -> Weave {
+    /// A weave of `cloth` with `tiles` repeats per unit of (u, v) and angles in degrees.
+    pub fn new(cloth: Cloth, tiles: (f32, f32), bulge_deg: f32, crossing_deg: f32) -> Weave {
         Weave {
-            rows: pattern.len(),
-            cols: pattern[0].len(),
-            warp_up: pattern.iter().flatten().map(|&c| c == 1).collect(),
+            cloth,
             tiles,
-            width,
             sin_bulge: bulge_deg.to_radians().sin(),
             crossing: crossing_deg.to_radians(),
+        }
+    }
+
+    /// The cloth's cells and drawdown.
+    pub fn cloth(&self) -> &Cloth {
+        &self.cloth
+    }
+
+    /// Repeats per unit of u and v.
+    pub fn tiles(&self) -> (f32, f32) {
+        self.tiles
+    }
+
+    fn hit(&self, uv: Vec2) -> Hit {
+        let c = &self.cloth;
+        let (end, pick, su, sv) = c.cell(uv.x, uv.y, self.tiles);
+        let warp_on_top = c.drawdown.up(end, pick);
+        let xw = (su - 0.5) * 2.0 / c.warp.widths[end];
+        let xf = (sv - 0.5) * 2.0 / c.weft.widths[pick];
+        let seen = match (warp_on_top, xw.abs() <= 1.0, xf.abs() <= 1.0) {
+            (true, true, _) => Seen::Warp { over: true },
+            (false, _, true) => Seen::Weft { over: true },
+            (true, false, true) => Seen::Weft { over: false },
+            (false, true, false) => Seen::Warp { over: false },
+            _ => Seen::Gap {
+                warp_cell: warp_on_top,
+            },
+        };
+        Hit {
+            end,
+            pick,
+            seen,
+            xw,
+            xf,
+            su,
+            sv,
+        }
+    }
+
+    /// The yarn seen at `uv`.
+    pub fn yarn(&self, uv: Vec2) -> Yarn {
+        let h = self.hit(uv);
+        match h.seen {
+            Seen::Warp { .. } => Yarn::Warp(h.end),
+            Seen::Weft { .. } => Yarn::Weft(h.pick),
+            Seen::Gap { .. } => Yarn::Gap,
         }
     }
 
@@ -188,24 +281,11 @@ impl Weave {
 
 impl FrameMap for Weave {
     fn eval(&self, uv: Vec2, _p: Vec3) -> (Vec3, Vec3) {
-        let gu = uv.x * self.tiles.x * self.cols as f32;
-        let gv = uv.y * self.tiles.y * self.rows as f32;
-        let (ci, cj) = (gu.floor(), gv.floor());
-        let (su, sv) = (gu - ci, gv - cj);
-        let i = (ci as i64).rem_euclid(self.cols as i64) as usize;
-        let j = (cj as i64).rem_euclid(self.rows as i64) as usize;
-        let warp_on_top = self.warp_up[j * self.cols + i];
-        // Across-coordinates of the warp (across u) and weft (across v) threads in this cell.
-        let xw = (su - 0.5) * 2.0 / self.width;
-        let xf = (sv - 0.5) * 2.0 / self.width;
-        let warp = |over| self.thread(Vec3::Y, Vec3::X, xw, sv, over);
-        let weft = |over| self.thread(Vec3::X, Vec3::Y, xf, su, over);
-        match (warp_on_top, xw.abs() <= 1.0, xf.abs() <= 1.0) {
-            (true, true, _) => warp(true),
-            (false, _, true) => weft(true),
-            (true, false, true) => weft(false),
-            (false, true, false) => warp(false),
-            _ => (if warp_on_top { Vec3::Y } else { Vec3::X }, Vec3::Z), // a gap between threads
+        let h = self.hit(uv);
+        match h.seen {
+            Seen::Warp { over } => self.thread(Vec3::Y, Vec3::X, h.xw, h.sv, over),
+            Seen::Weft { over } => self.thread(Vec3::X, Vec3::Y, h.xf, h.su, over),
+            Seen::Gap { warp_cell } => (if warp_cell { Vec3::Y } else { Vec3::X }, Vec3::Z),
         }
     }
 }
@@ -216,7 +296,8 @@ mod tests {
 
     #[test]
     fn threads_follow_the_pattern_and_frames_stay_valid() {
-        let w = Weave::new(&named_pattern("plain").unwrap(), Vec2::ONE, 0.9, 35.0, 12.0);
+        let cloth = Cloth::from_rows(&named_pattern("plain").unwrap(), 0.9);
+        let w = Weave::new(cloth, (1.0, 1.0), 35.0, 12.0);
         // Cell (0, 0) has the warp on top: tangent along v (local y) at the thread's middle.
         let (t, n) = w.eval(Vec2::new(0.25, 0.25), Vec3::ZERO);
         assert!(t.y > 0.99 && (n - Vec3::Z).length() < 1e-5, "{t} {n}");
