@@ -132,6 +132,7 @@ fn numbers(t: &Params, key: &str, k: usize, v: &Value, list_only: bool) -> Resul
     };
     let all = match v {
         Value::List(items) => items.iter().map(one).collect::<Result<Vec<_>>>()?,
+        Value::Table(m) if m.is_empty() => Vec::new(),
         Value::Number(_) if !list_only => vec![one(v)?],
         other => return Err(bad(other)),
     };

@@ -279,7 +279,7 @@ impl Reader<'_> {
             "false" | "no" | "off" | "0" => Ok(false),
             _ => Err(self.err(
                 l.line,
-                format!("{}: expected true or false (yes/no, 1/0), got {v:?}", l.key),
+                format!("Rising Shed: expected true or false (yes/no, 1/0), got {v:?}"),
             )),
         }
     }

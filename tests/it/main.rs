@@ -14,6 +14,7 @@ mod cli;
 mod common;
 mod digest;
 mod docs;
+mod draft;
 mod envmap;
 mod faults;
 mod framemap;

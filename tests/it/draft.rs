@@ -1,0 +1,403 @@
+//! Weaving drafts: hand-checked drawdowns for each rule (rising and sinking shed, tie-up with
+//! treadling and liftplan, several treadles per pick, several shafts per end, an end on no
+//! shaft), equal through `lustre draft`, the built-in `weave` map (WIF file and Lua table) and
+//! `plugins/weave.lua`; malformed WIF files fail with their file and line; a scene's WIF file is a
+//! dependency and rebuilds its map when it changes.
+
+use crate::common::write;
+use lustre::framemap::{lua, FrameMap, FRAME_MAPS};
+use lustre::math::{Vec2, Vec3};
+use lustre::params::value::Value;
+use lustre::params::Params;
+use lustre::script::{Sandbox, SandboxOptions};
+use std::path::Path;
+use std::process::Command;
+
+/// A hand-checked case: the draft as WIF sections and as a Lua draft table, and the drawdown
+/// worked out by hand from the rule (rows = picks, 1 = warp on top).
+struct Case {
+    name: &'static str,
+    wif: &'static str,
+    lua: &'static str,
+    expect: &'static [&'static [u8]],
+}
+
+const TWILL_WIF: &str = "[WEAVING]\nShafts=4\nTreadles=4\nRising Shed=true\n[WARP]\nThreads=4\n[WEFT]\nThreads=4\n\
+    [THREADING]\n1=1\n2=2\n3=3\n4=4\n[TIEUP]\n1=1,2\n2=2,3\n3=3,4\n4=4,1\n[TREADLING]\n1=1\n2=2\n3=3\n4=4\n";
+
+// Ends 1-4 on shafts 1-4, end 5 on none, end 6 on shafts 1 and 2; a direct tie-up (treadle t
+// moves shaft t); pick 1 presses treadles 1 and 3, pick 2 treadle 2, pick 3 treadles 2 and 4,
+// pick 4 none.
+const MULTI_WIF: &str = "[WEAVING]\nShafts=4\nTreadles=4\nRising Shed=SHED\n[WARP]\nThreads=6\n[WEFT]\nThreads=4\n\
+    [THREADING]\n1=1\n2=2\n3=3\n4=4\n6=1,2\n[TIEUP]\n1=1\n2=2\n3=3\n4=4\n[TREADLING]\n1=1,3\n2=2\n3=2,4\n4=0\n";
+const MULTI_LIFT_WIF: &str =
+    "[WEAVING]\nShafts=4\nTreadles=0\nRising Shed=SHED\n[WARP]\nThreads=6\n[WEFT]\nThreads=4\n\
+    [THREADING]\n1=1\n2=2\n3=3\n4=4\n5=0\n6=1,2\n[LIFTPLAN]\n1=1,3\n2=2\n3=2,4\n";
+
+const RISING_MULTI: &[&[u8]] = &[
+    &[1, 0, 1, 0, 0, 1],
+    &[0, 1, 0, 0, 0, 1],
+    &[0, 1, 0, 1, 0, 1],
+    &[0, 0, 0, 0, 0, 0],
+];
+const SINKING_MULTI: &[&[u8]] = &[
+    &[0, 1, 0, 1, 0, 0],
+    &[1, 0, 1, 1, 0, 0],
+    &[1, 0, 1, 0, 0, 0],
+    &[1, 1, 1, 1, 0, 1],
+];
+
+fn cases() -> Vec<Case> {
+    let multi_lua = "threading = {1, 2, 3, 4, 0, {1, 2}}, tieup = {{1}, {2}, {3}, {4}}, treadling = {{1, 3}, 2, {2, 4}, 0}";
+    let lift_lua = "threading = {1, 2, 3, 4, 0, {1, 2}}, liftplan = {{1, 3}, {2}, {2, 4}, {}}";
+    vec![
+        Case {
+            name: "twill_rising",
+            wif: TWILL_WIF,
+            lua: "threading = {1, 2, 3, 4}, tieup = {{1, 2}, {2, 3}, {3, 4}, {4, 1}}, treadling = {1, 2, 3, 4}",
+            expect: &[&[1, 1, 0, 0], &[0, 1, 1, 0], &[0, 0, 1, 1], &[1, 0, 0, 1]],
+        },
+        Case {
+            name: "multi_rising",
+            wif: leak(MULTI_WIF.replace("SHED", "yes")),
+            lua: multi_lua,
+            expect: RISING_MULTI,
+        },
+        Case {
+            name: "multi_sinking",
+            wif: leak(MULTI_WIF.replace("SHED", "no")),
+            lua: leak(format!("{multi_lua}, shed = 'sinking'")),
+            expect: SINKING_MULTI,
+        },
+        Case {
+            name: "liftplan_rising",
+            wif: leak(MULTI_LIFT_WIF.replace("SHED", "1")),
+            lua: lift_lua,
+            expect: RISING_MULTI,
+        },
+        Case {
+            name: "liftplan_sinking",
+            wif: leak(MULTI_LIFT_WIF.replace("SHED", "false")),
+            lua: leak(format!("{lift_lua}, shed = 'sinking'")),
+            expect: SINKING_MULTI,
+        },
+    ]
+}
+
+fn leak(s: String) -> &'static str {
+    Box::leak(s.into_boxed_str())
+}
+
+fn rows(expect: &[&[u8]]) -> Vec<Vec<u8>> {
+    expect.iter().map(|r| r.to_vec()).collect()
+}
+
+fn sandbox() -> Sandbox {
+    let mut opts = SandboxOptions::for_scene(Path::new("plugins/x.lua"));
+    opts.search_path = vec!["plugins".into()];
+    Sandbox::new(opts).unwrap()
+}
+
+fn builtin(sb: &Sandbox, table: &str, dir: &Path) -> std::sync::Arc<dyn FrameMap> {
+    let v: mlua::Value = sb.lua().load(format!("return {table}")).eval().unwrap();
+    let mut p = Params::from_value(
+        "test",
+        "frame_map",
+        Value::from_lua(v, "").unwrap().unwrap(),
+    )
+    .unwrap()
+    .with_dir(dir);
+    FRAME_MAPS
+        .build(&mut p, None)
+        .unwrap_or_else(|e| panic!("{table}: {e:#}"))
+}
+
+/// The drawdown a frame map shows with one repeat over the unit square: warp on top where the
+/// tangent at a cell's centre runs along v.
+fn map_drawdown(map: &dyn FrameMap, ends: usize, picks: usize) -> Vec<Vec<u8>> {
+    (0..picks)
+        .map(|j| {
+            (0..ends)
+                .map(|i| {
+                    let uv = Vec2::new(
+                        (i as f32 + 0.5) / ends as f32,
+                        (j as f32 + 0.5) / picks as f32,
+                    );
+                    let (t, _) = map.eval(uv, Vec3::ZERO);
+                    u8::from(t.y.abs() > 0.99)
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// `lustre draft` on `wif`, the drawdown read back from its image (black = warp on top).
+fn cli_drawdown(wif: &Path, out: &Path, scale: u32) -> (String, Vec<Vec<u8>>) {
+    let res = Command::new(env!("CARGO_BIN_EXE_lustre"))
+        .args([
+            "draft",
+            wif.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--scale",
+        ])
+        .arg(scale.to_string())
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&res.stdout).to_string();
+    assert!(
+        res.status.success(),
+        "{}",
+        String::from_utf8_lossy(&res.stderr)
+    );
+    let img = image::open(out).unwrap().to_rgb8();
+    let (w, h) = (img.width() / scale, img.height() / scale);
+    let rows = (0..h)
+        .map(|j| {
+            (0..w)
+                .map(|i| {
+                    let px = |dx, dy| img.get_pixel(i * scale + dx, j * scale + dy).0;
+                    let c = px(0, 0);
+                    assert_eq!(
+                        c,
+                        px(scale - 1, scale - 1),
+                        "cell ({i}, {j}) is not one colour"
+                    );
+                    match c {
+                        [0, 0, 0] => 1,
+                        [255, 255, 255] => 0,
+                        other => panic!("cell ({i}, {j}): {other:?} is neither black nor white"),
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    (stdout, rows)
+}
+
+#[test]
+fn drawdowns_follow_the_weaving_rule_everywhere() {
+    let dir = tempfile::tempdir().unwrap();
+    let sb = sandbox();
+    for c in cases() {
+        let want = rows(c.expect);
+        let (picks, ends) = (want.len(), want[0].len());
+        let wif = write(dir.path(), &format!("{}.wif", c.name), c.wif);
+        // lustre draft: one cell per K × K pixels, end 1 on the left, pick 1 on top.
+        let (said, got) = cli_drawdown(&wif, &dir.path().join(format!("{}.png", c.name)), 3);
+        assert_eq!(got, want, "{}: lustre draft", c.name);
+        assert!(
+            said.contains(&format!("{ends} ends × {picks} picks")),
+            "{said}"
+        );
+        // The built-in map, from the WIF file and from the Lua table.
+        for table in [
+            format!(
+                "{{ type = 'weave', draft = '{}.wif', tiles = {{1, 1}} }}",
+                c.name
+            ),
+            format!(
+                "{{ type = 'weave', draft = {{ {} }}, tiles = {{1, 1}} }}",
+                c.lua
+            ),
+        ] {
+            let m = builtin(&sb, &table, dir.path());
+            assert_eq!(map_drawdown(&*m, ends, picks), want, "{}: {table}", c.name);
+        }
+        // plugins/weave.lua: weave.draft returns the pattern matrix.
+        let lua: Vec<Vec<u8>> = sb
+            .lua()
+            .load(format!("return require('weave').draft {{ {} }}", c.lua))
+            .eval::<Vec<Vec<u8>>>()
+            .unwrap_or_else(|e| panic!("{}: {e}", c.name));
+        assert_eq!(lua, want, "{}: weave.draft", c.name);
+    }
+}
+
+#[test]
+fn the_lua_map_equals_the_builtin_for_drafts_with_uneven_spacing() {
+    let sb = sandbox();
+    let dir = Path::new(".");
+    for (draft, extra) in [
+        (
+            "threading = {1, 2, 3, 4, 5, 6}, tieup = {{1, 2, 3}, {2, 3, 4}, {3, 4, 5}, {4, 5, 6}, {5, 6, 1}, {6, 1, 2}}, \
+             treadling = {1, 2, 3, 4, 5, 6}, warp = { spacing = {1, 1, 2, 1, 1, 2}, thickness = {0.8, 0.9, 1.5, 0.8, 0.9, 1.5} }, \
+             weft = { spacing = 1.5, thickness = 1.2 }",
+            "tiles = 3",
+        ),
+        ("threading = {1, 2, 3, 4}, liftplan = {{1}, {2}, {3}, {4}, {3}, {2}}, weft = { thickness = 2 }", "tiles = {2, 3}, width = 0.7"),
+        ("threading = {1, 2, 0, 3}, liftplan = {{1, 3}, {2}}, shed = 'sinking'", "tiles = 5"),
+    ] {
+        let opts = format!("draft = {{ {draft} }}, {extra}, bulge = 40, crossing = 15");
+        let rust = builtin(&sb, &format!("{{ type = 'weave', {opts} }}"), dir);
+        let t: mlua::Table = sb
+            .lua()
+            .load(format!("return require('weave').map {{ {opts} }}"))
+            .eval()
+            .unwrap();
+        let f: mlua::Function = t.get("fn").unwrap();
+        let mut agree = 0;
+        for k in 0..20_000 {
+            let uv = Vec2::new((k as f32 * 0.618_034 + 0.1).fract(), (k as f32 * 0.414_214 + 0.3).fract());
+            let (rt, rn) = rust.eval(uv, Vec3::ZERO);
+            let (lt, ln) = lua::call(&sb, &f, uv, Vec3::ZERO, false).unwrap().unwrap();
+            if (rt - lt).length().max((rn - ln).length()) < 1e-4 {
+                agree += 1;
+            }
+        }
+        // f32 and f64 may put a point a hair from a cell edge on different sides.
+        assert!(agree > 19_900, "{draft}: only {agree} of 20000 points agree");
+    }
+}
+
+#[test]
+fn tiles_mean_repeats_and_cells_stay_square() {
+    let sb = sandbox();
+    // A 4-end, 2-pick pattern with tiles = 2: 8 cells across u, and v follows (4 repeats, 8 cells).
+    let m = builtin(
+        &sb,
+        "{ type = 'weave', pattern = {{1, 0, 1, 1}, {0, 1, 0, 0}}, tiles = 2 }",
+        Path::new("."),
+    );
+    let got = map_drawdown(&*m, 8, 8);
+    let row0 = vec![1, 0, 1, 1, 1, 0, 1, 1];
+    let row1 = vec![0, 1, 0, 0, 0, 1, 0, 0];
+    assert_eq!(
+        got,
+        vec![
+            row0.clone(),
+            row1.clone(),
+            row0.clone(),
+            row1.clone(),
+            row0.clone(),
+            row1.clone(),
+            row0,
+            row1
+        ]
+    );
+    // The Lua plugin means the same.
+    let t: mlua::Table = sb
+        .lua()
+        .load("return require('weave').map { pattern = {{1, 0, 1, 1}, {0, 1, 0, 0}}, tiles = 2 }")
+        .eval()
+        .unwrap();
+    let f: mlua::Function = t.get("fn").unwrap();
+    for j in 0..8 {
+        for i in 0..8 {
+            let uv = Vec2::new((i as f32 + 0.5) / 8.0, (j as f32 + 0.5) / 8.0);
+            let (lt, _) = lua::call(&sb, &f, uv, Vec3::ZERO, false).unwrap().unwrap();
+            assert_eq!(
+                u8::from(lt.y.abs() > 0.99),
+                got[j][i],
+                "lua at cell ({i}, {j})"
+            );
+        }
+    }
+}
+
+#[test]
+fn real_world_wif_quirks_are_read() {
+    let dir = tempfile::tempdir().unwrap();
+    // BOM, CRLF, comments, lower-case keys, a private section with odd lines, a sparse threading
+    // (end 3 unlisted: on no shaft), `index,r,g,b` colour references, a 0-999 palette.
+    let text = "\u{feff}; exported by some program\r\n[wif]\r\nversion=1.1\r\n[PRIVATE FOO BAR]\r\nnot a key line\r\n\
+        [weaving]\r\nshafts=2 ; two\r\ntreadles=2\r\n[color palette]\r\nrange=0,999\r\nentries=2\r\n\
+        [color table]\r\n1=999,0,0\r\n2=0,0,999\r\n[warp]\r\nthreads=3\r\ncolor=1,999,0,0\r\n[weft]\r\nthreads=2\r\ncolor=2\r\n\
+        [threading]\r\n1=1\r\n2=2\r\n\r\n[tieup]\r\n1=1\r\n2=2\r\n[treadling]\r\n1=1\r\n2=2\r\n";
+    let wif = write(dir.path(), "quirks.wif", text);
+    let out = dir.path().join("q.png");
+    let res = Command::new(env!("CARGO_BIN_EXE_lustre"))
+        .args(["draft", wif.to_str().unwrap(), "-o", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        res.status.success(),
+        "{}",
+        String::from_utf8_lossy(&res.stderr)
+    );
+    let img = image::open(&out).unwrap().to_rgb8();
+    let red = [255, 0, 0];
+    let blue = [0, 0, 255];
+    let got: Vec<[u8; 3]> = img.pixels().map(|p| p.0).collect();
+    // Pick 1 lifts end 1 (red over blue); pick 2 lifts end 2; end 3 is never lifted.
+    assert_eq!(got, vec![red, blue, blue, blue, red, blue]);
+}
+
+#[test]
+fn malformed_wif_files_fail_with_file_and_line() {
+    let mut files: Vec<_> = std::fs::read_dir("tests/bad_scenes/wif")
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "wif"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 10, "the corpus lost files: {files:?}");
+    let out_dir = tempfile::tempdir().unwrap();
+    let out = out_dir.path().join("keep.png");
+    let mut failures = Vec::new();
+    for f in &files {
+        std::fs::write(&out, b"previous image").unwrap();
+        let text = std::fs::read_to_string(f).unwrap();
+        let expect = text
+            .lines()
+            .next()
+            .and_then(|l| l.strip_prefix("; expect:"))
+            .unwrap_or_else(|| panic!("{}: no ; expect: line", f.display()))
+            .trim()
+            .to_string();
+        let res = Command::new(env!("CARGO_BIN_EXE_lustre"))
+            .args(["draft", f.to_str().unwrap(), "-o", out.to_str().unwrap()])
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&res.stderr);
+        let want = format!("{}:{expect}", f.display());
+        if res.status.code() != Some(1) || !stderr.contains(&want) || stderr.contains("panick") {
+            failures.push(format!(
+                "{}: exit {:?}, wanted {want:?} in {stderr}",
+                f.display(),
+                res.status.code()
+            ));
+        }
+        if std::fs::read(&out).unwrap() != b"previous image" {
+            failures.push(format!("{}: the output was touched", f.display()));
+        }
+    }
+    assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+}
+
+#[test]
+fn a_scene_depends_on_its_wif_file_and_rebuilds_when_it_changes() {
+    use lustre::load::{load_with, reuse::Reuse, LoadOptions};
+    let dir = tempfile::tempdir().unwrap();
+    let wif = write(dir.path(), "cloth.wif", TWILL_WIF);
+    let scene = write(
+        dir.path(),
+        "s.lua",
+        "return { film = { width = 8, height = 8, spp = 1 }, camera = { origin = {0, 0, 3} },\n\
+         lights = { { type = 'point', position = {0, 0, 3}, intensity = {5, 5, 5} } },\n\
+         materials = { m = { type = 'phong_aniso', nu = 100, nv = 4 } },\n\
+         shapes = { { type = 'rectangle', material = 'm', frame_map = { type = 'weave', draft = 'cloth.wif' } } } }",
+    );
+    let reuse = Reuse::new();
+    let opts = LoadOptions::default();
+    let l = load_with(&scene, &opts, &reuse).unwrap();
+    let canon = |p: &Path| p.canonicalize().unwrap();
+    assert!(
+        l.dependencies.iter().any(|d| canon(d) == canon(&wif)),
+        "{:?}",
+        l.dependencies
+    );
+    let l = load_with(&scene, &opts, &reuse).unwrap();
+    assert!(
+        l.rebuild.rebuilt.iter().all(|p| p.kind != "map"),
+        "{:?}",
+        l.rebuild.rebuilt
+    );
+    std::fs::write(&wif, TWILL_WIF.replace("1=1,2\n2=2,3", "1=1\n2=2")).unwrap();
+    let l = load_with(&scene, &opts, &reuse).unwrap();
+    assert!(
+        l.rebuild.rebuilt.iter().any(|p| p.kind == "map"),
+        "{:?}",
+        l.rebuild.rebuilt
+    );
+}
