@@ -141,6 +141,21 @@
 ---@field mode? "bake"|"exact" sample once at load into a texture, or call Lua at every shading point (default "bake")
 ---@field resolution? integer texels per side when baked; in [1, 16384] (default 512)
 
+---A weaving draft: threading with a tie-up and treadling, or with a liftplan.
+---@class lustre.WeaveDraft
+---@field threading (integer|integer[])[] per warp end, its shaft, a list of shafts or 0 (on no shaft)
+---@field tieup? integer[][] per treadle, the shafts it moves (with treadling)
+---@field treadling? (integer|integer[])[] per pick, its treadle, a list of treadles or 0 (with tieup)
+---@field liftplan? integer[][] per pick, the shafts moved (instead of tieup and treadling)
+---@field shed? "rising"|"sinking" whether the moved shafts rise or sink (default "rising")
+---@field warp? lustre.WeaveYarns the warp's yarns
+---@field weft? lustre.WeaveYarns the weft's yarns
+
+---Yarn spacing and thickness, one number for all threads or one per thread.
+---@class lustre.WeaveYarns
+---@field spacing? number|number[] centre-to-centre distance of the threads (cell sizes); none: equal cells; > 0
+---@field thickness? number|number[] yarn width in the spacing's unit (width = thickness / spacing); none: the map's width; > 0
+
 ---A color map written in Lua, with its options (a bare function takes the defaults).
 ---@class lustre.LuaColorMap
 ---@field fn lustre.ColorFunction the color at (u, v): r, g, b, a table {r, g, b} or one grey number
@@ -305,14 +320,15 @@
 ---@field angle? number|lustre.AngleFunction|lustre.LuaAngle|lustre.ColorParam rotation of the tangent towards the binormal, in degrees (a color map: red × scale); components ≥ 0 (default 0)
 ---@field scale? number degrees per unit of a color map's red channel (default 360)
 
----Frame map `weave`: woven threads: warp/weft pattern with bulging threads that cross over and under.
+---Frame map `weave`: woven threads: a warp/weft pattern or weaving draft (WIF or Lua), threads that bulge and cross over and under.
 ---@class lustre.frame_map.weave
 ---@field type "weave" which plugin
 ---@field mode? "exact"|"bake" evaluate at every shading point, or sample once at load into a texture (default "bake" for Lua functions, "exact" for built-in maps)
 ---@field resolution? integer texels per side when the map is baked; in [1, 16384] (default 512)
 ---@field pattern? "plain"|"twill"|"satin"|integer[][] which thread lies on top, cell by cell: a named pattern or rows of 0/1 (1 = warp) (default "plain")
----@field tiles? number|number[] pattern repeats per unit of u and v; > 0 (default {8, 8})
----@field width? number thread width as a fraction of a cell; in [0.001, 1] (default 0.85)
+---@field draft? string|lustre.WeaveDraft a weaving draft instead of a pattern: a WIF file or a draft table
+---@field tiles? number|number[] pattern repeats per unit of u (a number: v follows, keeping the cells' shape) or {u, v}; > 0 (default 8)
+---@field width? number thread width as a fraction of its cell; in [0.001, 1] (default 0.85, or the draft's thickness / spacing)
 ---@field bulge? number normal tilt in degrees at a thread's edge (its roundness); in [0, 89] (default 35)
 ---@field crossing? number tilt in degrees of a thread where it dives under; in [0, 60] (default 12)
 

@@ -1,14 +1,16 @@
--- Step 3: a plain weave in Lua. The cloth's (u, v) square is cut into tiles × tiles cells; in each
--- cell one thread lies on top: the weft (running along u) where column + row is even, the warp
--- (along v) elsewhere. The map gives that thread's direction as the tangent and tilts the normal
+-- Step 3: a plain weave in Lua. As in the built-in weave map, `tiles` counts repeats of the
+-- pattern per unit of u and v; a plain weave repeats every 2 × 2 cells, so the cloth's (u, v)
+-- square is cut into 2·tiles × 2·tiles cells. In each cell one thread lies on top: the weft
+-- (running along u) where column + row is even, the warp (along v) elsewhere. The map gives that thread's direction as the tangent and tilts the normal
 -- across it, so the thread looks round.
 local stage = require "stage"
 
-local tiles, bulge = 16, math.rad(40)
+local tiles, bulge = 8, math.rad(40)
+local cells = 2 * tiles                         -- cells per unit of u and v
 
 local function weave(u, v)
-  local i, j = math.floor(u * tiles), math.floor(v * tiles)
-  local x, y = u * tiles - i, v * tiles - j     -- where in the cell, 0 to 1
+  local i, j = math.floor(u * cells), math.floor(v * cells)
+  local x, y = u * cells - i, v * cells - j     -- where in the cell, 0 to 1
   if (i + j) % 2 == 0 then                      -- weft: along u, round across v
     local a = (2 * y - 1) * bulge
     return 1, 0, 0, 0, math.sin(a), math.cos(a)

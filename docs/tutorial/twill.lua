@@ -3,7 +3,7 @@
 --- columns, one column further in each row, so the floats step diagonally. The thread on top is
 --- round across (the normal tilts by up to `bulge`) and rises over the cell and dives at its ends
 --- (the tangent and the normal tilt by up to `dive` along it).
-local M = { tiles = 20, bulge = math.rad(40), dive = math.rad(14) }
+local M = { tiles = 5, bulge = math.rad(40), dive = math.rad(14) }   -- tiles: pattern repeats per unit
 
 --- n-harness twill with floats of k: warp on top where (column − row) mod n < k.
 function M.pattern(n, k)
@@ -19,8 +19,9 @@ local pattern, n = M.pattern(4, 2), 4
 
 --- The frame map: tangent and normal in the plain frame.
 function M.map(u, v)
-  local i, j = math.floor(u * M.tiles), math.floor(v * M.tiles)
-  local x, y = u * M.tiles - i, v * M.tiles - j
+  local cells = M.tiles * n                  -- as the built-in map: tiles counts repeats
+  local i, j = math.floor(u * cells), math.floor(v * cells)
+  local x, y = u * cells - i, v * cells - j
   local warp = pattern[j % n][i % n]
   local along, across = x, y                 -- the weft runs along u
   if warp then along, across = y, x end      -- the warp along v

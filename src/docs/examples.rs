@@ -44,7 +44,7 @@ end
 /// A scene that runs a documented example: `context` says what the code is (see the intro of
 /// `docs/lua-api.md`): a whole scene (`scene`), a plugin or table expression (`material`,
 /// `shape`, `light`, `integrator`, `frame_map`, `color_map`, `microsurface`, `film`, `camera`,
-/// `to_world`, `angle`, `scene_table`), or assignments to fields (`fields shape`,
+/// `to_world`, `angle`, `weave_draft`, `weave_yarns`, `scene_table`), or assignments to fields (`fields shape`,
 /// `fields materials`, `fields material TYPE`), each assignment tried on its own shape.
 pub fn example_scene(context: &str, code: &str) -> Result<String> {
     let expr = |code: &str| format!("local __ex = {code}\n");
@@ -70,6 +70,20 @@ pub fn example_scene(context: &str, code: &str) -> Result<String> {
                 "",
                 &format!(
                     "{{ {SPHERE}, material = \"silk\", frame_map = {{ type = \"rotate\", angle = __ex }} }},"
+                ),
+                "",
+            ),
+        ["weave_draft"] => expr(code)
+            + &base_scene(
+                "",
+                &format!("{{ {SPHERE}, material = \"silk\", frame_map = {{ type = \"weave\", draft = __ex }} }},"),
+                "",
+            ),
+        ["weave_yarns"] => expr(code)
+            + &base_scene(
+                "",
+                &format!(
+                    "{{ {SPHERE}, material = \"silk\", frame_map = {{ type = \"weave\", draft = {{ threading = {{1, 2, 3}}, liftplan = {{{{1}}, {{2}}, {{3}}}}, warp = __ex }} }} }},"
                 ),
                 "",
             ),

@@ -131,6 +131,8 @@ pub(super) fn table_context(s: &Schema) -> &'static str {
         "lua_angle" => "angle",
         "lua_color_map" => "color_map",
         "lua_microsurface" => "microsurface",
+        "weave_draft" => "weave_draft",
+        "weave_yarns" => "weave_yarns",
         _ => "none",
     }
 }

@@ -282,15 +282,11 @@ fn tiles_mean_repeats_and_cells_stay_square() {
         .eval()
         .unwrap();
     let f: mlua::Function = t.get("fn").unwrap();
-    for j in 0..8 {
-        for i in 0..8 {
+    for (j, row) in got.iter().enumerate() {
+        for (i, &cell) in row.iter().enumerate() {
             let uv = Vec2::new((i as f32 + 0.5) / 8.0, (j as f32 + 0.5) / 8.0);
             let (lt, _) = lua::call(&sb, &f, uv, Vec3::ZERO, false).unwrap().unwrap();
-            assert_eq!(
-                u8::from(lt.y.abs() > 0.99),
-                got[j][i],
-                "lua at cell ({i}, {j})"
-            );
+            assert_eq!(u8::from(lt.y.abs() > 0.99), cell, "lua at cell ({i}, {j})");
         }
     }
 }
