@@ -281,24 +281,7 @@ fn add_lights(
                 position,
                 intensity,
             },
-            LightDesc::Spot {
-                position,
-                to_local,
-                intensity,
-                cone,
-            } => Light::Spot {
-                position,
-                to_local,
-                intensity,
-                cone,
-            },
-            LightDesc::Directional {
-                direction,
-                irradiance,
-            } => Light::Directional {
-                direction,
-                irradiance,
-            },
+            LightDesc::Ready(light) => light,
             LightDesc::Constant { .. } | LightDesc::Envmap(_) => {
                 if lights.environment.is_some() {
                     return Err(lp.error_at(

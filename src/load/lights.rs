@@ -22,7 +22,7 @@ use super::shapes::{ShapeDesc, SHAPES};
 use crate::film::output;
 use crate::geometry::transform::Transform;
 use crate::light::envmap::Envmap;
-use crate::light::Cone;
+use crate::light::{Cone, Light};
 use crate::math::{Rgb, Vec3};
 use crate::params::value::Value;
 use crate::params::Params;
@@ -55,24 +55,8 @@ pub enum LightDesc {
     },
     /// An environment map.
     Envmap(Arc<Envmap>),
-    /// A spot light.
-    Spot {
-        /// Position.
-        position: Vec3,
-        /// World → the light's frame (axis +z).
-        to_local: glam::Mat3,
-        /// W/sr on the axis.
-        intensity: Rgb,
-        /// The falloff.
-        cone: Cone,
-    },
-    /// A directional light.
-    Directional {
-        /// Unit direction of travel.
-        direction: Vec3,
-        /// W/m².
-        irradiance: Rgb,
-    },
+    /// A light complete as read (spot, directional): nothing to place in the scene.
+    Ready(Light),
 }
 
 const RADIANCE: Param = Param::new(
@@ -274,12 +258,12 @@ fn spot(p: &mut Params) -> Result<LightDesc> {
         return Err(p.error_at("to_world", "the light's frame is degenerate"));
     };
     let to_world = glam::Mat3::from_cols(x, z.cross(x), z);
-    Ok(LightDesc::Spot {
+    Ok(LightDesc::Ready(Light::Spot {
         position: Vec3::from(m.translation),
         to_local: to_world.transpose(),
         intensity,
         cone: Cone::new(cutoff, beam),
-    })
+    }))
 }
 
 fn directional(p: &mut Params) -> Result<LightDesc> {
@@ -287,10 +271,10 @@ fn directional(p: &mut Params) -> Result<LightDesc> {
     let direction = d
         .try_normalize()
         .ok_or_else(|| p.error_at("direction", "the direction is zero"))?;
-    Ok(LightDesc::Directional {
+    Ok(LightDesc::Ready(Light::Directional {
         direction,
         irradiance: p.color("irradiance")?,
-    })
+    }))
 }
 
 fn envmap(p: &mut Params) -> Result<LightDesc> {
