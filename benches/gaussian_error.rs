@@ -109,28 +109,9 @@ fn full_series(wi: DVec3, wo: DVec3, lambda: f64) -> f64 {
     PI * t * t * f3 * f3 * sum * c1 / (lambda * lambda * c2)
 }
 
-/// 3000 direction pairs near the mirror direction: θi ≤ 60°, h from D(h) cos θh, θo ≤ 70°.
+/// 3000 direction pairs near the mirror direction (`brdf::check::beckmann_mirror_pairs`).
 fn pairs() -> Vec<(DVec3, DVec3)> {
-    let m = 2.0 * SIGMA / CORRELATION;
-    let mut rng = lustre::brdf::check::Pcg32::new(2024, 14);
-    let mut out = Vec::new();
-    let cos_o = 70f64.to_radians().cos();
-    while out.len() < 3000 {
-        let ci = 1.0 - rng.next_f64() * (1.0 - 60f64.to_radians().cos());
-        let pi = 2.0 * PI * rng.next_f64();
-        let si = (1.0 - ci * ci).sqrt();
-        let wi = DVec3::new(si * pi.cos(), si * pi.sin(), ci);
-        let t2 = -m * m * (1.0 - rng.next_f64()).ln();
-        let ph = 2.0 * PI * rng.next_f64();
-        let ch = 1.0 / (1.0 + t2).sqrt();
-        let sh = (1.0 - ch * ch).sqrt();
-        let h = DVec3::new(sh * ph.cos(), sh * ph.sin(), ch);
-        let wo = 2.0 * wi.dot(h) * h - wi;
-        if wo.z >= cos_o {
-            out.push((wi, wo));
-        }
-    }
-    out
+    lustre::brdf::check::beckmann_mirror_pairs(2.0 * SIGMA / CORRELATION, 3000)
 }
 
 fn surfaces(c: &Config) -> Vec<HeightField> {

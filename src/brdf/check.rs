@@ -113,6 +113,32 @@ pub fn direction(theta_deg: f64, phi_deg: f64) -> Vec3 {
     )
 }
 
+/// `n` direction pairs around the mirror direction of a Beckmann surface of slope `m`: θi ≤ 60°
+/// uniform in cos θi, the half vector from D(h) cos θh, θo ≤ 70° (a fixed seed: the same pairs
+/// every call), for comparing a rough material against its microfacet limit.
+pub fn beckmann_mirror_pairs(m: f64, n: usize) -> Vec<(glam::DVec3, glam::DVec3)> {
+    use glam::DVec3;
+    let mut rng = Pcg32::new(2024, 14);
+    let cos_o = 70f64.to_radians().cos();
+    let mut out = Vec::with_capacity(n);
+    while out.len() < n {
+        let ci = 1.0 - rng.next_f64() * (1.0 - 60f64.to_radians().cos());
+        let pi = 2.0 * PI * rng.next_f64();
+        let si = (1.0 - ci * ci).sqrt();
+        let wi = DVec3::new(si * pi.cos(), si * pi.sin(), ci);
+        let t2 = -m * m * (1.0 - rng.next_f64()).ln();
+        let ph = 2.0 * PI * rng.next_f64();
+        let ch = 1.0 / (1.0 + t2).sqrt();
+        let sh = (1.0 - ch * ch).sqrt();
+        let h = DVec3::new(sh * ph.cos(), sh * ph.sin(), ch);
+        let wo = 2.0 * wi.dot(h) * h - wi;
+        if wo.z >= cos_o {
+            out.push((wi, wo));
+        }
+    }
+    out
+}
+
 /// The Šidák-corrected significance level for `tests` independent tests at overall level `alpha`.
 pub fn sidak_threshold(alpha: f64, tests: usize) -> f64 {
     -((-alpha).ln_1p() / tests.max(1) as f64).exp_m1()

@@ -252,12 +252,12 @@ fn spot(p: &mut Params) -> Result<LightDesc> {
     };
     // The frame: the axis is local +z, whatever scale to_world has.
     let axes = glam::Mat3::from(m.matrix3);
-    let z = axes.z_axis.try_normalize();
-    let x = z.and_then(|z| (axes.x_axis - z * z.dot(axes.x_axis)).try_normalize());
-    let (Some(z), Some(x)) = (z, x) else {
-        return Err(p.error_at("to_world", "the light's frame is degenerate"));
-    };
-    let to_world = glam::Mat3::from_cols(x, z.cross(x), z);
+    let frame = axes
+        .z_axis
+        .try_normalize()
+        .and_then(|z| crate::math::Frame::from_tangent_normal(axes.x_axis, z))
+        .ok_or_else(|| p.error_at("to_world", "the light's frame is degenerate"))?;
+    let to_world = glam::Mat3::from_cols(frame.t, frame.b, frame.n);
     Ok(LightDesc::Ready(Light::Spot {
         position: Vec3::from(m.translation),
         to_local: to_world.transpose(),
@@ -282,11 +282,9 @@ fn envmap(p: &mut Params) -> Result<LightDesc> {
     let path = p.file_path("file")?;
     let t = Transform::from_params(p, "to_world")?;
     let m = glam::Mat3::from(t.m.matrix3);
-    let c = [m.x_axis, m.y_axis, m.z_axis];
-    let orthonormal = c.iter().all(|a| (a.length() - 1.0).abs() < 1e-4)
-        && c[0].dot(c[1]).abs() < 1e-4
-        && c[0].dot(c[2]).abs() < 1e-4
-        && c[1].dot(c[2]).abs() < 1e-4
+    let orthonormal = t
+        .similarity_scale(1e-4)
+        .is_some_and(|s| (s - 1.0).abs() < 1e-4)
         && m.determinant() > 0.0;
     if !orthonormal {
         return Err(p.error_at(

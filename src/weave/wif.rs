@@ -476,15 +476,8 @@ impl Reader<'_> {
         let mut given: Vec<Option<f64>> = vec![None; n];
         if let Some(rows) = rows {
             let section = format!("{side} {key}");
-            let count = head.and_then(|h| h.get("THREADS")).map(|l| (n, l.line));
             for l in &rows.lines {
-                let k = self.index(
-                    l,
-                    &section,
-                    "thread",
-                    count.or(Some((n, 0))),
-                    &format!("[{side}] Threads"),
-                )?;
+                let k = self.thread_index(l, &section, side, head, n)?;
                 given[k] = Some(self.positive(l, &format!("[{section}] {}", k + 1))?);
             }
         }
@@ -503,6 +496,26 @@ impl Reader<'_> {
         ))
     }
 
+    /// The 0-based thread of a `[WARP …]` / `[WEFT …]` per-thread line, checked against the
+    /// side's `n` threads (the line of its `Threads` key, when given, for the message).
+    fn thread_index(
+        &self,
+        l: &Line,
+        section: &str,
+        side: &str,
+        head: Option<&Section>,
+        n: usize,
+    ) -> Result<usize> {
+        let count = head.and_then(|h| h.get("THREADS")).map(|t| (n, t.line));
+        self.index(
+            l,
+            section,
+            "thread",
+            count.or(Some((n, 0))),
+            &format!("[{side}] Threads"),
+        )
+    }
+
     /// The warp's or weft's yarns: colours, spacing and thickness of `n` threads.
     fn yarns(&self, side: &str, n: usize) -> Result<Yarns> {
         let table = self.color_table()?;
@@ -514,15 +527,8 @@ impl Reader<'_> {
         let mut colors = vec![default; n];
         let section = format!("{side} COLORS");
         if let Some(s) = self.section(&section) {
-            let count = head.and_then(|h| h.get("THREADS")).map(|l| (n, l.line));
             for l in &s.lines {
-                let k = self.index(
-                    l,
-                    &section,
-                    "thread",
-                    count.or(Some((n, 0))),
-                    &format!("[{side}] Threads"),
-                )?;
+                let k = self.thread_index(l, &section, side, head, n)?;
                 colors[k] = Some(self.color_ref(l, &table)?);
             }
         }

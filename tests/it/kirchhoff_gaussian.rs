@@ -236,23 +236,7 @@ fn a_rough_gaussian_material_is_within_5_percent_of_the_rough_limit_at_the_defau
   shapes = { { type = "sphere", material = "g" } },
 }"#,
     );
-    let mut rng = lustre::brdf::check::Pcg32::new(2024, 14);
-    let mut pairs = Vec::new();
-    while pairs.len() < 3000 {
-        let ci = 1.0 - rng.next_f64() * (1.0 - 60f64.to_radians().cos());
-        let pi = 2.0 * PI * rng.next_f64();
-        let si = (1.0 - ci * ci).sqrt();
-        let wi = DVec3::new(si * pi.cos(), si * pi.sin(), ci);
-        let t2 = -m * m * (1.0 - rng.next_f64()).ln();
-        let ph = 2.0 * PI * rng.next_f64();
-        let ch = 1.0 / (1.0 + t2).sqrt();
-        let sh = (1.0 - ch * ch).sqrt();
-        let h = DVec3::new(sh * ph.cos(), sh * ph.sin(), ch);
-        let wo = 2.0 * wi.dot(h) * h - wi;
-        if wo.z >= 70f64.to_radians().cos() {
-            pairs.push((wi, wo));
-        }
-    }
+    let pairs = lustre::brdf::check::beckmann_mirror_pairs(m, 3000);
     let input: String = pairs
         .iter()
         .map(|(a, b)| {
