@@ -38,6 +38,7 @@
 ---| lustre.material.kirchhoff
 ---| lustre.material.tabulated
 ---| lustre.material.measured
+---| lustre.material.yarns
 
 ---Any shape plugin table.
 ---@alias lustre.Shape
@@ -70,6 +71,7 @@
 ---| lustre.color_map.checker
 ---| lustre.color_map.stripes
 ---| lustre.color_map.image
+---| lustre.color_map.yarn
 
 ---Any microsurface plugin table.
 ---@alias lustre.MicrosurfacePlugin
@@ -231,6 +233,17 @@
 ---@field type "measured" which plugin
 ---@field filename string the RGL material file (.bsdf, RGB or spectral)
 
+---Material `yarns`: a material for the warp, one for the weft and one for the gaps, by the yarn on top of a weave.
+---@class lustre.material.yarns
+---@field type "yarns" which plugin
+---@field warp string|lustre.Material the warp ends' material (a name or a table)
+---@field weft string|lustre.Material the picks' material (a name or a table)
+---@field gap? string|lustre.Material what shows between the yarns; none: the weft's material
+---@field pattern? "plain"|"twill"|"satin"|integer[][] which thread lies on top, cell by cell: a named pattern or rows of 0/1 (1 = warp) (default "plain")
+---@field draft? string|lustre.WeaveDraft a weaving draft instead of a pattern: a WIF file or a draft table
+---@field tiles? number|number[] pattern repeats per unit of u (a number: v follows, keeping the cells' shape) or {u, v}; > 0 (default 8)
+---@field width? number thread width as a fraction of its cell; in [0.001, 1] (default 0.85, or the draft's thickness / spacing)
+
 ---Shape `sphere`: analytic sphere (pole +z).
 ---@class lustre.shape.sphere: lustre.ShapeKeys
 ---@field type "sphere" which plugin
@@ -355,6 +368,17 @@
 ---@field scale? number|number[] repetitions per unit of u and v; in (0, 1000000000] (default 1)
 ---@field wrap? "repeat"|"clamp" what lies outside [0, 1]² (default "repeat")
 ---@field filter? "bilinear"|"nearest" how texels are interpolated (default "bilinear")
+
+---Color map `yarn`: the colour of the yarn on top under a weave: per warp end, per pick, and in the gaps.
+---@class lustre.color_map.yarn
+---@field type "yarn" which plugin
+---@field pattern? "plain"|"twill"|"satin"|integer[][] which thread lies on top, cell by cell: a named pattern or rows of 0/1 (1 = warp) (default "plain")
+---@field draft? string|lustre.WeaveDraft a weaving draft instead of a pattern: a WIF file or a draft table
+---@field tiles? number|number[] pattern repeats per unit of u (a number: v follows, keeping the cells' shape) or {u, v}; > 0 (default 8)
+---@field width? number thread width as a fraction of its cell; in [0.001, 1] (default 0.85, or the draft's thickness / spacing)
+---@field warp? lustre.Color|lustre.Color[] colour of each warp end (a list repeats); none: the draft's, else black; components in [0, 1]
+---@field weft? lustre.Color|lustre.Color[] colour of each pick (a list repeats); none: the draft's, else white; components in [0, 1]
+---@field gap? lustre.Color colour between the yarns; none: the pick's; components in [0, 1]
 
 ---Microsurface `flat`: a perfectly flat patch.
 ---@class lustre.microsurface.flat

@@ -15,6 +15,7 @@ pub mod mirror;
 pub mod phong_aniso;
 pub mod table;
 pub mod tabulated;
+pub mod yarns;
 
 use crate::math::{Rgb, Vec2, Vec3};
 use crate::params::{Kind, Registry};
@@ -92,6 +93,7 @@ pub static BRDFS: Registry<BrdfRef> = Registry {
         kirchhoff::ENTRY,
         tabulated::ENTRY,
         measured::ENTRY,
+        yarns::ENTRY,
     ],
 };
 

@@ -21,8 +21,8 @@ pub fn tables() -> Vec<&'static Schema> {
         &crate::geometry::transform::LOOK_AT,
         &crate::framemap::lua::TABLE,
         &crate::framemap::rotate::ANGLE_TABLE,
-        &crate::framemap::draft::DRAFT,
-        &crate::framemap::draft::YARNS,
+        &crate::weave::table::DRAFT,
+        &crate::weave::table::YARNS,
         &crate::texture::lua::TABLE,
         &crate::microsurface::lua::TABLE,
     ]

@@ -12,7 +12,6 @@
 //! - `resolution` (integer in [1, 16384], default 512): texels per side of the bake.
 
 pub mod baked;
-pub mod draft;
 pub mod lua;
 pub mod rotate;
 pub mod stripes;

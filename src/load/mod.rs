@@ -9,6 +9,7 @@ mod materials;
 pub mod reuse;
 pub mod shading;
 pub mod shapes;
+pub mod yarns;
 
 use crate::scene::Scene;
 
@@ -173,6 +174,7 @@ pub fn load_with(path: &Path, opts: &LoadOptions, reuse: &Reuse) -> Result<Loade
         crate::params::overrides::apply(&mut root, o, &sandbox)
             .map_err(|e| anyhow!("--set {o}: {e}"))?;
     }
+    yarns::bind(&mut root, &file)?;
     let mut dependencies = sandbox.dependencies();
     if !dependencies.iter().any(|d| d == path) {
         dependencies.insert(0, path.to_path_buf());

@@ -17,6 +17,7 @@ pub mod lua;
 pub mod pattern;
 pub mod stripes;
 pub mod texels;
+pub mod yarn;
 
 use crate::math::{Rgb, Vec2};
 use crate::params::value::Value;
@@ -90,7 +91,7 @@ impl std::fmt::Debug for Texture {
 pub static COLOR_MAPS: Registry<ColorMapRef> = Registry {
     kind: Kind::ColorMap,
     common: &[],
-    entries: &[checker::ENTRY, stripes::ENTRY, image::ENTRY],
+    entries: &[checker::ENTRY, stripes::ENTRY, image::ENTRY, yarn::ENTRY],
 };
 
 /// Reading a color parameter that may also be a color map, as a method of the bag.

@@ -146,6 +146,34 @@ impl Cloth {
         )
     }
 
+    /// What is seen at (u, v) for `tiles` repeats per unit: the warp where the cell has it on
+    /// top and the point is on its yarn, or the weft, or the other yarn through a gap, or a gap.
+    #[inline]
+    pub fn spot(&self, u: f32, v: f32, tiles: (f32, f32)) -> Spot {
+        let (end, pick, su, sv) = self.cell(u, v, tiles);
+        let warp_on_top = self.drawdown.up(end, pick);
+        let xw = (su - 0.5) * 2.0 / self.warp.widths[end];
+        let xf = (sv - 0.5) * 2.0 / self.weft.widths[pick];
+        let seen = match (warp_on_top, xw.abs() <= 1.0, xf.abs() <= 1.0) {
+            (true, true, _) => Seen::Warp { over: true },
+            (false, _, true) => Seen::Weft { over: true },
+            (true, false, true) => Seen::Weft { over: false },
+            (false, true, false) => Seen::Warp { over: false },
+            _ => Seen::Gap {
+                warp_cell: warp_on_top,
+            },
+        };
+        Spot {
+            end,
+            pick,
+            seen,
+            xw,
+            xf,
+            su,
+            sv,
+        }
+    }
+
     /// The cell at (u, v) for `tiles` repeats per unit: (end, pick, where in the cell across u,
     /// where across v), each position in [0, 1].
     #[inline]
@@ -153,6 +181,75 @@ impl Cloth {
         let (i, su) = self.warp.locate(u * tiles.0);
         let (j, sv) = self.weft.locate(v * tiles.1);
         (i, j, su, sv)
+    }
+}
+
+/// The yarn seen at a point of the cloth.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Yarn {
+    /// Warp end i (0-based).
+    Warp(usize),
+    /// Pick j (0-based).
+    Weft(usize),
+    /// Neither, in the cell of end `end` and pick `pick`: a gap between the yarns.
+    Gap {
+        /// The cell's end.
+        end: usize,
+        /// The cell's pick.
+        pick: usize,
+    },
+}
+
+/// Which thread is seen at a point and how it lies there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Seen {
+    /// The warp, over the weft (rising) or in a gap of the weft (dipping).
+    Warp {
+        /// Whether it lies over the crossing weft.
+        over: bool,
+    },
+    /// The weft, over the warp or in a gap of the warp.
+    Weft {
+        /// Whether it lies over the crossing warp.
+        over: bool,
+    },
+    /// A gap between both yarns.
+    Gap {
+        /// Whether the cell has the warp on top.
+        warp_cell: bool,
+    },
+}
+
+/// What lies at a point: the cell, the thread seen and the thread coordinates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Spot {
+    /// The cell's warp end.
+    pub end: usize,
+    /// The cell's pick.
+    pub pick: usize,
+    /// What is seen.
+    pub seen: Seen,
+    /// Across-coordinate of the warp yarn (across u): [-1, 1] on the yarn.
+    pub xw: f32,
+    /// Across-coordinate of the weft yarn (across v): [-1, 1] on the yarn.
+    pub xf: f32,
+    /// Where in the cell across u, in [0, 1].
+    pub su: f32,
+    /// Where in the cell across v, in [0, 1].
+    pub sv: f32,
+}
+
+impl Spot {
+    /// The yarn seen.
+    pub fn yarn(&self) -> Yarn {
+        match self.seen {
+            Seen::Warp { .. } => Yarn::Warp(self.end),
+            Seen::Weft { .. } => Yarn::Weft(self.pick),
+            Seen::Gap { .. } => Yarn::Gap {
+                end: self.end,
+                pick: self.pick,
+            },
+        }
     }
 }
 

@@ -397,3 +397,134 @@ fn a_scene_depends_on_its_wif_file_and_rebuilds_when_it_changes() {
         l.rebuild.rebuilt
     );
 }
+
+/// A one-shape scene: a rectangle with `material` and `frame_map`, under `materials`.
+fn cloth_scene(dir: &Path, materials: &str, material: &str, frame_map: &str) -> std::path::PathBuf {
+    write(
+        dir,
+        "yarns.lua",
+        &format!(
+            "return {{ film = {{ width = 8, height = 8, spp = 1 }}, camera = {{ origin = {{0, 0, 3}} }},\n\
+             lights = {{ {{ type = 'point', position = {{0, 0, 3}}, intensity = {{5, 5, 5}} }} }},\n\
+             materials = {{ {materials} }},\n\
+             shapes = {{ {{ type = 'rectangle', material = {material}, frame_map = {frame_map} }} }} }}"
+        ),
+    )
+}
+
+/// The shape's albedo at the centre of cell (end i, pick j) of an `ends` × `picks` repeat over
+/// the unit square, and at a cell corner (a gap between the yarns).
+fn albedos(l: &lustre::load::Loaded, ends: usize, picks: usize) -> (Vec<Vec<[f32; 3]>>, [f32; 3]) {
+    let m = &l.scene.materials[l.scene.shape_material[0] as usize];
+    let at = |u: f32, v: f32| m.albedo(Vec2::new(u, v)).to_array();
+    let cells = (0..picks)
+        .map(|j| {
+            (0..ends)
+                .map(|i| {
+                    at(
+                        (i as f32 + 0.5) / ends as f32,
+                        (j as f32 + 0.5) / picks as f32,
+                    )
+                })
+                .collect()
+        })
+        .collect();
+    (cells, at(0.01 / ends as f32, 0.01 / picks as f32))
+}
+
+const SILK: [f32; 3] = [0.6, 0.1, 0.1];
+const WOOL: [f32; 3] = [0.1, 0.1, 0.5];
+const GAP: [f32; 3] = [0.02, 0.02, 0.02];
+
+#[test]
+fn the_yarns_material_and_the_yarn_map_pick_the_yarn_on_top_of_the_shapes_weave() {
+    use lustre::load::{load, LoadOptions};
+    let dir = tempfile::tempdir().unwrap();
+    let mats = "silk = { type = 'lambert', reflectance = {0.6, 0.1, 0.1} },\n\
+                wool = { type = 'lambert', reflectance = {0.1, 0.1, 0.5} },\n\
+                dark = { type = 'lambert', reflectance = {0.02, 0.02, 0.02} },\n\
+                cloth = { type = 'yarns', warp = 'silk', weft = 'wool', gap = 'dark' },\n\
+                dyed = { type = 'lambert', reflectance = { type = 'yarn', warp = {0.6, 0.1, 0.1}, weft = {0.1, 0.1, 0.5} } }";
+    for c in cases() {
+        let want = rows(c.expect);
+        let (picks, ends) = (want.len(), want[0].len());
+        let expect = |cell: u8| if cell == 1 { SILK } else { WOOL };
+        // The material and the colour map follow the shape's own weave map: its draft and tiles
+        // are written once, on the frame map.
+        for (material, gap) in [("'cloth'", GAP), ("'dyed'", WOOL)] {
+            let fm = format!(
+                "{{ type = 'weave', draft = {{ {} }}, tiles = {{1, 1}}, width = 0.8 }}",
+                c.lua
+            );
+            let l = load(
+                &cloth_scene(dir.path(), mats, material, &fm),
+                &LoadOptions::default(),
+            )
+            .unwrap_or_else(|e| panic!("{}: {e:#}", c.name));
+            let (got, corner) = albedos(&l, ends, picks);
+            for (j, row) in want.iter().enumerate() {
+                for (i, &cell) in row.iter().enumerate() {
+                    assert_eq!(
+                        got[j][i],
+                        expect(cell),
+                        "{} {material}: cell ({i}, {j})",
+                        c.name
+                    );
+                }
+            }
+            assert_eq!(corner, gap, "{} {material}: the gap", c.name);
+        }
+    }
+    // A sweep of the frame map's tiles moves the yarns with it: with 2 repeats, cell (0, 0) of
+    // the unit square's 4 × 4 grid of the twill shows the same yarns as the drawdown's.
+    let fm = "{ type = 'weave', pattern = 'twill', tiles = {1, 1} }";
+    let scene = cloth_scene(dir.path(), mats, "'cloth'", fm);
+    let opts = LoadOptions {
+        overrides: vec!["shapes[1].frame_map.tiles={2, 2}".into()],
+        ..LoadOptions::default()
+    };
+    let l = load(&scene, &opts).unwrap();
+    let (got, _) = albedos(&l, 8, 8);
+    let twill: [[u8; 4]; 4] = [[1, 1, 0, 0], [0, 1, 1, 0], [0, 0, 1, 1], [1, 0, 0, 1]];
+    for (j, row) in got.iter().enumerate() {
+        for (i, a) in row.iter().enumerate() {
+            let want = if twill[j % 4][i % 4] == 1 { SILK } else { WOOL };
+            assert_eq!(*a, want, "tiles 2: cell ({i}, {j})");
+        }
+    }
+}
+
+#[test]
+fn the_yarn_map_takes_a_wif_files_colours_and_its_own_keys() {
+    use lustre::load::{load, LoadOptions};
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir_all(dir.path().join("drafts")).unwrap();
+    std::fs::copy(
+        "scenes/drafts/denim_3x1_twill.wif",
+        dir.path().join("drafts/denim.wif"),
+    )
+    .unwrap();
+    let srgb = |c: [f32; 3]| c.map(|x| lustre::film::output::srgb_decode(x / 255.0));
+    let (indigo, ecru) = (srgb([31.0, 45.0, 84.0]), srgb([228.0, 222.0, 204.0]));
+    // Its own weave keys (no frame map needed), the draft's colours.
+    let mats = "m = { type = 'lambert', reflectance = { type = 'yarn', draft = 'drafts/denim.wif', tiles = {1, 1} } }";
+    let l = load(
+        &cloth_scene(dir.path(), mats, "'m'", "nil"),
+        &LoadOptions::default(),
+    )
+    .unwrap();
+    let (got, _) = albedos(&l, 4, 4);
+    // 3/1 twill: pick 1 lifts ends 1-3, each pick steps the weft float one end to the right.
+    let denim: [[u8; 4]; 4] = [[1, 1, 1, 0], [0, 1, 1, 1], [1, 0, 1, 1], [1, 1, 0, 1]];
+    for (j, row) in got.iter().enumerate() {
+        for (i, a) in row.iter().enumerate() {
+            let want = if denim[j][i] == 1 { indigo } else { ecru };
+            for k in 0..3 {
+                assert!(
+                    (a[k] - want[k]).abs() < 1e-6,
+                    "cell ({i}, {j}): {a:?} vs {want:?}"
+                );
+            }
+        }
+    }
+}

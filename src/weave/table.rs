@@ -1,4 +1,4 @@
-//! The `draft` key of the `weave` frame map: a WIF file (relative to the scene's folder; a
+//! The `draft` weave key (of the `weave` frame map, the `yarn` color map, the `yarns` material): a WIF file (relative to the scene's folder; a
 //! dependency `lustre watch` re-renders on) or a draft written as a Lua table.
 //!
 //! Parameters of the table (shafts and treadles are 1-based, as in WIF):
@@ -11,10 +11,10 @@
 //!   number per thread (any unit, the same for both); spacing sets cell sizes, thickness over
 //!   spacing the yarn widths.
 
+use super::draft::{Draft, Lift, Number, Place, Yarns};
+use super::wif;
 use crate::params::value::Value;
 use crate::params::{Default, Param, Params, Range, Schema, Type};
-use crate::weave::draft::{Draft, Lift, Number, Place, Yarns};
-use crate::weave::wif;
 use anyhow::Result;
 
 const NUMBER: Type = Type::Integer(Range::NON_NEGATIVE);
