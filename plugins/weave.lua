@@ -16,6 +16,8 @@
 ---   width      (number in (0, 1], default 0.85 or thickness / spacing)  thread width in its cell
 ---   bulge      (degrees, default 35)                normal tilt at a thread's edge
 ---   crossing   (degrees, default 12)                tilt of a thread where it dives under
+---   twist      (degrees in [-60, 60], default 0)    fibre angle to the yarn's axis (+: Z twist)
+---   plies      (integer in [1, 8], default 1)       strands per yarn (2+: ridges at the twist)
 ---   mode       ("bake" | "exact", default "bake"), resolution (number, default 512)
 ---
 --- weave.draft(d) returns the drawdown of a draft as a pattern matrix (rows = picks, columns =
@@ -182,20 +184,39 @@ local function locate(a, x)
 end
 
 -- Tangent and normal of a thread running along (ax, ay, 0), across (cx, cy, 0), at
--- across-coordinate x in [-1, 1] and along-coordinate s in [0, 1].
-local function thread(ax, ay, cx, cy, x, s, over, sin_bulge, crossing)
-  local alpha = math.asin(clamp(x * sin_bulge, -1, 1))
-  local slope = math.cos(math.pi * s) * crossing
+-- across-coordinate x in [-1, 1], along-coordinate s in [0, 1] and a yarn widths along it; y
+-- holds the yarn's shape: sin_bulge, crossing, the twist's cos and sin (ct, st), plies.
+local function thread(ax, ay, cx, cy, x, s, a, over, y)
+  local alpha = math.asin(clamp(x * y.sin_bulge, -1, 1))
+  local slope = math.cos(math.pi * s) * y.crossing
   local beta = over and slope or -slope
   local sb, cb = math.sin(beta), math.cos(beta)
   local tx, ty, tz = ax * cb, ay * cb, sb
   local ux, uy, uz = cy * tz, -cx * tz, cx * ty - cy * tx -- across × t
   if uz < 0 then ux, uy, uz = -ux, -uy, -uz end
   local sa, ca = math.sin(alpha), math.cos(alpha)
-  return tx, ty, tz, cx * sa + ux * ca, cy * sa + uy * ca, uz * ca
+  local nx, ny, nz = cx * sa + ux * ca, cy * sa + uy * ca, uz * ca
+  local ct, st = y.ct, y.st
+  if st == 0 and y.plies < 2 then return tx, ty, tz, nx, ny, nz end
+  -- b = n × t, turned to the side of `across`; the fibres turn from t towards b by the twist.
+  local bx, by, bz = ny * tz - nz * ty, nz * tx - nx * tz, nx * ty - ny * tx
+  if bx * cx + by * cy < 0 then bx, by, bz = -bx, -by, -bz end
+  local fx, fy, fz = tx * ct + bx * st, ty * ct + by * st, tz * ct + bz * st
+  if y.plies < 2 then return fx, fy, fz, nx, ny, nz end
+  local ex, ey, ez = bx * ct - tx * st, by * ct - ty * st, bz * ct - tz * st
+  local c = y.plies * (0.5 * x - a * st / ct)
+  local g = math.asin(clamp((2 * (c - math.floor(c)) - 1) * y.sin_bulge, -1, 1))
+  local sg, cg = math.sin(g), math.cos(g)
+  return fx, fy, fz, nx * cg + ex * sg, ny * cg + ey * sg, nz * cg + ez * sg
 end
 
----@param opts? { pattern?: "plain"|"twill"|"satin"|integer[][], draft?: table, tiles?: number|number[], width?: number, bulge?: number, crossing?: number, mode?: "bake"|"exact", resolution?: integer }
+-- The yarn width of thread k of axis `a` in units of the surface parameter, for `tiles` repeats.
+local function yarn_width(a, k, tiles)
+  local cell = a.starts and (a.starts[k] - a.starts[k - 1]) * a.length or 1
+  return a.widths[k] * cell / (tiles * a.length)
+end
+
+---@param opts? { pattern?: "plain"|"twill"|"satin"|integer[][], draft?: table, tiles?: number|number[], width?: number, bulge?: number, crossing?: number, twist?: number, plies?: integer, mode?: "bake"|"exact", resolution?: integer }
 ---@return lustre.LuaFrameMap
 function M.map(opts)
   opts = opts or {}
@@ -216,18 +237,28 @@ function M.map(opts)
   end
   local tiles = opts.tiles or 8
   if type(tiles) == "number" then tiles = { tiles, tiles * warp.length / weft.length } end
-  local sin_bulge = math.sin(math.rad(opts.bulge or 35))
-  local crossing = math.rad(opts.crossing or 12)
+  local twist = math.rad(opts.twist or 0)
+  local y = {
+    sin_bulge = math.sin(math.rad(opts.bulge or 35)),
+    crossing = math.rad(opts.crossing or 12),
+    ct = math.cos(twist),
+    st = math.sin(twist),
+    plies = opts.plies or 1,
+  }
   local function fn(u, v)
     local i, su = locate(warp, u * tiles[1])
     local j, sv = locate(weft, v * tiles[2])
     local warp_on_top = pattern[j][i] == 1
     local xw, xf = (su - 0.5) * 2 / warp.widths[i], (sv - 0.5) * 2 / weft.widths[j]
     local in_warp, in_weft = math.abs(xw) <= 1, math.abs(xf) <= 1
-    if warp_on_top and in_warp then return thread(0, 1, 1, 0, xw, sv, true, sin_bulge, crossing) end
-    if not warp_on_top and in_weft then return thread(1, 0, 0, 1, xf, su, true, sin_bulge, crossing) end
-    if warp_on_top and in_weft then return thread(1, 0, 0, 1, xf, su, false, sin_bulge, crossing) end
-    if not warp_on_top and in_warp then return thread(0, 1, 1, 0, xw, sv, false, sin_bulge, crossing) end
+    if in_warp and (warp_on_top or not in_weft) then
+      local a = v / yarn_width(warp, i, tiles[1])
+      return thread(0, 1, 1, 0, xw, sv, a, warp_on_top, y)
+    end
+    if in_weft then
+      local a = u / yarn_width(weft, j, tiles[2])
+      return thread(1, 0, 0, 1, xf, su, a, not warp_on_top, y)
+    end
     if warp_on_top then return 0, 1, 0, 0, 0, 1 end -- a gap between threads
     return 1, 0, 0, 0, 0, 1
   end

@@ -344,6 +344,8 @@
 ---@field width? number thread width as a fraction of its cell; in [0.001, 1] (default 0.85, or the draft's thickness / spacing)
 ---@field bulge? number normal tilt in degrees at a thread's edge (its roundness); in [0, 89] (default 35)
 ---@field crossing? number tilt in degrees of a thread where it dives under; in [0, 60] (default 12)
+---@field twist? number angle in degrees of the surface fibres to the yarn's axis (positive: a Z twist); in [-60, 60] (default 0)
+---@field plies? integer strands per yarn: 2 or more show as round ridges inclined at the twist angle; in [1, 8] (default 1)
 
 ---Color map `checker`: a checkerboard of two colors over (u, v).
 ---@class lustre.color_map.checker
@@ -405,7 +407,7 @@
 ---@field resolution? integer samples per side of the patch; in [4, 16384] (default a spacing of λ/4 for the shortest wavelength)
 ---@field check_spacing? boolean reject a grid spacing coarser than λ/4 for the shortest wavelength (default true)
 ---@field sigma number σ, the rms height in µm; > 0
----@field correlation number T, the correlation length in µm; > 0
+---@field correlation number|number[] T, the correlation length in µm, or {along the tangent, across it} (grooves); > 0
 ---@field seed? integer which realization (the surface is a deterministic function of the seed); in [0, 9007199254740992] (default 1)
 
 ---Microsurface `fractal`: a random surface with a 1/f^α power spectrum.

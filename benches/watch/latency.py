@@ -37,17 +37,17 @@ def main():
 
     wait("done:", 900)
     edits = {
-        "camera": ("origin = {0, 2.2, 5.2}", ["origin = {0, 2.3, 5.2}", "origin = {0, 2.2, 5.2}"]),
-        "frame map": ('pattern = "twill", tiles = 40', ['pattern = "twill", tiles = 41', 'pattern = "twill", tiles = 40']),
+        "camera": ("origin = {0, 1.6, 4.2}", ["origin = {0, 1.7, 4.2}", "origin = {0, 1.6, 4.2}"]),
+        "frame map": ('pattern = "twill", tiles = 24', ['pattern = "twill", tiles = 25', 'pattern = "twill", tiles = 24']),
         # Two variants alternate: the whole material is still held from two reloads ago.
-        "microsurface (cached)": ("radius = 8, spacing = 8", ["radius = 8, spacing = 10", "radius = 8, spacing = 8"]),
+        "microsurface (cached)": ("correlation = {25, 2.5}", ["correlation = {25, 3.0}", "correlation = {25, 2.5}"]),
         # Three variants cycle: the material is rebuilt and its table comes from the table cache.
-        "microsurface (table cache)": ("radius = 8, spacing = 8", ["radius = 8, spacing = 10", "radius = 8, spacing = 20", "radius = 8, spacing = 8"]),
+        "microsurface (table cache)": ("correlation = {25, 2.5}", ["correlation = {25, 3.0}", "correlation = {25, 3.5}", "correlation = {25, 2.5}"]),
     }
     # Tabulate every microsurface variant once (then edits hit the caches).
     for alt in edits["microsurface (table cache)"][1]:
         text = open(scene).read()
-        for o in ["radius = 8, spacing = 8", "radius = 8, spacing = 10", "radius = 8, spacing = 20"]:
+        for o in ["correlation = {25, 2.5}", "correlation = {25, 3.0}", "correlation = {25, 3.5}"]:
             if o in text:
                 text = text.replace(o, alt)
                 break

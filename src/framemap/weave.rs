@@ -18,6 +18,20 @@
 //!   width as a fraction of its cell.
 //! - `bulge` (degrees in [0, 89], default 35): normal tilt at a thread's edge (its roundness).
 //! - `crossing` (degrees in [0, 60], default 12): tilt of a thread where it dives under.
+//! - `twist` (degrees in [−60, 60], default 0): angle of the surface fibres to the yarn's axis
+//!   (a twisted yarn's fibres run along a helix; positive is a Z twist): the tangent turns by it.
+//! - `plies` (integer in [1, 8], default 1): strands twisted together in each yarn. With 2 or
+//!   more, each yarn shows that many round strands side by side, inclined at the twist angle,
+//!   each bulging like a yarn (by `bulge`): the ridges of a plied yarn, whose highlights break
+//!   into the diagonal dashes of real cloth.
+//!
+//! A yarn's geometry, at across-coordinate x ∈ [−1, 1] (its edges at ±1) and along-coordinate s
+//! ∈ [0, 1] in its cell: the normal tilts across it by asin(x · sin bulge), and along it by
+//! ±crossing · cos(π s) (rising over the crossing yarn, diving under it); the fibre direction
+//! turns by `twist` in the yarn's tangent plane. With P plies the strand coordinate is
+//! c = P (x/2 − a tan twist), a the distance along the yarn in yarn widths, so strands are
+//! bands of width 1/P of the yarn inclined at the twist angle; across each strand the normal
+//! tilts again by asin(y · sin bulge), y = 2 fract(c) − 1.
 
 use super::{FrameMap, FrameMapRef};
 use crate::math::{Vec2, Vec3, PI};
@@ -34,6 +48,9 @@ pub struct Weave {
     tiles: (f32, f32),
     sin_bulge: f32,
     crossing: f32,
+    /// cos and sin of the twist angle.
+    twist: (f32, f32),
+    plies: u32,
 }
 
 /// The registered plugin and its parameters.
@@ -57,6 +74,18 @@ pub const ENTRY: Entry<FrameMapRef> = Entry {
             12.0,
             "tilt in degrees of a thread where it dives under",
         ),
+        Param::number(
+            "twist",
+            Range::closed(-60.0, 60.0),
+            0.0,
+            "angle in degrees of the surface fibres to the yarn's axis (positive: a Z twist)",
+        ),
+        Param::integer(
+            "plies",
+            Range::closed(1.0, 8.0),
+            1,
+            "strands per yarn: 2 or more show as round ridges inclined at the twist angle",
+        ),
     ],
     example: r#"{ type = "weave", draft = { threading = {1, 2, 3, 4}, liftplan = {{1, 2, 3}, {2, 3, 4}, {3, 4, 1}, {4, 1, 2}} }, tiles = 20 }"#,
     source: file!(),
@@ -68,12 +97,11 @@ pub fn build(p: &mut Params) -> Result<FrameMapRef> {
     let layout = keys::read(p)?;
     let bulge = p.number("bulge")? as f32;
     let crossing = p.number("crossing")? as f32;
-    Ok(Arc::new(Weave::new(
-        layout.cloth,
-        layout.tiles,
-        bulge,
-        crossing,
-    )))
+    let twist = p.number("twist")? as f32;
+    let plies = p.integer("plies")? as u32;
+    Ok(Arc::new(
+        Weave::new(layout.cloth, layout.tiles, bulge, crossing).twisted(twist, plies),
+    ))
 }
 
 impl Weave {
@@ -84,6 +112,18 @@ impl Weave {
             tiles,
             sin_bulge: bulge_deg.to_radians().sin(),
             crossing: crossing_deg.to_radians(),
+            twist: (1.0, 0.0),
+            plies: 1,
+        }
+    }
+
+    /// The same weave with yarns of `plies` strands whose fibres turn by `twist_deg` degrees.
+    pub fn twisted(self, twist_deg: f32, plies: u32) -> Weave {
+        let (s, c) = twist_deg.to_radians().sin_cos();
+        Weave {
+            twist: (c, s),
+            plies: plies.max(1),
+            ..self
         }
     }
 
@@ -102,10 +142,19 @@ impl Weave {
         self.cloth.spot(uv.x, uv.y, self.tiles).yarn()
     }
 
-    /// Tangent and normal of a thread running along `along` (unit, in the tangent plane; `across`
-    /// is the in-plane direction across it) at across-coordinate `x` ∈ [−1, 1] and along-coordinate `s` ∈ [0, 1] within its cell;
-    /// `over` says whether it lies on top here (it rises) or underneath (it dips).
-    fn thread(&self, along: Vec3, across: Vec3, x: f32, s: f32, over: bool) -> (Vec3, Vec3) {
+    /// Tangent and normal of a yarn running along `along` (unit, in the tangent plane; `across`
+    /// is the in-plane direction across it) at across-coordinate `x` ∈ [−1, 1], along-coordinate
+    /// `s` ∈ [0, 1] within its cell and `a` yarn widths along it from the origin; `over` says
+    /// whether it lies on top here (it rises) or underneath (it dips).
+    fn thread(
+        &self,
+        along: Vec3,
+        across: Vec3,
+        x: f32,
+        s: f32,
+        a: f32,
+        over: bool,
+    ) -> (Vec3, Vec3) {
         let alpha = (x * self.sin_bulge).clamp(-1.0, 1.0).asin();
         let slope = (PI * s).cos() * self.crossing;
         let beta = if over { slope } else { -slope };
@@ -114,16 +163,39 @@ impl Weave {
         let up = across.cross(t);
         let up = if up.z < 0.0 { -up } else { up };
         let (sa, ca) = alpha.sin_cos();
-        (t, across * sa + up * ca)
+        let n = across * sa + up * ca;
+        let (ct, st) = self.twist;
+        if st == 0.0 && self.plies < 2 {
+            return (t, n);
+        }
+        // The yarn's own across direction, in its tangent plane, on the side of `across`.
+        let b = n.cross(t);
+        let b = if b.dot(across) < 0.0 { -b } else { b };
+        let fibre = t * ct + b * st;
+        if self.plies < 2 {
+            return (fibre, n);
+        }
+        let e = b * ct - t * st;
+        let c = self.plies as f32 * (0.5 * x - a * st / ct);
+        let y = 2.0 * (c - c.floor()) - 1.0;
+        let (sg, cg) = (y * self.sin_bulge).clamp(-1.0, 1.0).asin().sin_cos();
+        (fibre, n * cg + e * sg)
     }
 }
 
 impl FrameMap for Weave {
     fn eval(&self, uv: Vec2, _p: Vec3) -> (Vec3, Vec3) {
         let h = self.cloth.spot(uv.x, uv.y, self.tiles);
+        let cloth = &self.cloth;
         match h.seen {
-            Seen::Warp { over } => self.thread(Vec3::Y, Vec3::X, h.xw, h.sv, over),
-            Seen::Weft { over } => self.thread(Vec3::X, Vec3::Y, h.xf, h.su, over),
+            Seen::Warp { over } => {
+                let a = uv.y / cloth.warp.yarn_width(h.end, self.tiles.0);
+                self.thread(Vec3::Y, Vec3::X, h.xw, h.sv, a, over)
+            }
+            Seen::Weft { over } => {
+                let a = uv.x / cloth.weft.yarn_width(h.pick, self.tiles.1);
+                self.thread(Vec3::X, Vec3::Y, h.xf, h.su, a, over)
+            }
             Seen::Gap { warp_cell } => (if warp_cell { Vec3::Y } else { Vec3::X }, Vec3::Z),
         }
     }
@@ -154,6 +226,45 @@ mod tests {
             assert!((t.length() - 1.0).abs() < 1e-4 && (n.length() - 1.0).abs() < 1e-4);
             assert!(t.dot(n).abs() < 1e-4 && n.z > 0.0, "{uv}: {t} {n}");
         }
+    }
+
+    #[test]
+    fn twisted_plied_yarns_turn_the_fibres_and_ridge_the_normal() {
+        let cloth = Cloth::from_rows(&keys::named_pattern("plain").unwrap(), 1.0);
+        let w = Weave::new(cloth, (1.0, 1.0), 40.0, 12.0).twisted(30.0, 2);
+        // Cell (0, 0): the warp on top, along v. Mid-cell the yarn is flat along its length, so
+        // the fibres make exactly the twist angle with its axis (+y), in the tangent plane.
+        let (t, _) = w.eval(Vec2::new(0.25, 0.25), Vec3::ZERO);
+        assert!((t.y - 30f32.to_radians().cos()).abs() < 1e-5, "{t}");
+        assert!(t.z.abs() < 1e-6 && t.x > 0.0, "{t}");
+        // Two plies: strand edges at c = 2 (x/2 − a tan 30°) ∈ ℤ; the normal of the yarn (vertical
+        // mid-yarn) tilts by the bulge at a strand's edges and not at its centre.
+        let tan = 30f32.to_radians().tan();
+        // The yarn is 0.5 wide (width 1, two ends per unit of u), so a = v / 0.5 and on its
+        // centre line (x = 0) c = −4 v tan 30°: a strand's centre, c = −0.5, is at this v.
+        let v_centre = 0.5 / (4.0 * tan);
+        let c = -4.0 * v_centre * tan;
+        assert!((c - c.round()).abs() > 0.49, "c = {c}");
+        let (_, n) = w.eval(Vec2::new(0.25, v_centre), Vec3::ZERO);
+        let tilt = n.z.acos().to_degrees();
+        assert!(
+            tilt < 13.0,
+            "strand centre: tilt {tilt}° (only the crossing's)"
+        );
+        for k in 0..2000 {
+            let uv = Vec2::new((k as f32 * 0.618).fract(), (k as f32 * 0.377).fract());
+            let (t, n) = w.eval(uv, Vec3::ZERO);
+            assert!((t.length() - 1.0).abs() < 1e-4 && (n.length() - 1.0).abs() < 1e-4);
+            assert!(t.dot(n).abs() < 1e-4 && n.z > 0.0, "{uv}: {t} {n}");
+        }
+        // Somewhere the ridges tilt the normal well beyond the crossing's 12°.
+        let most = (0..2000)
+            .map(|k| {
+                let uv = Vec2::new(0.25 + 0.01 * ((k % 7) as f32 - 3.0), k as f32 / 4000.0);
+                w.eval(uv, Vec3::ZERO).1.z.acos().to_degrees()
+            })
+            .fold(0.0f32, f32::max);
+        assert!(most > 35.0, "largest tilt {most}°");
     }
 
     #[test]

@@ -51,21 +51,19 @@ impl Facets {
     /// surface): the facets of the ensemble, each field weighted by its sample count, so the
     /// scattering is the realizations' average at the cost of one.
     pub fn pooled(fields: &[&HeightField]) -> Facets {
-        let mut slopes = Vec::with_capacity(fields.iter().map(|hf| hf.h.len()).sum());
-        let mut max_s: f64 = 1e-12;
-        for hf in fields {
-            let n = hf.n as isize;
-            for j in 0..n {
-                for i in 0..n {
-                    let (hx, hy) = hf.slopes(i, j);
-                    max_s = max_s.max(hx.abs()).max(hy.abs());
-                    slopes.push((hx, hy));
-                }
-            }
-        }
+        // Two passes over the fields (the slope range, then the bins), so the ensemble's slopes
+        // are never held all at once.
+        let all_slopes = || {
+            fields.iter().flat_map(|hf| {
+                let n = hf.n as isize;
+                (0..n).flat_map(move |j| (0..n).map(move |i| hf.slopes(i, j)))
+            })
+        };
+        let max_s = all_slopes().fold(1e-12f64, |m, (hx, hy)| m.max(hx.abs()).max(hy.abs()));
         let scale = SLOPE_BINS / (2.0 * max_s);
         let mut bins: HashMap<(i64, i64), (f64, f64, f64)> = HashMap::new();
-        for (hx, hy) in &slopes {
+        let mut total = 0.0;
+        for (hx, hy) in all_slopes() {
             let key = (
                 ((hx + max_s) * scale).floor() as i64,
                 ((hy + max_s) * scale).floor() as i64,
@@ -74,8 +72,8 @@ impl Facets {
             e.0 += hx;
             e.1 += hy;
             e.2 += 1.0;
+            total += 1.0;
         }
-        let total = slopes.len() as f64;
         let mut facets: Vec<Facet> = bins
             .into_values()
             .map(|(sx, sy, c)| {

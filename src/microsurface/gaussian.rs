@@ -1,30 +1,36 @@
 //! `gaussian`: a Gaussian random surface with correlation C(τ) = σ² exp(−τ²/T²) (the paper's
 //! random rough surface; Beckmann & Spizzichino). Its slopes have rms √2·σ/T per axis, so it
 //! lights like a Beckmann microfacet lobe of slope parameter m = 2σ/T in the rough limit.
+//! With two correlation lengths, C(τ) = σ² exp(−τx²/Tx² − τy²/Ty²): a long Tx along the tangent
+//! (x) and a short Ty across it make random grooves, brushed metal — slopes of rms √2·σ/Tx
+//! along the grooves and √2·σ/Ty across them, so the highlight stretches across the grooves.
 //!
 //! Parameters:
 //! - `sigma` (number > 0, µm, required): σ, the rms height.
-//! - `correlation` (number > 0, µm, required): T, the correlation length.
+//! - `correlation` (number > 0 or {Tx, Ty}, µm, required): T, the correlation length; a pair
+//!   gives it along the tangent (x) and across it (y).
 //! - `seed` (integer in [0, 2⁵³], default 1): which realization; the surface is a deterministic
 //!   function of the seed.
 //!
 //! Generation: white Gaussian noise is filtered in the 2D Fourier domain by the power spectral
-//! density S(f) = π σ² T² exp(−π² T² |f|²) (whose integral is σ²): the coefficient of lattice
+//! density S(f) = π σ² T² exp(−π² T² |f|²) (whose integral is σ²; with two lengths
+//! S(f) = π σ² Tx Ty exp(−π² (Tx² fx² + Ty² fy²))): the coefficient of lattice
 //! frequency f = (m, n)/size is √(S(f))/size · (g₁ + i g₂)/√2 with g₁, g₂ standard normal (the
 //! Fourier transform of spatial white noise has exactly this law), Hermitian so h is real, and the
 //! field is a 2D inverse FFT (rows then columns). The noise is keyed by (seed, m, n) and every
-//! frequency with |f| T ≤ 2 (S below 10⁻¹⁷ of its peak beyond) is kept, folded onto the grid bin it
+//! frequency with |f| T ≤ 2 (each axis scaled by its own T; S below 10⁻¹⁷ of its peak beyond) is kept, folded onto the grid bin it
 //! aliases to, so the heights are exact point samples of one surface whatever the resolution.
 //! The DC term (a random piston, irrelevant to scattering) is left out, so the mean height is 0
-//! and the expected sample variance is σ² minus the DC share π σ² T² / size² (under 5% at the
+//! and the expected sample variance is σ² minus the DC share π σ² Tx Ty / size² (under 5% at the
 //! smallest allowed patch, size = 8 T; 0.3% at size = 32 T).
 //!
-//! Errors: T must be resolved (T ≥ 2 grid spacings) and the patch must hold the correlation
-//! (size ≥ 8 T).
+//! Errors: each T must be resolved (T ≥ 2 grid spacings) and the patch must hold each
+//! correlation (size ≥ 8 T).
 
 use super::spectral::{synthesize, Rng};
 use super::{location, num, Grid, HeightField, Microsurface, MicrosurfaceRef};
 use crate::params::value::show_number;
+use crate::params::value::Value;
 use crate::params::Params;
 use crate::params::{Entry, Param, Range, Type};
 use anyhow::{anyhow, Result};
@@ -40,8 +46,8 @@ const BAND: f64 = 2.0;
 pub struct Gaussian {
     /// σ, µm.
     pub sigma: f64,
-    /// T, µm.
-    pub correlation: f64,
+    /// T along x (the tangent) and along y, µm (equal when isotropic).
+    pub correlation: [f64; 2],
     /// The seed of realization 0.
     pub seed: u64,
     at: String,
@@ -59,8 +65,8 @@ pub const ENTRY: Entry<MicrosurfaceRef> = Entry {
         ),
         Param::required(
             "correlation",
-            Type::Number(Range::POSITIVE),
-            "T, the correlation length in µm",
+            Type::OneOf(&[Type::Number(Range::POSITIVE), Type::Numbers(2, "{Tx, Ty}")]),
+            "T, the correlation length in µm, or {along the tangent, across it} (grooves)",
         ),
         Param::integer(
             "seed",
@@ -77,19 +83,38 @@ pub const ENTRY: Entry<MicrosurfaceRef> = Entry {
 /// Builds a [`Gaussian`] surface from its parameters.
 pub fn build(p: &mut Params) -> Result<MicrosurfaceRef> {
     let sigma = p.number("sigma")?;
-    let correlation = p.number("correlation")?;
+    let at = location(p, "correlation");
+    let correlation = match p.peek("correlation") {
+        Some(Value::List(_)) => {
+            let t = p.numbers("correlation")?.unwrap_or_default();
+            if !t.iter().all(|&t| t > 0.0) {
+                return Err(anyhow!(
+                    "{at}: both correlation lengths must be > 0 µm, not {{{}, {}}}",
+                    show_number(t[0]),
+                    show_number(t[1])
+                ));
+            }
+            [t[0], t[1]]
+        }
+        _ => [p.number("correlation")?; 2],
+    };
     let seed = p.integer("seed")? as u64;
     Ok(Arc::new(Gaussian {
         sigma,
         correlation,
         seed,
-        at: location(p, "correlation"),
+        at,
     }))
 }
 
 impl Gaussian {
-    /// A Gaussian surface with these parameters.
+    /// An isotropic Gaussian surface with these parameters.
     pub fn new(sigma: f64, correlation: f64, seed: u64) -> Gaussian {
+        Gaussian::grooved(sigma, [correlation; 2], seed)
+    }
+
+    /// A Gaussian surface with correlation lengths `correlation` along x and y.
+    pub fn grooved(sigma: f64, correlation: [f64; 2], seed: u64) -> Gaussian {
         Gaussian {
             sigma,
             correlation,
@@ -98,14 +123,20 @@ impl Gaussian {
         }
     }
 
-    /// The power spectral density S(f) at |f| = `f` cycles/µm (µm⁴).
-    pub fn psd(&self, f: f64) -> f64 {
-        let (s, t) = (self.sigma, self.correlation);
-        PI * s * s * t * t * (-PI * PI * t * t * f * f).exp()
+    /// The power spectral density S(f) at f = (`fx`, `fy`) cycles/µm (µm⁴).
+    pub fn psd(&self, fx: f64, fy: f64) -> f64 {
+        let (s, [tx, ty]) = (self.sigma, self.correlation);
+        let e = (tx * fx).powi(2) + (ty * fy).powi(2);
+        PI * s * s * tx * ty * (-PI * PI * e).exp()
     }
 
     fn check(&self, grid: Grid) -> Result<()> {
-        let t = self.correlation;
+        let [tx, ty] = self.correlation;
+        self.check_length(grid, tx.min(ty))?;
+        self.check_length(grid, tx.max(ty))
+    }
+
+    fn check_length(&self, grid: Grid, t: f64) -> Result<()> {
         let d = grid.size / grid.n as f64;
         if t < 2.0 * d {
             return Err(anyhow!(
@@ -140,7 +171,7 @@ impl Microsurface for Gaussian {
         true
     }
 
-    /// Isotropic statistics: mirror-symmetric across both axes.
+    /// Statistics even in x and in y: mirror-symmetric across both axes.
     fn mirrors(&self) -> Option<[bool; 2]> {
         Some([true, true])
     }
@@ -148,10 +179,14 @@ impl Microsurface for Gaussian {
     fn realization(&self, grid: Grid, index: u64) -> Result<HeightField> {
         self.check(grid)?;
         let l = grid.size;
-        let kmax = BAND * l / self.correlation;
+        let [tx, ty] = self.correlation;
+        let kmax = BAND * l / tx.min(ty);
         let h = synthesize(grid.n, kmax, |m, n| {
-            let f = ((m * m + n * n) as f64).sqrt() / l;
-            let amp = (self.psd(f) / 2.0).sqrt() / l;
+            let (fx, fy) = (m as f64 / l, n as f64 / l);
+            if (fx * tx).powi(2) + (fy * ty).powi(2) > BAND * BAND {
+                return Complex64::new(0.0, 0.0);
+            }
+            let amp = (self.psd(fx, fy) / 2.0).sqrt() / l;
             let (g1, g2) = Rng::keyed(self.seed, m, n, index).normal_pair();
             Complex64::new(amp * g1, amp * g2)
         });

@@ -57,6 +57,23 @@ impl Axis {
         self.widths.is_empty()
     }
 
+    /// The width of thread `i`'s cell in the spacings' unit (1 when uniform).
+    #[inline]
+    pub fn cell_size(&self, i: usize) -> f64 {
+        if self.starts.is_empty() {
+            1.0
+        } else {
+            (self.starts[i + 1] - self.starts[i]) * self.length
+        }
+    }
+
+    /// The yarn width of thread `i` in units of the surface's parameter, for `tiles` repeats per
+    /// unit.
+    #[inline]
+    pub fn yarn_width(&self, i: usize, tiles: f32) -> f32 {
+        (self.widths[i] as f64 * self.cell_size(i) / (tiles as f64 * self.length)) as f32
+    }
+
     /// The thread at `x` (measured in repeats) and where in its cell `x` lies, in [0, 1].
     #[inline]
     pub fn locate(&self, x: f32) -> (usize, f32) {

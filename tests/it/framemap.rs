@@ -92,9 +92,16 @@ fn lua_stripes_equal_the_builtin() {
 #[test]
 fn lua_weaves_equal_the_builtin() {
     let sb = plugin_sandbox();
-    for pattern in ["plain", "twill", "satin"] {
+    for (pattern, yarn) in [
+        ("plain", ""),
+        ("twill", ""),
+        ("satin", ""),
+        ("twill", ", twist = 30"),
+        ("satin", ", twist = -25, plies = 3"),
+        ("plain", ", plies = 2"),
+    ] {
         let opts = format!(
-            "pattern = '{pattern}', tiles = {{3, 5}}, width = 0.8, bulge = 40, crossing = 15"
+            "pattern = '{pattern}', tiles = {{3, 5}}, width = 0.8, bulge = 40, crossing = 15{yarn}"
         );
         let f = lua_fn(&sb, &format!("return require('weave').map({{ {opts} }})"));
         assert_same_frames(
