@@ -1,8 +1,8 @@
 --- weave.lua — woven cloth as a Lua frame map, equal to the built-in `{ type = "weave" }` (the
 --- tests check this). A pattern matrix says, cell by cell, whether the warp thread (along v) or
 --- the weft thread (along u) lies on top; threads are round across (the normal tilts) and rise
---- over and dive under their crossings along their length (tangent and normal tilt), so both the
---- tangent and the normal are mapped, as in the paper's Fig. 6.
+--- over and dive under their crossings along their length (tangent and normal tilt; flat along
+--- a float), so both the tangent and the normal are mapped, as in the paper's Fig. 6.
 ---
 --- weave.map(opts) returns a frame-map table for a shape's `frame_map` key.
 --- Parameters (all optional):
@@ -184,11 +184,14 @@ local function locate(a, x)
 end
 
 -- Tangent and normal of a thread running along (ax, ay, 0), across (cx, cy, 0), at
--- across-coordinate x in [-1, 1], along-coordinate s in [0, 1] and a yarn widths along it; y
--- holds the yarn's shape: sin_bulge, crossing, the twist's cos and sin (ct, st), plies.
-local function thread(ax, ay, cx, cy, x, s, a, over, y)
+-- across-coordinate x in [-1, 1], along-coordinate s in [0, 1] and a yarn widths along it;
+-- bend_before / bend_after: the yarn changes sides at the cell's start / end (else it floats on
+-- flat); y holds the yarn's shape: sin_bulge, crossing, the twist's cos and sin (ct, st), plies.
+local function thread(ax, ay, cx, cy, x, s, a, over, bend_before, bend_after, y)
   local alpha = math.asin(clamp(x * y.sin_bulge, -1, 1))
-  local slope = math.cos(math.pi * s) * y.crossing
+  -- flat along a float; bending over (or under) the crossing yarn where it changes sides
+  local bends = (s < 0.5 and bend_before) or (s >= 0.5 and bend_after)
+  local slope = bends and math.cos(math.pi * s) * y.crossing or 0
   local beta = over and slope or -slope
   local sb, cb = math.sin(beta), math.cos(beta)
   local tx, ty, tz = ax * cb, ay * cb, sb
@@ -251,13 +254,16 @@ function M.map(opts)
     local warp_on_top = pattern[j][i] == 1
     local xw, xf = (su - 0.5) * 2 / warp.widths[i], (sv - 0.5) * 2 / weft.widths[j]
     local in_warp, in_weft = math.abs(xw) <= 1, math.abs(xf) <= 1
+    local here = pattern[j][i]
     if in_warp and (warp_on_top or not in_weft) then
       local a = v / yarn_width(warp, i, tiles[1])
-      return thread(0, 1, 1, 0, xw, sv, a, warp_on_top, y)
+      local before, after = pattern[(j - 2) % rows + 1][i], pattern[j % rows + 1][i]
+      return thread(0, 1, 1, 0, xw, sv, a, warp_on_top, before ~= here, after ~= here, y)
     end
     if in_weft then
       local a = u / yarn_width(weft, j, tiles[2])
-      return thread(1, 0, 0, 1, xf, su, a, not warp_on_top, y)
+      local before, after = pattern[j][(i - 2) % cols + 1], pattern[j][i % cols + 1]
+      return thread(1, 0, 0, 1, xf, su, a, not warp_on_top, before ~= here, after ~= here, y)
     end
     if warp_on_top then return 0, 1, 0, 0, 0, 1 end -- a gap between threads
     return 1, 0, 0, 0, 0, 1

@@ -27,7 +27,9 @@
 //!
 //! A yarn's geometry, at across-coordinate x ∈ [−1, 1] (its edges at ±1) and along-coordinate s
 //! ∈ [0, 1] in its cell: the normal tilts across it by asin(x · sin bulge), and along it by
-//! ±crossing · cos(π s) (rising over the crossing yarn, diving under it); the fibre direction
+//! ±crossing · cos(π s) (rising over the crossing yarn, diving under it) in each half of the cell
+//! whose neighbouring cell along the yarn has it on the other side; along a float (the neighbour
+//! has it on the same side) it runs flat, so a satin's long floats are smooth. The fibre direction
 //! turns by `twist` in the yarn's tangent plane. With P plies the strand coordinate is
 //! c = P (x/2 − a tan twist), a the distance along the yarn in yarn widths, so strands are
 //! bands of width 1/P of the yarn inclined at the twist angle; across each strand the normal
@@ -144,8 +146,9 @@ impl Weave {
 
     /// Tangent and normal of a yarn running along `along` (unit, in the tangent plane; `across`
     /// is the in-plane direction across it) at across-coordinate `x` ∈ [−1, 1], along-coordinate
-    /// `s` ∈ [0, 1] within its cell and `a` yarn widths along it from the origin; `over` says
-    /// whether it lies on top here (it rises) or underneath (it dips).
+    /// `s` ∈ [0, 1] within its cell and `a` yarn widths along it from the origin; `lie` says
+    /// whether it lies on top here (it rises) or underneath (it dips), and whether it does so in
+    /// the cells before and after along its length.
     fn thread(
         &self,
         along: Vec3,
@@ -153,11 +156,14 @@ impl Weave {
         x: f32,
         s: f32,
         a: f32,
-        over: bool,
+        lie: Lie,
     ) -> (Vec3, Vec3) {
         let alpha = (x * self.sin_bulge).clamp(-1.0, 1.0).asin();
-        let slope = (PI * s).cos() * self.crossing;
-        let beta = if over { slope } else { -slope };
+        // Flat along a float (the neighbouring cell on this side has the yarn in the same
+        // place), bending over (or under) the crossing yarn where it changes sides.
+        let bends = if s < 0.5 { !lie.same_before } else { !lie.same_after };
+        let slope = if bends { (PI * s).cos() * self.crossing } else { 0.0 };
+        let beta = if lie.over { slope } else { -slope };
         let (sb, cb) = beta.sin_cos();
         let t = along * cb + Vec3::Z * sb;
         let up = across.cross(t);
@@ -183,6 +189,39 @@ impl Weave {
     }
 }
 
+/// How a yarn lies in a cell: over or under the crossing yarn, and whether the same holds in the
+/// previous and next cells along it (then it runs flat across that cell boundary: a float).
+#[derive(Clone, Copy, Debug)]
+struct Lie {
+    over: bool,
+    same_before: bool,
+    same_after: bool,
+}
+
+impl Weave {
+    /// How warp end `i` lies at pick `j` (`over`: on top of the pick here).
+    fn warp_lie(&self, i: usize, j: usize, over: bool) -> Lie {
+        let d = &self.cloth.drawdown;
+        let here = d.up(i, j);
+        Lie {
+            over,
+            same_before: d.up(i, (j + d.picks - 1) % d.picks) == here,
+            same_after: d.up(i, (j + 1) % d.picks) == here,
+        }
+    }
+
+    /// How pick `j` lies at warp end `i` (`over`: on top of the end here).
+    fn weft_lie(&self, i: usize, j: usize, over: bool) -> Lie {
+        let d = &self.cloth.drawdown;
+        let here = d.up(i, j);
+        Lie {
+            over,
+            same_before: d.up((i + d.ends - 1) % d.ends, j) == here,
+            same_after: d.up((i + 1) % d.ends, j) == here,
+        }
+    }
+}
+
 impl FrameMap for Weave {
     fn eval(&self, uv: Vec2, _p: Vec3) -> (Vec3, Vec3) {
         let h = self.cloth.spot(uv.x, uv.y, self.tiles);
@@ -190,11 +229,13 @@ impl FrameMap for Weave {
         match h.seen {
             Seen::Warp { over } => {
                 let a = uv.y / cloth.warp.yarn_width(h.end, self.tiles.0);
-                self.thread(Vec3::Y, Vec3::X, h.xw, h.sv, a, over)
+                let lie = self.warp_lie(h.end, h.pick, over);
+                self.thread(Vec3::Y, Vec3::X, h.xw, h.sv, a, lie)
             }
             Seen::Weft { over } => {
                 let a = uv.x / cloth.weft.yarn_width(h.pick, self.tiles.1);
-                self.thread(Vec3::X, Vec3::Y, h.xf, h.su, a, over)
+                let lie = self.weft_lie(h.end, h.pick, over);
+                self.thread(Vec3::X, Vec3::Y, h.xf, h.su, a, lie)
             }
             Seen::Gap { warp_cell } => (if warp_cell { Vec3::Y } else { Vec3::X }, Vec3::Z),
         }
@@ -265,6 +306,36 @@ mod tests {
             })
             .fold(0.0f32, f32::max);
         assert!(most > 35.0, "largest tilt {most}°");
+    }
+
+    #[test]
+    fn floats_run_flat_and_bend_only_where_the_yarn_changes_sides() {
+        // The 5-harness satin: each end is under one pick in five, floating over the other four.
+        let rows = keys::named_pattern("satin").unwrap();
+        let cloth = Cloth::from_rows(&rows, 0.9);
+        let w = Weave::new(cloth, (1.0, 1.0), 35.0, 12.0);
+        let cell = 0.2; // five cells per unit each way
+        let tilt = |i: usize, v: f32| {
+            let (t, _) = w.eval(Vec2::new((i as f32 + 0.5) * cell, v), Vec3::ZERO);
+            t.z.asin().to_degrees()
+        };
+        for i in 0..5 {
+            let under = (0..5).find(|&j| rows[j][i] == 0).unwrap();
+            for j in 0..5 {
+                // Just inside the cell's start and end: flat where the neighbour along the warp
+                // has it on the same side, 12° where it changes sides.
+                for (v, neighbour) in [(0.01, (j + 4) % 5), (0.99, (j + 1) % 5)] {
+                    let at = (j as f32 + v) * cell;
+                    let changes = (j == under) != (neighbour == under);
+                    let got = tilt(i, at).abs();
+                    if changes {
+                        assert!((got - 12.0).abs() < 0.1, "end {i} pick {j} at {v}: {got}°");
+                    } else {
+                        assert!(got < 1e-4, "end {i} pick {j} at {v}: {got}° along a float");
+                    }
+                }
+            }
+        }
     }
 
     #[test]

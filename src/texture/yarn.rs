@@ -8,9 +8,10 @@
 //!   the `weave` frame map's; given none, those of the shape's own weave map are copied in (and
 //!   without one, a plain weave with 8 repeats).
 //! - `warp` (color or list of colors, default: the draft's warp colours, else black): the colour
-//!   of each warp end (a list repeats across the ends).
+//!   of each warp end. A list is a colour order that repeats on its own across all the cloth's
+//!   ends, as a weaver's warping plan does: 5 colours over a 4-end twill make a 20-end repeat.
 //! - `weft` (color or list of colors, default: the draft's weft colours, else white): the colour
-//!   of each pick.
+//!   of each pick, a list repeating in the same way over the picks.
 //! - `gap` (color, default: the colour of the cell's pick): what shows between the yarns.
 
 use super::{ColorMap, ColorMapRef};
@@ -50,12 +51,12 @@ pub const ENTRY: Entry<ColorMapRef> = Entry {
         Param::optional(
             "warp",
             COLORS,
-            "colour of each warp end (a list repeats); none: the draft's, else black",
+            "colour of each warp end (a list is a colour order repeating over all ends); none: the draft's, else black",
         ),
         Param::optional(
             "weft",
             COLORS,
-            "colour of each pick (a list repeats); none: the draft's, else white",
+            "colour of each pick (a list is a colour order repeating over all picks); none: the draft's, else white",
         ),
         Param::optional(
             "gap",
@@ -116,14 +117,16 @@ fn colors(
         }
     };
     let lin = |c: [f32; 3]| Rgb::new(srgb_decode(c[0]), srgb_decode(c[1]), srgb_decode(c[2]));
-    Ok((0..n)
-        .map(|i| match &given {
-            Some(l) => l[i % l.len()],
-            None => draft
-                .and_then(|y| y.colors.get(i).copied().flatten())
-                .map_or(default, lin),
-        })
-        .collect())
+    Ok(match given {
+        Some(l) => l,
+        None => (0..n)
+            .map(|i| {
+                draft
+                    .and_then(|y| y.colors.get(i).copied().flatten())
+                    .map_or(default, lin)
+            })
+            .collect(),
+    })
 }
 
 /// Builds a [`YarnMap`] from its parameters.
@@ -146,12 +149,22 @@ pub fn build(p: &mut Params) -> Result<ColorMapRef> {
     }))
 }
 
+/// The colour of thread `i` of the repeat numbered `repeat`, of a repeat of `n` threads, from a
+/// colour order that repeats on its own (a list as long as the repeat gives each thread its own).
+#[inline]
+fn nth(colors: &[Rgb], repeat: f32, n: usize, i: usize) -> Rgb {
+    let k = (repeat as i64 * n as i64 + i as i64).rem_euclid(colors.len() as i64);
+    colors[k as usize]
+}
+
 impl ColorMap for YarnMap {
     fn eval(&self, uv: Vec2) -> Rgb {
+        let (ru, rv) = ((uv.x * self.tiles.0).floor(), (uv.y * self.tiles.1).floor());
+        let (ends, picks) = (self.cloth.warp.len(), self.cloth.weft.len());
         match self.cloth.spot(uv.x, uv.y, self.tiles).yarn() {
-            Yarn::Warp(i) => self.warp[i],
-            Yarn::Weft(j) => self.weft[j],
-            Yarn::Gap { pick, .. } => self.gap.unwrap_or(self.weft[pick]),
+            Yarn::Warp(i) => nth(&self.warp, ru, ends, i),
+            Yarn::Weft(j) => nth(&self.weft, rv, picks, j),
+            Yarn::Gap { pick, .. } => self.gap.unwrap_or_else(|| nth(&self.weft, rv, picks, pick)),
         }
     }
 

@@ -528,3 +528,40 @@ fn the_yarn_map_takes_a_wif_files_colours_and_its_own_keys() {
         }
     }
 }
+
+#[test]
+fn yarn_colour_orders_repeat_on_their_own_across_the_pattern_repeats() {
+    use lustre::load::{load, LoadOptions};
+    // A 2 × 2 plain weave, 3 repeats across u and v: 6 ends, 6 picks. A 3-colour warp order and a
+    // 4-colour weft order repeat over all the ends and picks, not within the pattern's repeat, as
+    // a weaver's warping plan does (here end e takes warp[e mod 3], pick p weft[p mod 4]).
+    let dir = tempfile::tempdir().unwrap();
+    let warp = [[0.9, 0.0, 0.0], [0.0, 0.9, 0.0], [0.0, 0.0, 0.9]];
+    let weft = [[0.1, 0.1, 0.1], [0.3, 0.3, 0.3], [0.5, 0.5, 0.5], [0.7, 0.7, 0.7]];
+    let list = |c: &[[f32; 3]]| {
+        let items: Vec<String> = c
+            .iter()
+            .map(|x| format!("{{{}, {}, {}}}", x[0], x[1], x[2]))
+            .collect();
+        format!("{{ {} }}", items.join(", "))
+    };
+    let mats = format!(
+        "m = {{ type = 'lambert', reflectance = {{ type = 'yarn', warp = {}, weft = {} }} }}",
+        list(&warp),
+        list(&weft)
+    );
+    let fm = "{ type = 'weave', pattern = 'plain', tiles = {3, 3} }";
+    let l = load(
+        &cloth_scene(dir.path(), &mats, "'m'", fm),
+        &LoadOptions::default(),
+    )
+    .unwrap();
+    let (got, _) = albedos(&l, 6, 6);
+    for (p, row) in got.iter().enumerate() {
+        for (e, a) in row.iter().enumerate() {
+            // Plain weave: the warp is on top where end + pick is even.
+            let want = if (e + p) % 2 == 0 { warp[e % 3] } else { weft[p % 4] };
+            assert_eq!(*a, want, "end {e}, pick {p}");
+        }
+    }
+}
