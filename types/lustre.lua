@@ -378,8 +378,8 @@
 ---@field draft? string|lustre.WeaveDraft a weaving draft instead of a pattern: a WIF file or a draft table
 ---@field tiles? number|number[] pattern repeats per unit of u (a number: v follows, keeping the cells' shape) or {u, v}; > 0 (default 8)
 ---@field width? number thread width as a fraction of its cell; in [0.001, 1] (default 0.85, or the draft's thickness / spacing)
----@field warp? lustre.Color|lustre.Color[] colour of each warp end (a list repeats); none: the draft's, else black; components in [0, 1]
----@field weft? lustre.Color|lustre.Color[] colour of each pick (a list repeats); none: the draft's, else white; components in [0, 1]
+---@field warp? lustre.Color|lustre.Color[] colour of each warp end (a list is a colour order repeating over all ends); none: the draft's, else black; components in [0, 1]
+---@field weft? lustre.Color|lustre.Color[] colour of each pick (a list is a colour order repeating over all picks); none: the draft's, else white; components in [0, 1]
 ---@field gap? lustre.Color colour between the yarns; none: the pick's; components in [0, 1]
 
 ---Microsurface `flat`: a perfectly flat patch.

@@ -9,7 +9,15 @@ and point_twill_liftplan.wif). Run from anywhere: python3 scenes/drafts/make_dra
 - satin8.wif: an 8-shaft satin (move 3), warp-faced, sinking shed (a counterbalance loom:
   the tie-up names the shafts that sink).
 - diamonds.wif: diamonds on an 8-shaft point threading (a tie-up of widening floats).
-- overshot.wif: a small overshot on 4 shafts, a plain-weave tabby pick after each pattern pick.
+- overshot.wif: a small overshot on 4 shafts, a plain-weave tabby pick after each pattern pick
+  (the pattern weft is a wine wool, the tabby the warp's cotton: per-pick [WEFT COLORS]).
+- plain.wif: chambray, a plain weave on 2 shafts: indigo warp, white weft.
+- twill_2x2.wif: a 2/2 twill on 4 shafts, navy warp and grey weft.
+- huck.wif: huckaback on 4 shafts: 5 x 5 units of plain weave with 5-thread floats, the two
+  units (ends on shafts 1/3 and 2/4) in a checker, from a tie-up of 4 treadles.
+- glen_plaid.wif: a Glen check (colour and weave): a 2/2 twill whose warp and weft colour order
+  is 4 dark 4 light four times, then 2 dark 2 light eight times (64 threads), so the twill turns
+  the stripes into houndstooth blocks and fine checks.
 """
 import os
 
@@ -98,6 +106,28 @@ ov_tie = [[1, 2], [2, 3], [3, 4], [4, 1], [1, 3], [2, 4]]
 ov_tread = []
 for t in [1, 1, 2, 2, 3, 3, 4, 4, 3, 3, 2, 2]:
     ov_tread += [[t], [5 if len(ov_tread) % 4 == 1 else 6]]
+ov_weft = [2 if t[0] <= 4 else 1 for t in ov_tread]
 wif("overshot.wif", "Overshot with tabby", 4, 6, ov_thread, ov_tie, ov_tread,
-    colors=[(230, 224, 206), (110, 30, 50)], warp={"Color": 1}, weft={"Color": 1},
-    extra="")
+    colors=[(230, 224, 206), (110, 30, 50)], warp={"Color": 1},
+    weft={"Color": 1, "colors": ov_weft}, extra="")
+
+wif("plain.wif", "Chambray, plain weave", 2, 2, straight(2, 2), [[1], [2]], straight(2, 2),
+    colors=[(52, 78, 128), (236, 234, 228)], warp={"Color": 1}, weft={"Color": 2})
+
+wif("twill_2x2.wif", "2/2 twill", 4, 4, straight(4, 4), TWILL22, straight(4, 4),
+    colors=[(30, 36, 62), (150, 150, 146)], warp={"Color": 1}, weft={"Color": 2})
+
+# Huck: unit A = ends on shafts 1 3 1 3 1, unit B = 2 4 2 4 2. Treadles: 1 = {1, 4} and 2 =
+# {2, 3, 4} weave unit A plain with unit B's shaft-4 ends floating; 3 = {2, 3} and 4 = {1, 3, 4}
+# the other way round.
+huck_thread = [[s] for s in [1, 3, 1, 3, 1, 2, 4, 2, 4, 2]]
+huck_tie = [[1, 4], [2, 3, 4], [2, 3], [1, 3, 4]]
+huck_tread = [[t] for t in [1, 2, 1, 2, 1, 3, 4, 3, 4, 3]]
+wif("huck.wif", "Huckaback", 4, 4, huck_thread, huck_tie, huck_tread,
+    colors=[(238, 236, 230), (176, 196, 222)], warp={"Color": 1}, weft={"Color": 2})
+
+glen = ([1] * 4 + [2] * 4) * 4 + ([1] * 2 + [2] * 2) * 8
+glen_side = {"Color": 1, "colors": glen}
+wif("glen_plaid.wif", "Glen check (colour and weave) in 2/2 twill", 4, 4, straight(4, 64), TWILL22,
+    straight(4, 64), colors=[(34, 32, 36), (224, 220, 208)], warp=dict(glen_side),
+    weft=dict(glen_side))

@@ -149,20 +149,20 @@ impl Weave {
     /// `s` ∈ [0, 1] within its cell and `a` yarn widths along it from the origin; `lie` says
     /// whether it lies on top here (it rises) or underneath (it dips), and whether it does so in
     /// the cells before and after along its length.
-    fn thread(
-        &self,
-        along: Vec3,
-        across: Vec3,
-        x: f32,
-        s: f32,
-        a: f32,
-        lie: Lie,
-    ) -> (Vec3, Vec3) {
+    fn thread(&self, along: Vec3, across: Vec3, x: f32, s: f32, a: f32, lie: Lie) -> (Vec3, Vec3) {
         let alpha = (x * self.sin_bulge).clamp(-1.0, 1.0).asin();
         // Flat along a float (the neighbouring cell on this side has the yarn in the same
         // place), bending over (or under) the crossing yarn where it changes sides.
-        let bends = if s < 0.5 { !lie.same_before } else { !lie.same_after };
-        let slope = if bends { (PI * s).cos() * self.crossing } else { 0.0 };
+        let bends = if s < 0.5 {
+            !lie.same_before
+        } else {
+            !lie.same_after
+        };
+        let slope = if bends {
+            (PI * s).cos() * self.crossing
+        } else {
+            0.0
+        };
         let beta = if lie.over { slope } else { -slope };
         let (sb, cb) = beta.sin_cos();
         let t = along * cb + Vec3::Z * sb;
@@ -320,7 +320,7 @@ mod tests {
             t.z.asin().to_degrees()
         };
         for i in 0..5 {
-            let under = (0..5).find(|&j| rows[j][i] == 0).unwrap();
+            let under = rows.iter().position(|r| r[i] == 0).unwrap();
             for j in 0..5 {
                 // Just inside the cell's start and end: flat where the neighbour along the warp
                 // has it on the same side, 12° where it changes sides.

@@ -110,6 +110,31 @@ fn the_scripts_declare_their_jobs() {
 }
 
 #[test]
+fn the_draft_gallery_weaves_every_shipped_draft() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let jobs = dry_run("draft_gallery.lua", &[]);
+    let mut drafts: Vec<String> = jobs
+        .iter()
+        .map(|j| {
+            assert!(j["scene"].as_str().unwrap().ends_with("scenes/swatch.lua"));
+            let d = j["set"]["shapes[1].frame_map.draft"].as_str().unwrap();
+            assert!(root.join("scenes").join(d).is_file(), "{d}");
+            assert!(j["set"]["shapes[1].frame_map.tiles"].as_f64().unwrap() >= 1.0);
+            d.trim_start_matches("drafts/").to_string()
+        })
+        .collect();
+    drafts.sort();
+    let mut shipped: Vec<String> = std::fs::read_dir(root.join("scenes/drafts"))
+        .unwrap()
+        .filter_map(|e| e.ok().map(|e| e.file_name().to_string_lossy().into_owned()))
+        .filter(|n| n.ends_with(".wif"))
+        .collect();
+    shipped.sort();
+    assert_eq!(drafts, shipped, "one job per shipped draft");
+    assert!(drafts.len() >= 8);
+}
+
+#[test]
 fn the_kirchhoff_sweep_reports_error_falling_with_resolution() {
     let dir = tempfile::tempdir().unwrap();
     let s = script("kirchhoff_tables.lua");

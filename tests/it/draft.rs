@@ -537,7 +537,12 @@ fn yarn_colour_orders_repeat_on_their_own_across_the_pattern_repeats() {
     // a weaver's warping plan does (here end e takes warp[e mod 3], pick p weft[p mod 4]).
     let dir = tempfile::tempdir().unwrap();
     let warp = [[0.9, 0.0, 0.0], [0.0, 0.9, 0.0], [0.0, 0.0, 0.9]];
-    let weft = [[0.1, 0.1, 0.1], [0.3, 0.3, 0.3], [0.5, 0.5, 0.5], [0.7, 0.7, 0.7]];
+    let weft = [
+        [0.1, 0.1, 0.1],
+        [0.3, 0.3, 0.3],
+        [0.5, 0.5, 0.5],
+        [0.7, 0.7, 0.7],
+    ];
     let list = |c: &[[f32; 3]]| {
         let items: Vec<String> = c
             .iter()
@@ -560,7 +565,11 @@ fn yarn_colour_orders_repeat_on_their_own_across_the_pattern_repeats() {
     for (p, row) in got.iter().enumerate() {
         for (e, a) in row.iter().enumerate() {
             // Plain weave: the warp is on top where end + pick is even.
-            let want = if (e + p) % 2 == 0 { warp[e % 3] } else { weft[p % 4] };
+            let want = if (e + p) % 2 == 0 {
+                warp[e % 3]
+            } else {
+                weft[p % 4]
+            };
             assert_eq!(*a, want, "end {e}, pick {p}");
         }
     }
