@@ -8,7 +8,8 @@
 -- yarn on top (a red warp, a gold weft: the `yarn` color map follows the plane's own weave).
 -- The sphere is brushed metal: the same kind of table, from a metal (n = 2.9 + 3.0i) with random
 -- grooves (25 µm along, 2.5 µm across) — brushed, not a grating, so no diffraction colours.
--- Both surfaces are rough enough (2kσ > 5) that the integral takes its geometric-optics limit,
+-- Both surfaces are rough enough ((2kσ)² ≥ 30 at every wavelength) that `auto` takes the
+-- integral's geometric-optics limit,
 -- pooled over 8 surface realizations. Tables use the default layout (12 × 24 incident
 -- directions, lobes of 48 × 48 nodes; see docs/kirchhoff.md) and are cached: the first render
 -- tabulates, the next ones read them back.
