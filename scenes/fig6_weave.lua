@@ -9,9 +9,9 @@
 -- The sphere is brushed metal: the same kind of table, from a metal (n = 2.9 + 3.0i) with random
 -- grooves (25 µm along, 2.5 µm across) — brushed, not a grating, so no diffraction colours.
 -- Both surfaces are rough enough ((2kσ)² ≥ 30 at every wavelength) that `auto` takes the
--- integral's geometric-optics limit, pooled over 8 surface realizations. Tables use the default layout (12 × 24 incident
--- directions, lobes of 48 × 48 nodes; see docs/kirchhoff.md) and are cached: the first render
--- tabulates, the next ones read them back.
+-- integral's geometric-optics limit, pooled over 8 surface realizations. Tables use the
+-- default layout (12 × 24 incident directions, lobes of 48 × 48 nodes; see docs/kirchhoff.md)
+-- and are cached: the first render tabulates, the next ones read them back.
 -- The key light is behind the sphere, so its mirror image on the cloth lies in the frame (the
 -- sheen); a fill light from the front right shows the colours.
 -- 512 × 512, 16 samples per pixel (a stratified 4 × 4 pattern), box filter, as the paper.
