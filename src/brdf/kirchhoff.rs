@@ -95,7 +95,11 @@ pub struct Settings {
 }
 
 impl Settings {
-    fn key(&self, surfaces: &[HeightField]) -> String {
+    /// The cache key of a table of `first` (the surface, or realization 0 of a random one) and,
+    /// for a random surface, its next `realizations − 1` realizations: those are deterministic
+    /// functions of the generator and the heights of realization 0 already pin its parameters,
+    /// seed and grid, so they are counted, not hashed (and not generated on a cache hit).
+    fn key(&self, first: &HeightField, realizations: u64) -> String {
         let mut k = Key::new()
             .text("fresnel", &format!("{:?}", self.fresnel))
             .numbers("wavelengths", &self.wavelengths)
@@ -122,12 +126,10 @@ impl Settings {
             // Pooled facets, and `auto` choosing the rough limit by g.
             k = k.numbers("random: pooled facets, rough limit from g", &[ROUGH_G]);
         }
-        for hf in surfaces {
-            k = k
-                .numbers("size", &[hf.size, hf.n as f64])
-                .numbers("h", &hf.h);
-        }
-        k.finish()
+        k.numbers("size", &[first.size, first.n as f64])
+            .numbers("h", &first.h)
+            .numbers("realizations", &[realizations as f64])
+            .finish()
     }
 }
 
@@ -508,12 +510,7 @@ pub fn build(p: &mut Params) -> Result<BrdfRef> {
             ));
         }
     }
-    let mut surfaces = vec![ms.heights.clone()];
-    if ms.surface.is_random() {
-        for r in 1..realizations {
-            surfaces.push(ms.surface.realization(ms.grid, r)?);
-        }
-    }
+    let realizations = if random { realizations } else { 1 };
     let mirrors = match symmetry.as_str() {
         "none" => [false, false],
         "x" => [true, false],
@@ -535,12 +532,18 @@ pub fn build(p: &mut Params) -> Result<BrdfRef> {
         method,
         random,
     };
-    let key = settings.key(&surfaces);
+    let key = settings.key(&ms.heights, realizations);
     // The session's cache (a bag built without a scene gets a cache of its own).
     let cache: Arc<cache::TableCache> = p
         .lua()
         .map(|l| l.shared.resource::<cache::TableCache>())
         .unwrap_or_default();
-    let table = cache.get_or_build(&key, || tabulate(&surfaces, &settings));
+    let table = cache.get_or_try_build(&key, || -> Result<Table> {
+        let mut surfaces = vec![ms.heights.clone()];
+        for r in 1..realizations {
+            surfaces.push(ms.surface.realization(ms.grid, r)?);
+        }
+        Ok(tabulate(&surfaces, &settings))
+    })?;
     Ok(Arc::new(TableBrdf::new(table).with_diffuse(diffuse)))
 }

@@ -1,6 +1,8 @@
 //! The on-disk table cache: tables are content-addressed by a SHA-256 of everything they depend
 //! on (sampled heights, wavelengths, Fresnel, method, layout, sampling, format version), so a second
-//! render of the same scene tabulates nothing. Entries are written atomically (temporary file +
+//! render of the same scene tabulates nothing. A random surface's further realizations are
+//! deterministic in its first one's parameters: the key holds realization 0's heights and the
+//! count, and the others are generated only on a miss. Entries are written atomically (temporary file +
 //! rename) and carry their key and a checksum of the payload; an entry that does not verify
 //! (corrupt, truncated, from another version) is reported, rebuilt and rewritten.
 //!
@@ -307,6 +309,19 @@ impl TableCache {
     /// else from `build` (timed and stored in both). Problems with the cache folder never fail a
     /// render; they are reported.
     pub fn get_or_build(&self, key: &str, build: impl FnOnce() -> Table) -> Arc<Table> {
+        match self.get_or_try_build(key, || Ok::<_, std::convert::Infallible>(build())) {
+            Ok(t) => t,
+            Err(never) => match never {},
+        }
+    }
+
+    /// [`TableCache::get_or_build`] with a build that can fail (its error is returned, nothing
+    /// is cached).
+    pub fn get_or_try_build<E>(
+        &self,
+        key: &str,
+        build: impl FnOnce() -> Result<Table, E>,
+    ) -> Result<Arc<Table>, E> {
         {
             let mut m = self.memory.lock().unwrap_or_else(|e| e.into_inner());
             if let Some(i) = m.iter().position(|(k, _)| k == key) {
@@ -317,10 +332,10 @@ impl TableCache {
                     s.hits += 1;
                     s.memory_hits += 1;
                 });
-                return t;
+                return Ok(t);
             }
         }
-        let t = Arc::new(self.disk_or_build(key, build));
+        let t = Arc::new(self.disk_or_build(key, build)?);
         if self.capacity > 0 {
             let mut m = self.memory.lock().unwrap_or_else(|e| e.into_inner());
             m.push((key.to_string(), t.clone()));
@@ -328,17 +343,21 @@ impl TableCache {
                 m.remove(0);
             }
         }
-        t
+        Ok(t)
     }
 
-    fn disk_or_build(&self, key: &str, build: impl FnOnce() -> Table) -> Table {
+    fn disk_or_build<E>(
+        &self,
+        key: &str,
+        build: impl FnOnce() -> Result<Table, E>,
+    ) -> Result<Table, E> {
         let path = self.dir.as_ref().map(|d| d.join(format!("{key}.ltab")));
         if let Some(p) = &path {
             if let Ok(bytes) = std::fs::read(p) {
                 match decode(key, &bytes) {
                     Ok(t) => {
                         self.update(|s| s.hits += 1);
-                        return t;
+                        return Ok(t);
                     }
                     Err(why) => {
                         eprintln!(
@@ -351,7 +370,7 @@ impl TableCache {
             }
         }
         let t0 = std::time::Instant::now();
-        let table = build();
+        let table = build()?;
         let secs = t0.elapsed().as_secs_f64();
         self.update(|s| {
             s.misses += 1;
@@ -362,7 +381,7 @@ impl TableCache {
                 eprintln!("lustre: cannot write the table cache {}: {e}", p.display());
             }
         }
-        table
+        Ok(table)
     }
 }
 

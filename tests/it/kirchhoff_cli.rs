@@ -130,3 +130,52 @@ fn tabulate_writes_the_table_and_the_plot() {
     assert_eq!(bad.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("no material \"n\""));
 }
+
+#[test]
+fn a_random_surfaces_key_counts_its_realizations_and_pins_its_seed() {
+    // Realizations 1.. of a random surface are not hashed (nor generated on a hit): the key holds
+    // realization 0's heights and the count. So the same scene hits, another count or another
+    // seed misses.
+    let dir = tempfile::tempdir().unwrap();
+    let cache = dir.path().join("cache");
+    let scene_with = |real: u32, seed: u32| {
+        SCENE.replace(
+            "microsurface = { type = \"grating\", amplitude = AMP, period = 2, size = 8 }",
+            &format!(
+                "realizations = {real}, microsurface = {{ type = \"gaussian\", sigma = 0.3, \
+                 correlation = 1, size = 8, seed = {seed} }}"
+            ),
+        )
+    };
+    let out = dir.path().join("g.exr");
+    let st = dir.path().join("s.json");
+    let run = |real: u32, seed: u32| {
+        let scene = write(dir.path(), "g.lua", &scene_with(real, seed));
+        let o = lustre(
+            &[
+                "render",
+                scene.to_str().unwrap(),
+                "-o",
+                out.to_str().unwrap(),
+                "--quiet",
+                "--stats",
+                st.to_str().unwrap(),
+            ],
+            &cache,
+        );
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let s = stats(&st);
+        (
+            s["cache"]["hits"].as_u64().unwrap(),
+            s["cache"]["misses"].as_u64().unwrap(),
+            lustre::film::output::read(&out).unwrap().pixels,
+        )
+    };
+    let (h, m, first) = run(4, 1);
+    assert_eq!((h, m), (0, 1));
+    let (h, m, again) = run(4, 1);
+    assert_eq!((h, m), (1, 0), "the same surface and count hit");
+    assert_eq!(first, again, "a cached table renders the same image");
+    assert_eq!(run(5, 1).1, 1, "another realization count misses");
+    assert_eq!(run(4, 2).1, 1, "another seed misses");
+}
