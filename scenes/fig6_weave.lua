@@ -28,10 +28,10 @@ return {
     silk = { type = "kirchhoff", ior = 1.55, realizations = 8,
              diffuse = { type = "yarn", warp = {0.32, 0.025, 0.04}, weft = {0.42, 0.28, 0.05} },
              microsurface = { type = "gaussian", sigma = 0.4, correlation = {8, 2}, size = 64,
-                              resolution = 512, check_spacing = false } },
+                              resolution = 256, check_spacing = false } },
     steel = { type = "kirchhoff", ior = {2.9, 3.0}, realizations = 8,
               microsurface = { type = "gaussian", sigma = 0.4, correlation = {25, 2.5}, size = 200,
-                               resolution = 1024, check_spacing = false } },
+                               resolution = 512, check_spacing = false } },
   },
   shapes = {
     { type = "rectangle", material = "silk",
