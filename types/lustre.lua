@@ -306,7 +306,7 @@
 ---@field max_depth? integer longest path as in Mitsuba 3: 1 = emitters only, 2 = direct light, -1 = unbounded (not 0); in [-1, 1048576] (default -1)
 ---@field rr_depth? integer depth from which Russian roulette may end paths; in [1, 1048576] (default 5)
 ---@field strategy? "mis"|"brdf"|"light" direct-light sampling: both strategies by MIS, BRDF sampling only, light sampling only (default "mis")
----@field light_selection? "importance"|"uniform" how next-event estimation picks a light: by its estimated irradiance at the point (with a uniform share), or uniformly (default "importance")
+---@field light_selection? "importance"|"tree"|"uniform" how next-event estimation picks a light: by its estimated irradiance at the point (with a uniform share) for up to 16 lights and by the light tree beyond, always by the light tree, or uniformly (default "importance")
 
 ---Integrator `direct`: Whitted-style direct lighting, recursing only through delta BRDFs.
 ---@class lustre.integrator.direct
@@ -314,7 +314,7 @@
 ---@field max_depth? integer longest specular chain, counted as for path (-1 = unbounded, not 0); in [-1, 1048576] (default 16)
 ---@field rr_depth? integer depth from which Russian roulette may end paths; in [1, 1048576] (default 5)
 ---@field strategy? "mis"|"brdf"|"light" direct-light sampling: both strategies by MIS, BRDF sampling only, light sampling only (default "mis")
----@field light_selection? "importance"|"uniform" how next-event estimation picks a light: by its estimated irradiance at the point (with a uniform share), or uniformly (default "importance")
+---@field light_selection? "importance"|"tree"|"uniform" how next-event estimation picks a light: by its estimated irradiance at the point (with a uniform share) for up to 16 lights and by the light tree beyond, always by the light tree, or uniformly (default "importance")
 
 ---Frame map `stripes`: alternating tangent directions on stripes (the paper's Fig. 5).
 ---@class lustre.frame_map.stripes

@@ -9,9 +9,10 @@
 //!   paths.
 //! - `strategy` (`"mis"` | `"brdf"` | `"light"`, default `"mis"`): which direct-light sampling
 //!   strategies are used (for benchmarks).
-//! - `light_selection` (`"importance"` | `"uniform"`, default `"importance"`): how next-event
-//!   estimation picks a light: by its estimated irradiance at the shading point (with a uniform
-//!   share), or uniformly as Mitsuba 3 does.
+//! - `light_selection` (`"importance"` | `"tree"` | `"uniform"`, default `"importance"`): how
+//!   next-event estimation picks a light: by its estimated irradiance at the shading point (with
+//!   a uniform share) for up to 16 lights and through the light tree beyond, always through the
+//!   tree, or uniformly as Mitsuba 3 does.
 
 pub mod aov;
 mod frame;
@@ -90,8 +91,8 @@ const STRATEGY: Param = Param::choice(
 );
 const LIGHT_SELECTION: Param = Param::choice(
     "light_selection",
-    &["importance", "uniform"],
-    "how next-event estimation picks a light: by its estimated irradiance at the point (with a uniform share), or uniformly",
+    &["importance", "tree", "uniform"],
+    "how next-event estimation picks a light: by its estimated irradiance at the point (with a uniform share) for up to 16 lights and by the light tree beyond, always by the light tree, or uniformly",
 );
 
 /// Every integrator, by scene name (the scene's `integrator` table; the default is `path`).
@@ -157,6 +158,7 @@ impl Integrator {
         };
         let light_selection = match p.choice("light_selection")?.as_str() {
             "uniform" => Selection::Uniform,
+            "tree" => Selection::Tree,
             _ => Selection::Importance,
         };
         Ok(Integrator {

@@ -5,7 +5,7 @@ use super::{surface_frame, Counters, Integrator, Kind, Strategy};
 use crate::brdf::hit::HitBrdf;
 use crate::brdf::Brdf;
 use crate::geometry::{spawn_ray, Hit, Ray};
-use crate::light::select::{LightChoice, Selection};
+use crate::light::select::{LightChoice, Selection, MAX_ESTIMATED};
 use crate::math::sampler::Sampler;
 use crate::math::sampling::power_heuristic;
 use crate::math::{luminance, max_channel, Frame, Rgb, Vec2, Vec3};
@@ -14,12 +14,12 @@ use crate::scene::{Scene, NONE};
 /// What MIS needs of the vertex the current ray left: its BRDF pdf for the ray, whether that
 /// bounce was a delta one, its position and oriented geometric normal, and the light-choice
 /// probabilities there.
-struct PrevVertex {
+struct PrevVertex<'s> {
     pdf: f32,
     delta: bool,
     p: Vec3,
     ng: Vec3,
-    choice: LightChoice,
+    choice: LightChoice<'s>,
 }
 
 /// A surface vertex ready for shading: the hit, its material (and that material bound to the
@@ -102,7 +102,7 @@ impl Integrator {
 
     /// The MIS weight of emission found by a BRDF-sampled ray, given the light-sampling pdf of
     /// the same direction (light choice included), which is computed only when needed.
-    fn emitter_weight(&self, prev: &PrevVertex, light_pdf: impl FnOnce() -> f32) -> f32 {
+    fn emitter_weight(&self, prev: &PrevVertex<'_>, light_pdf: impl FnOnce() -> f32) -> f32 {
         if prev.delta {
             1.0
         } else if self.strategy == Strategy::Light {
@@ -115,7 +115,12 @@ impl Integrator {
     }
 
     /// Radiance of the environment seen by a ray that left the scene, and its MIS weight.
-    fn environment_hit(&self, scene: &Scene, ray: &Ray, prev: &PrevVertex) -> Option<(Rgb, f32)> {
+    fn environment_hit(
+        &self,
+        scene: &Scene,
+        ray: &Ray,
+        prev: &PrevVertex<'_>,
+    ) -> Option<(Rgb, f32)> {
         let env = scene.environment?;
         let light = &scene.lights[env as usize];
         let le = light.environment(ray.d);
@@ -142,7 +147,7 @@ impl Integrator {
         scene: &Scene,
         ray: &Ray,
         hit: &Hit,
-        prev: &PrevVertex,
+        prev: &PrevVertex<'_>,
     ) -> Option<(Rgb, f32)> {
         let light_id = scene.shape_light[hit.shape as usize];
         if light_id == NONE {
@@ -187,12 +192,12 @@ impl Integrator {
     /// Next-event estimation at `v`: one light chosen with `u.x` (rescaled, then reused for the
     /// point on it), a shadow ray, MIS against BRDF sampling; `None` when nothing is added. `choice` receives the light-choice
     /// probabilities at `v` (the MIS weight of the next emitter hit needs them).
-    fn next_event(
+    fn next_event<'s>(
         &self,
-        scene: &Scene,
+        scene: &'s Scene,
         v: &Vertex,
         u: Vec2,
-        choice: &mut LightChoice,
+        choice: &mut LightChoice<'s>,
         counters: &mut Counters,
     ) -> Option<Rgb> {
         let use_brdf_hits = self.strategy != Strategy::Light;
@@ -230,9 +235,17 @@ impl Integrator {
 
     /// The light-choice probabilities at `v`: by estimated irradiance (non-diffuse BRDFs also
     /// weigh point lights by their reflectance towards them), or uniform.
-    fn light_choice(&self, scene: &Scene, v: &Vertex, use_brdf_hits: bool) -> LightChoice {
+    fn light_choice<'s>(
+        &self,
+        scene: &'s Scene,
+        v: &Vertex,
+        use_brdf_hits: bool,
+    ) -> LightChoice<'s> {
         let brdf = v.brdf;
-        let weighs_by_brdf = self.light_selection == Selection::Importance && !brdf.is_diffuse();
+        // Only the per-point estimate (a few lights) weighs delta lights by the BRDF.
+        let weighs_by_brdf = self.light_selection == Selection::Importance
+            && scene.lights.len() <= MAX_ESTIMATED
+            && !brdf.is_diffuse();
         let albedo = if weighs_by_brdf {
             luminance(brdf.albedo(v.hit.uv))
         } else {
@@ -244,8 +257,9 @@ impl Integrator {
         };
         let response: Option<&dyn Fn(Vec3) -> f32> =
             (albedo > 0.0).then_some(&response as &dyn Fn(Vec3) -> f32);
-        LightChoice::at(
+        LightChoice::with_tree(
             &scene.light_estimators,
+            &scene.light_tree,
             v.hit.p,
             v.ng,
             self.light_selection,

@@ -1,9 +1,11 @@
 //! Lights: point, spot and directional lights, one-sided area lights on rectangles and spheres,
 //! constant environments and environment maps.
 
+pub mod bounds;
 pub mod envmap;
 pub mod reach;
 pub mod select;
+pub mod tree;
 
 use crate::geometry::bvh::{Geometry, ShapeRef};
 use crate::geometry::Ray;

@@ -7,12 +7,13 @@
 //! one-sided emitter. Every other light keeps at least the
 //! uniform share, so no estimate, however poor, can make the estimator biased.
 
+use super::tree::LightTree;
 use super::Light;
 use crate::geometry::bvh::{Geometry, ShapeRef};
 use crate::math::{luminance, Vec3, PI};
 
-/// Lights beyond which the per-point estimate is skipped and lights are chosen uniformly (the
-/// estimate costs one pass over the lights per vertex).
+/// Lights beyond which the per-point estimate gives way to the light tree (the estimate costs
+/// one pass over the lights per vertex).
 pub const MAX_ESTIMATED: usize = 16;
 
 /// Share of the probability spread uniformly over the lights that can contribute.
@@ -21,30 +22,75 @@ const DEFENSIVE: f32 = 0.1;
 /// How next-event estimation picks a light.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Selection {
-    /// Proportional to the estimated irradiance at the shading point (plus a uniform share).
+    /// Proportional to the estimated irradiance at the shading point (plus a uniform share) for
+    /// up to [`MAX_ESTIMATED`] lights, through the light tree beyond.
     Importance,
+    /// Through the light tree ([`LightTree`]) whatever the number of lights.
+    Tree,
     /// Uniformly (as Mitsuba 3).
     Uniform,
 }
 
 /// The light-choice probabilities at one shading point.
 #[derive(Clone, Copy, Debug)]
-pub struct LightChoice {
-    /// Probability per light (only the first `n` entries are used when `estimated`).
-    probs: [f32; MAX_ESTIMATED],
-    /// Number of lights.
-    n: usize,
-    /// Whether `probs` holds per-point estimates (else the choice is uniform).
-    estimated: bool,
+pub enum LightChoice<'a> {
+    /// Uniform over `n` lights.
+    Uniform {
+        /// Number of lights.
+        n: usize,
+    },
+    /// Per-point estimates of the first `n` lights.
+    Estimated {
+        /// Probability per light (the first `n` entries).
+        probs: [f32; MAX_ESTIMATED],
+        /// Number of lights.
+        n: usize,
+    },
+    /// Through the light tree, at a point and its oriented normal.
+    Tree {
+        /// The scene's light tree.
+        tree: &'a LightTree,
+        /// Shading point.
+        p: Vec3,
+        /// Oriented geometric normal.
+        ng: Vec3,
+        /// Whether a constant environment is left to BRDF sampling.
+        skip_env: bool,
+    },
 }
 
-impl LightChoice {
+impl<'a> LightChoice<'a> {
     /// No lights, or nothing chosen yet.
-    pub const EMPTY: LightChoice = LightChoice {
-        probs: [0.0; MAX_ESTIMATED],
-        n: 0,
-        estimated: false,
-    };
+    pub const EMPTY: LightChoice<'static> = LightChoice::Uniform { n: 0 };
+
+    /// The choice at `p` (as [`LightChoice::at`]) by the light tree when `selection` asks for it
+    /// or, for [`Selection::Importance`], when there are more than [`MAX_ESTIMATED`] lights.
+    pub fn with_tree(
+        estimators: &[Estimator],
+        tree: &'a LightTree,
+        p: Vec3,
+        ng: Vec3,
+        selection: Selection,
+        response: Option<&dyn Fn(Vec3) -> f32>,
+        skip_environment: bool,
+    ) -> LightChoice<'a> {
+        let n = estimators.len();
+        let by_tree = match selection {
+            Selection::Tree => n > 0,
+            Selection::Importance => n > MAX_ESTIMATED,
+            Selection::Uniform => false,
+        };
+        if by_tree {
+            LightChoice::Tree {
+                tree,
+                p,
+                ng,
+                skip_env: skip_environment,
+            }
+        } else {
+            LightChoice::at(estimators, p, ng, selection, response, skip_environment)
+        }
+    }
 
     /// The probabilities at `p`, whose oriented geometric normal `ng` faces the lit side.
     /// `response`, for non-diffuse BRDFs, gives the BRDF's reflectance towards a world
@@ -59,14 +105,10 @@ impl LightChoice {
         selection: Selection,
         response: Option<&dyn Fn(Vec3) -> f32>,
         skip_environment: bool,
-    ) -> LightChoice {
+    ) -> LightChoice<'a> {
         let n = estimators.len();
         if selection == Selection::Uniform || n <= 1 || n > MAX_ESTIMATED {
-            return LightChoice {
-                probs: [0.0; MAX_ESTIMATED],
-                n,
-                estimated: false,
-            };
+            return LightChoice::Uniform { n };
         }
         let mut probs = [0.0f32; MAX_ESTIMATED];
         let (mut total, mut live) = (0.0f32, 0usize);
@@ -88,11 +130,7 @@ impl LightChoice {
             }
         }
         if live == 0 {
-            return LightChoice {
-                probs,
-                n,
-                estimated: true,
-            };
+            return LightChoice::Estimated { probs, n };
         }
         let share = DEFENSIVE / live as f32;
         let scale = (1.0 - DEFENSIVE) / total;
@@ -101,22 +139,28 @@ impl LightChoice {
                 *w = *w * scale + share;
             }
         }
-        LightChoice {
-            probs,
-            n,
-            estimated: true,
-        }
+        LightChoice::Estimated { probs, n }
     }
 
     /// The probability of choosing light `i`.
     #[inline]
     pub fn prob(&self, i: usize) -> f32 {
-        if self.estimated {
-            self.probs[i]
-        } else if self.n > 0 {
-            1.0 / self.n as f32
-        } else {
-            0.0
+        match *self {
+            LightChoice::Estimated { ref probs, n } => {
+                if i < n {
+                    probs[i]
+                } else {
+                    0.0
+                }
+            }
+            LightChoice::Uniform { n } if i < n => 1.0 / n as f32,
+            LightChoice::Uniform { .. } => 0.0,
+            LightChoice::Tree {
+                tree,
+                p,
+                ng,
+                skip_env,
+            } => tree.pmf(p, ng, skip_env, i),
         }
     }
 
@@ -126,17 +170,24 @@ impl LightChoice {
     #[inline]
     pub fn choose(&self, u: f32) -> Option<(usize, f32, f32)> {
         let below_one = |x: f32| x.clamp(0.0, 1.0 - f32::EPSILON / 2.0);
-        if self.n == 0 {
-            return None;
-        }
-        if !self.estimated {
-            let scaled = u * self.n as f32;
-            let i = (scaled as usize).min(self.n - 1);
-            return Some((i, 1.0 / self.n as f32, below_one(scaled - i as f32)));
-        }
+        let (probs, n) = match *self {
+            LightChoice::Uniform { n: 0 } => return None,
+            LightChoice::Uniform { n } => {
+                let scaled = u * n as f32;
+                let i = (scaled as usize).min(n - 1);
+                return Some((i, 1.0 / n as f32, below_one(scaled - i as f32)));
+            }
+            LightChoice::Tree {
+                tree,
+                p,
+                ng,
+                skip_env,
+            } => return tree.sample(p, ng, skip_env, u),
+            LightChoice::Estimated { ref probs, n } => (probs, n),
+        };
         let mut lo = 0.0f32;
         let mut last = None;
-        for (i, &p) in self.probs.iter().enumerate().take(self.n) {
+        for (i, &p) in probs.iter().enumerate().take(n) {
             if p <= 0.0 {
                 continue;
             }
@@ -402,7 +453,7 @@ mod tests {
     }
 
     /// The importance choice at `p` with normal `n`: no BRDF weighting, the sky sampled.
-    fn importance(est: &[Estimator], p: Vec3, n: Vec3) -> LightChoice {
+    fn importance(est: &[Estimator], p: Vec3, n: Vec3) -> LightChoice<'static> {
         LightChoice::at(est, p, n, Selection::Importance, None, false)
     }
 

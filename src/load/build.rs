@@ -85,7 +85,7 @@ pub(super) fn build(
                 top.file(),
                 i + 1,
                 scene.lights[i].kind(),
-                crate::light::reach::RAYS
+                crate::light::reach::rays_per_light(&scene.lights)
             )
         })
         .collect();
@@ -344,8 +344,10 @@ fn assemble(
         }
     }
     let light_estimators = Estimator::for_lights(&lights.list, &geometry);
+    let light_tree = crate::light::tree::LightTree::build(&lights.list, &geometry);
     Ok(Scene {
         light_estimators,
+        light_tree,
         geometry,
         shape_material: shapes.material,
         shape_light: shapes.light,

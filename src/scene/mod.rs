@@ -31,4 +31,6 @@ pub struct Scene {
     pub environment: Option<u32>,
     /// Per light, what choosing lights by estimated irradiance needs (precomputed).
     pub light_estimators: Vec<crate::light::select::Estimator>,
+    /// The light BVH over the same lights, for choosing among many.
+    pub light_tree: crate::light::tree::LightTree,
 }
