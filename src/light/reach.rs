@@ -1,8 +1,9 @@
 //! Whether a light's emission reaches any shape: an area light facing away from everything, or
 //! a spot aimed at nothing, lights nothing, and the loader says so instead of rendering a dark
-//! scene without a word. The test sends [`RAYS`] stratified rays the way the light emits (from
-//! points on an area light over its front hemisphere, from a spot through its cone) and reports
-//! the light when none hits a shape other than its own.
+//! scene without a word. The test sends up to [`RAYS`] stratified rays the way the light emits
+//! (from points on an area light over its front hemisphere, from a spot through its cone) and
+//! reports the light when none hits a shape other than its own. A scene with many lights shares
+//! a budget of [`BUDGET`] rays between them (at least [`MIN_RAYS`] each), so loading stays fast.
 
 use super::Light;
 use crate::geometry::bvh::{Geometry, ShapeRef};
@@ -10,12 +11,30 @@ use crate::geometry::{spawn_ray, Ray};
 use crate::math::sampling::{cosine_hemisphere, uniform_cone};
 use crate::math::{Frame, Vec2};
 
-/// Rays sent per light.
+/// Most rays sent per light.
 pub const RAYS: usize = 1024;
 
-/// The indices of the lights in `lights` none of whose [`RAYS`] rays hits a shape of `geo`.
+/// Rays shared by all the checked lights of a scene.
+pub const BUDGET: usize = 1 << 16;
+
+/// Fewest rays sent per light.
+pub const MIN_RAYS: usize = 16;
+
+/// Rays sent per checked light when `lights` are in the scene (a square number).
+pub fn rays_per_light(lights: &[Light]) -> usize {
+    let checked = lights
+        .iter()
+        .filter(|l| matches!(l, Light::Area { .. } | Light::Spot { .. }))
+        .count()
+        .max(1);
+    let side = ((BUDGET / checked).clamp(MIN_RAYS, RAYS) as f64).sqrt() as usize;
+    side * side
+}
+
+/// The indices of the lights in `lights` none of whose [`rays_per_light`] rays hits a shape of
+/// `geo`.
 pub fn unreached(lights: &[Light], geo: &Geometry) -> Vec<usize> {
-    let side = (RAYS as f64).sqrt() as usize;
+    let side = (rays_per_light(lights) as f64).sqrt() as usize;
     let grid = |k: usize| {
         // Two interleaved strata: (cell of the light's surface, direction).
         let (a, b) = (k % side, k / side);
