@@ -1,4 +1,4 @@
-"""Mitsuba 3 twins of Lustre's scenes (scenes/spheres.lua, scenes/metal.lua).
+"""Mitsuba 3 twins of Lustre's scenes (scenes/spheres.lua, metal.lua, envmap.lua, many_lights.lua).
 
 The scenes are written out below as plain Python data that mirrors the Lua tables key for key (no Lua
 parser); `build(name, ...)` translates one into a `mi.load_dict` dictionary. Keep SCENES in sync with
@@ -120,6 +120,60 @@ SCENES = {
         ],
     },
 }
+
+def _many_lights():
+    """scenes/many_lights.lua: the same loops, so the 1088 emitters match the Lua ones."""
+    import math
+    lights = []
+    n = 32
+    for i in range(n):
+        for j in range(n):
+            x = -5 + 10 * (i + 0.5) / n
+            z = -5 + 10 * (j + 0.5) / n
+            y = 2.6 + 0.25 * math.sin(0.9 * x) * math.cos(0.7 * z)
+            h = (i + j) / (2 * n - 2) * 2 * math.pi
+            r = 0.55 + 0.45 * math.cos(h)
+            g = 0.55 + 0.45 * math.cos(h - 2.094)
+            b = 0.55 + 0.45 * math.cos(h + 2.094)
+            lights.append({"type": "area", "radiance": [14 * r, 14 * g, 14 * b],
+                           "shape": {"type": "rectangle",
+                                     "to_world": [{"scale": 0.04}, {"rotate": [1, 0, 0, 90]},
+                                                  {"translate": [x, y, z]}]}})
+    for k in range(64):
+        a = 2 * math.pi * k / 64
+        lights.append({"type": "area", "radiance": [30, 22, 12],
+                       "shape": {"type": "sphere",
+                                 "center": [1.6 * math.cos(a) - 0.6, 0.06, 1.6 * math.sin(a)],
+                                 "radius": 0.02}})
+    return {
+        "film": {"width": 480, "height": 320, "spp": 16, "filter": "box"},
+        "camera": {"type": "perspective", "origin": [0, 1.5, 5.6], "target": [0, 0.35, 0],
+                   "up": [0, 1, 0], "fov": 48, "fov_axis": "x"},
+        "integrator": {"type": "path", "max_depth": 4},
+        "lights": lights,
+        "materials": {
+            "floor": {"type": "microfacet", "distribution": "ggx", "alpha_u": 0.06,
+                      "alpha_v": 0.28, "reflectance": [0.8, 0.8, 0.82]},
+            "steel": {"type": "microfacet", "distribution": "ggx", "alpha_u": 0.04,
+                      "alpha_v": 0.3, "reflectance": [0.92, 0.9, 0.88]},
+            "cloth": {"type": "microfacet", "distribution": "ggx", "alpha_u": 0.2,
+                      "alpha_v": 0.55, "reflectance": [0.7, 0.12, 0.16]},
+        },
+        # The cloth's weave frame map has no Mitsuba counterpart: the twin is the Lua scene with
+        # the map replaced by the identity (--set 'shapes[3].frame_map={type="rotate"}').
+        "shapes": [
+            {"type": "rectangle", "to_world": [{"scale": 8}, {"rotate": [1, 0, 0, -90]}],
+             "material": "floor"},
+            {"type": "sphere", "radius": 0.7, "material": "steel",
+             "to_world": [{"rotate": [1, 0, 0, -90]}, {"translate": [-0.6, 0.7, 0]}]},
+            {"type": "rectangle", "material": "cloth",
+             "to_world": [{"scale": [1.1, 0.9, 1]}, {"rotate": [1, 0, 0, -90]},
+                          {"rotate": [0, 1, 0, 25]}, {"translate": [1.7, 0.01, 0.9]}]},
+        ],
+    }
+
+
+SCENES["many_lights"] = _many_lights()
 
 SAMPLERS = ("independent", "multijitter", "ldsampler", "stratified", "orthogonal")
 

@@ -24,6 +24,7 @@ mod kirchhoff_cli;
 mod kirchhoff_gaussian;
 mod kirchhoff_table;
 mod layers;
+mod light_tree;
 mod lights;
 mod lobes;
 mod measured;
