@@ -441,6 +441,22 @@
 ---@field file string the height map image (its red channel)
 ---@field height? number the height in µm of one unit of the red channel (default 1)
 
+---One scene parameter: its default, range and meaning.
+---@class lustre.SceneParam
+---@field default number|boolean|string|number[] the value without --param; a given value must have its type (a list: its length)
+---@field min? number the smallest value allowed (numbers and each entry of a list)
+---@field max? number the largest value allowed
+---@field doc? string what it means (shown by lustre params SCENE)
+
+---The global `lustre` of scene scripts: the scene's own parameters.
+---@class lustre.Lustre
+lustre = {}
+
+---Declares the scene's own parameters and returns their values (--param NAME=VALUE, a batch job's params, else the defaults).
+---@param decls table<string, lustre.SceneParam> the parameters by name
+---@return table<string, lustre.Data> values # each parameter's value, by name
+function lustre.params(decls) end
+
 ---One render of a batch: a scene, overrides, film settings and the output's name.
 ---@class lustre.BatchJob
 ---@field scene string the scene file, relative to the batch script's folder

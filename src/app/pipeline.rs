@@ -34,6 +34,9 @@ pub struct Request {
     pub progressive: bool,
     /// A progress bar on stderr (when it is a terminal).
     pub progress_bar: bool,
+    /// Values for the scene's own parameters (`lustre.params`).
+    #[serde(default)]
+    pub params: Vec<crate::script::scene_params::Given>,
 }
 
 impl Request {
@@ -47,7 +50,14 @@ impl Request {
             spp: None,
             progressive: false,
             progress_bar: false,
+            params: Vec::new(),
         }
+    }
+
+    /// The request with values for the scene's parameters.
+    pub fn with_params(mut self, params: Vec<crate::script::scene_params::Given>) -> Request {
+        self.params = params;
+        self
     }
 
     /// The same request with another time limit (seconds).
@@ -67,6 +77,7 @@ impl Request {
         Ok(LoadOptions {
             overrides: self.overrides.clone(),
             time_limit: Duration::from_secs_f64(self.time_limit),
+            params: self.params.clone(),
         })
     }
 }
@@ -291,6 +302,7 @@ pub fn record(
         "height": info.film.height,
         "spp": r.spp,
         "threads": threads,
+        "scene_params": info.scene_params,
     })
 }
 

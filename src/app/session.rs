@@ -68,6 +68,9 @@ pub struct LoadInfo {
     /// Warnings about the scene (a light that reaches no shape).
     #[serde(default)]
     pub warnings: Vec<String>,
+    /// The scene's own parameters (`lustre.params`) and the values used, by name (as Lua).
+    #[serde(default)]
+    pub scene_params: std::collections::BTreeMap<String, String>,
 }
 
 impl LoadInfo {
@@ -139,6 +142,11 @@ impl Session {
                 output: loaded.film.output.clone(),
             },
             warnings: loaded.warnings.clone(),
+            scene_params: loaded
+                .scene_params
+                .iter()
+                .map(|d| (d.name.clone(), d.value.clone()))
+                .collect(),
         };
         Ok((loaded, info))
     }

@@ -55,6 +55,22 @@ impl Job {
         Ok(out)
     }
 
+    /// The job's `params` as values for the scene's own parameters: those the scene declares
+    /// (`lustre.params`) take them, the others only annotate the job.
+    pub fn scene_params(&self) -> Vec<crate::script::scene_params::Given> {
+        self.params
+            .iter()
+            .filter_map(|(k, v)| {
+                let text = literal::lua(v).ok()?;
+                Some(crate::script::scene_params::Given {
+                    name: k.clone(),
+                    text,
+                    strict: false,
+                })
+            })
+            .collect()
+    }
+
     /// The description as JSON (manifest, dry run and the hash all use this).
     pub fn describe(&self) -> serde_json::Value {
         serde_json::json!({
@@ -78,8 +94,9 @@ impl Job {
     }
 
     /// A SHA-256 of what determines the image: the Lustre version, the scene path, the
-    /// overrides, spp, the seed and the output path (not the name, label or params, which only
-    /// annotate). Input file contents are checked separately, from the job's stamp.
+    /// overrides, the params (a scene that declares one of their names reads it), spp, the seed
+    /// and the output path (not the name or label, which only annotate). Input file contents are
+    /// checked separately, from the job's stamp.
     pub fn hash(&self) -> String {
         let mut h = Sha256::new();
         let mut put = |label: &str, s: &str| {
@@ -92,6 +109,9 @@ impl Job {
         put("scene", &self.scene.display().to_string());
         for o in self.overrides().unwrap_or_default() {
             put("set", &o);
+        }
+        for g in self.scene_params() {
+            put("param", &format!("{}={}", g.name, g.text));
         }
         put("spp", &format!("{:?}", self.spp));
         put("seed", &self.seed.to_string());

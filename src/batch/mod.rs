@@ -371,7 +371,9 @@ impl Runner {
         let request = Request {
             seed: job.seed,
             spp: job.spp,
-            ..Request::new(&job.scene, job.overrides()?).with_time_limit(time_limit.as_secs_f64())
+            ..Request::new(&job.scene, job.overrides()?)
+                .with_time_limit(time_limit.as_secs_f64())
+                .with_params(job.scene_params())
         };
         if self.worker.is_none() {
             self.serial += 1;

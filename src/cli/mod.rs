@@ -1,11 +1,12 @@
-//! The `lustre` command line: `render`, `brdf`, `tabulate`, `watch`, `batch`, `bench`, `draft`
-//! and `plugins`.
+//! The `lustre` command line: `render`, `brdf`, `tabulate`, `watch`, `batch`, `bench`, `draft`,
+//! `plugins` and `params`.
 
 mod batch;
 mod bench;
 mod brdf;
 mod draft;
 pub mod lobes;
+mod params;
 mod plugins;
 mod render;
 mod tabulate;
@@ -44,6 +45,8 @@ enum Command {
     Draft(draft::DraftArgs),
     /// List the plugins, or show one's parameters; generate the Lua API docs and editor types.
     Plugins(plugins::PluginsArgs),
+    /// List a scene's own parameters (`lustre.params`): defaults, ranges, meanings, values.
+    Params(params::ParamsArgs),
     /// Internal: run pipeline requests from stdin (used by watch and batch).
     #[command(name = "__worker", hide = true)]
     Worker(worker::WorkerArgs),
@@ -61,6 +64,10 @@ pub struct SceneArgs {
     /// Wall-time limit in seconds for running the scene script.
     #[arg(long, default_value_t = 2.0, value_name = "SECONDS")]
     pub time_limit: f64,
+    /// Set one of the scene's own parameters (declared by `lustre.params` in its script; value as
+    /// Lua, e.g. `tiles=12`, `warp={0.1,0.1,0.4}`); repeatable
+    #[arg(long = "param", value_name = "NAME=VALUE")]
+    pub param: Vec<String>,
 }
 
 impl SceneArgs {
@@ -77,7 +84,16 @@ impl SceneArgs {
         Ok(crate::load::LoadOptions {
             overrides,
             time_limit: std::time::Duration::from_secs_f64(self.time_limit),
+            params: self.params()?,
         })
+    }
+
+    /// The `--param NAME=VALUE` values.
+    pub fn params(&self) -> anyhow::Result<Vec<crate::script::scene_params::Given>> {
+        self.param
+            .iter()
+            .map(|s| crate::script::scene_params::Given::parse(s, true).map_err(anyhow::Error::msg))
+            .collect()
     }
 }
 
@@ -128,6 +144,7 @@ pub fn main() -> i32 {
         Command::Bench(a) => bench::run(a),
         Command::Draft(a) => draft::run(a),
         Command::Plugins(a) => plugins::run(a),
+        Command::Params(a) => params::run(a),
         Command::Worker(a) => worker::run(a),
     };
     match result {

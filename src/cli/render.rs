@@ -53,7 +53,9 @@ pub fn run(a: RenderArgs) -> Result<()> {
     let req = Request {
         seed: a.seed,
         progress_bar: !a.quiet,
-        ..Request::new(&a.scene.scene, overrides).with_time_limit(a.scene.time_limit)
+        ..Request::new(&a.scene.scene, overrides)
+            .with_time_limit(a.scene.time_limit)
+            .with_params(a.scene.params()?)
     };
     req.load_options()?;
     let session = Session::new();

@@ -35,6 +35,7 @@ pub struct WatchArgs {
 pub fn run(a: WatchArgs) -> Result<()> {
     let mut overrides = a.scene.set.clone();
     overrides.extend(a.film.overrides());
+    let params = a.scene.params()?;
     crate::watch::run(crate::watch::Options {
         scene: a.scene.scene,
         overrides,
@@ -44,5 +45,6 @@ pub fn run(a: WatchArgs) -> Result<()> {
         serve: a.serve,
         tev: a.tev,
         debounce: Duration::from_millis(a.debounce_ms),
+        params,
     })
 }

@@ -67,5 +67,8 @@ pub fn plugins() -> Vec<Info> {
 
 /// The global Lua API tables besides the scene language (the batch API), in documentation order.
 pub fn apis() -> Vec<&'static Api> {
-    vec![&crate::batch::api::BATCH]
+    vec![
+        &crate::script::scene_params::LUSTRE,
+        &crate::batch::api::BATCH,
+    ]
 }

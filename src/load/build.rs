@@ -91,6 +91,7 @@ pub(super) fn build(
         .collect();
     Ok(Loaded {
         warnings,
+        scene_params: vec![],
         scene,
         camera,
         integrator,

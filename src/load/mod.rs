@@ -119,6 +119,8 @@ pub struct Loaded {
     pub rebuild: RebuildReport,
     /// Things the scene probably did not mean (a light that reaches no shape), for people.
     pub warnings: Vec<String>,
+    /// The scene's own parameters (`lustre.params`) with the values used.
+    pub scene_params: Vec<crate::script::scene_params::Declared>,
 }
 
 /// How to load a scene.
@@ -128,6 +130,8 @@ pub struct LoadOptions {
     pub overrides: Vec<String>,
     /// Wall-time limit for the script.
     pub time_limit: Duration,
+    /// Values for the scene's own parameters (`lustre.params`; `--param NAME=VALUE`).
+    pub params: Vec<crate::script::scene_params::Given>,
 }
 
 impl Default for LoadOptions {
@@ -135,6 +139,7 @@ impl Default for LoadOptions {
         LoadOptions {
             overrides: vec![],
             time_limit: Duration::from_secs(2),
+            params: vec![],
         }
     }
 }
@@ -154,8 +159,11 @@ pub fn load_with(path: &Path, opts: &LoadOptions, reuse: &Reuse) -> Result<Loade
     }
     let mut sopts = SandboxOptions::for_scene(path);
     sopts.time_limit = opts.time_limit;
+    sopts.params = opts.params.clone();
     let sandbox = Sandbox::new(sopts)?;
     let ret = sandbox.run_file(path)?;
+    sandbox.check_params(&file).map_err(|e| anyhow!(e))?;
+    let scene_params = sandbox.scene_params();
     let mut root = match Value::from_lua(ret, "").map_err(|e| anyhow!("{file}: {e}"))? {
         Some(Value::Table(t)) => t,
         Some(other) => {
@@ -187,6 +195,7 @@ pub fn load_with(path: &Path, opts: &LoadOptions, reuse: &Reuse) -> Result<Loade
         overrides: opts.overrides.clone(),
         time_limit: opts.time_limit,
         key_path: String::new(),
+        params: opts.params.clone(),
     };
     let shared = reuse.shared().clone();
     let tables = shared.resource::<TableCache>();
@@ -224,6 +233,7 @@ pub fn load_with(path: &Path, opts: &LoadOptions, reuse: &Reuse) -> Result<Loade
         dependencies,
         tables: tables.stats().since(&tables0),
         exact: shared.exact,
+        scene_params,
         ..built
     })
 }

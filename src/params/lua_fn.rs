@@ -26,6 +26,8 @@ pub struct Origin {
     pub time_limit: Duration,
     /// Key path of the function (`shapes[2].frame_map`).
     pub key_path: String,
+    /// Values given for the scene's parameters.
+    pub params: Vec<crate::script::scene_params::Given>,
 }
 
 static NEXT_ID: AtomicU64 = AtomicU64::new(1);
@@ -111,6 +113,7 @@ impl ThreadFunction {
     fn instantiate(&self) -> Option<(Sandbox, Function)> {
         let mut opts = SandboxOptions::for_scene(&self.origin.scene);
         opts.time_limit = self.origin.time_limit;
+        opts.params = self.origin.params.clone();
         let sandbox = Sandbox::new(opts).ok()?;
         let ret = sandbox.run_file(&self.origin.scene).ok()?;
         let Some(Value::Table(mut root)) = Value::from_lua(ret, "").ok()? else {

@@ -20,6 +20,7 @@ pub mod limits;
 pub mod options;
 pub mod require;
 pub mod sandbox;
+pub mod scene_params;
 
 #[cfg(test)]
 mod tests;
@@ -50,6 +51,8 @@ pub struct Sandbox {
     /// The last time or memory limit error of [`Sandbox::call`], for callers that turn errors
     /// into a fallback value (exact-mode maps) but must not ignore a runaway script.
     limit_error: Arc<Mutex<Option<ScriptError>>>,
+    /// The scene's parameters: the values given and the declarations seen.
+    params: scene_params::SharedParams,
 }
 
 impl Sandbox {
@@ -72,12 +75,15 @@ impl Sandbox {
         let deadline = Deadline::new(opts.time_limit);
         limits::install(&lua, deadline.clone()).map_err(internal)?;
         lua.set_memory_limit(opts.memory_limit).map_err(internal)?;
+        let params = scene_params::shared(opts.params.clone());
+        scene_params::install(&lua, params.clone()).map_err(internal)?;
         Ok(Sandbox {
             lua,
             opts,
             deadline,
             modules,
             limit_error: Arc::default(),
+            params,
         })
     }
 
@@ -160,6 +166,16 @@ impl Sandbox {
     /// The underlying Lua state.
     pub fn lua(&self) -> &Lua {
         &self.lua
+    }
+
+    /// The scene parameters declared so far (`lustre.params`), with the values used.
+    pub fn scene_params(&self) -> Vec<scene_params::Declared> {
+        scene_params::declared(&self.params)
+    }
+
+    /// An error for a `--param` that the scene, now run, did not declare.
+    pub fn check_params(&self, scene: &str) -> Result<(), String> {
+        scene_params::check_given(&self.params, scene)
     }
 
     /// The options the sandbox was made with.

@@ -20,6 +20,8 @@ pub struct SandboxOptions {
     pub memory_limit: usize,
     /// Time limit for one script run or one armed call (see `Sandbox::with_time_limit`).
     pub time_limit: Duration,
+    /// Values given for the scene's parameters (`lustre.params`).
+    pub params: Vec<super::scene_params::Given>,
 }
 
 impl Default for SandboxOptions {
@@ -29,6 +31,7 @@ impl Default for SandboxOptions {
             search_path: vec![PathBuf::from(".")],
             memory_limit: DEFAULT_MEMORY_LIMIT,
             time_limit: DEFAULT_TIME_LIMIT,
+            params: Vec::new(),
         }
     }
 }

@@ -27,6 +27,7 @@ fn opts(dir: &Path, extra: &[PathBuf]) -> SandboxOptions {
         search_path,
         memory_limit: 64 << 20,
         time_limit: Duration::from_millis(500),
+        params: Vec::new(),
     }
 }
 

@@ -64,6 +64,8 @@ pub struct Options {
     pub tev: Option<String>,
     /// Quiet period after a change before reloading.
     pub debounce: Duration,
+    /// Values for the scene's own parameters (`--param`).
+    pub params: Vec<crate::script::scene_params::Given>,
 }
 
 /// Prints one progress line and flushes (stdout may be a pipe; a closed one ends the watch).
@@ -128,6 +130,7 @@ impl Supervisor {
             spp: None,
             progressive: true,
             progress_bar: false,
+            params: self.opts.params.clone(),
         };
         self.open.push_back(id);
         // A worker that is gone reports its death, which resends the newest request.

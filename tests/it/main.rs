@@ -34,6 +34,7 @@ mod plugins;
 mod readme;
 mod render;
 mod reuse;
+mod scene_params;
 mod scenes;
 mod slurm;
 mod soak;

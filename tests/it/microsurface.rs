@@ -36,6 +36,7 @@ fn material_bag(dir: &Path, lua: &str) -> Params {
         overrides: vec![],
         time_limit: DEFAULT_TIME_LIMIT,
         key_path: String::new(),
+        params: vec![],
     };
     let ctx = Arc::new(LuaContext::new(sb, origin, Default::default()));
     Params::from_value("scene.lua", "materials.m", m)
