@@ -67,8 +67,5 @@ pub fn plugins() -> Vec<Info> {
 
 /// The global Lua API tables besides the scene language (the batch API), in documentation order.
 pub fn apis() -> Vec<&'static Api> {
-    vec![
-        &crate::script::scene_params::LUSTRE,
-        &crate::batch::api::BATCH,
-    ]
+    vec![&crate::load::scene_api::LUSTRE, &crate::batch::api::BATCH]
 }

@@ -7,6 +7,7 @@ pub mod digest;
 pub mod lights;
 mod materials;
 pub mod reuse;
+pub mod scene_api;
 pub mod shading;
 pub mod shapes;
 pub mod yarns;

@@ -24,7 +24,6 @@ use std::sync::{Arc, Mutex};
 use mlua::{Lua, Table, Value};
 
 use super::sandbox::caller_where;
-use crate::params::{Api, Function, Param, Range, Schema, Type};
 
 /// A value given for a scene parameter.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -92,11 +91,34 @@ fn lock(p: &SharedParams) -> std::sync::MutexGuard<'_, ParamState> {
     p.lock().unwrap_or_else(|e| e.into_inner())
 }
 
+/// A number as Lua would print it (`8`, `0.05`).
+fn show_number(x: f64) -> String {
+    format!("{x}")
+}
+
+/// "; did you mean \"x\"? (known: …)" for the declared names near `name`, or the list.
+fn suggest(name: &str, known: &[&str]) -> String {
+    let near: Vec<String> = known
+        .iter()
+        .filter(|k| strsim::jaro_winkler(name, k) > 0.7 || strsim::levenshtein(name, k) <= 2)
+        .map(|k| format!("{k:?}"))
+        .collect();
+    if near.is_empty() {
+        format!("; known: {}", known.join(", "))
+    } else {
+        format!(
+            "; did you mean {}? (known: {})",
+            near.join(" or "),
+            known.join(", ")
+        )
+    }
+}
+
 /// A Lua value as Lua source (numbers as `%.14g`-like, strings quoted, lists in braces).
 fn show(v: &Value) -> String {
     match v {
         Value::Integer(i) => i.to_string(),
-        Value::Number(x) => crate::params::value::show_number(*x),
+        Value::Number(x) => show_number(*x),
         Value::Boolean(b) => b.to_string(),
         Value::String(s) => format!("{:?}", s.to_string_lossy()),
         Value::Table(t) => {
@@ -167,8 +189,7 @@ fn in_range(v: &Value, min: Option<f64>, max: Option<f64>) -> bool {
 }
 
 fn range_text(min: Option<f64>, max: Option<f64>) -> String {
-    let s =
-        |x: Option<f64>, inf: &str| x.map_or(inf.to_string(), crate::params::value::show_number);
+    let s = |x: Option<f64>, inf: &str| x.map_or(inf.to_string(), show_number);
     format!("[{}, {}]", s(min, "-inf"), s(max, "inf"))
 }
 
@@ -363,7 +384,7 @@ pub fn check_given(state: &SharedParams, scene: &str) -> Result<(), String> {
                 "; it declares none (a scene declares them with lustre.params, see the README)"
                     .to_string()
             } else {
-                crate::params::registry::suggest(&g.name, &names)
+                suggest(&g.name, &names)
             };
             return Err(format!(
                 "--param {}: {scene} declares no parameter named '{}'{hint}",
@@ -373,61 +394,3 @@ pub fn check_given(state: &SharedParams, scene: &str) -> Result<(), String> {
     }
     Ok(())
 }
-
-/// One declaration of `lustre.params`.
-pub static DECLARATION: Schema = Schema {
-    name: "scene_param",
-    title: "a `lustre.params` declaration",
-    doc: "one scene parameter: its default, range and meaning",
-    params: &[
-        Param::required(
-            "default",
-            Type::OneOf(&[
-                Type::Number(Range::ANY),
-                Type::Bool,
-                Type::Str,
-                Type::List(&Type::Number(Range::ANY)),
-            ]),
-            "the value without --param; a given value must have its type (a list: its length)",
-        ),
-        Param::optional(
-            "min",
-            Type::Number(Range::ANY),
-            "the smallest value allowed (numbers and each entry of a list)",
-        ),
-        Param::optional("max", Type::Number(Range::ANY), "the largest value allowed"),
-        Param::optional(
-            "doc",
-            Type::Str,
-            "what it means (shown by lustre params SCENE)",
-        ),
-    ],
-    example: r#"{ default = 8, min = 1, max = 200, doc = "weave repeats per unit of u" }"#,
-};
-
-/// `lustre.params(decls)`.
-pub static PARAMS_FN: Function = Function {
-    name: "lustre.params",
-    doc: "declares the scene's own parameters and returns their values (--param NAME=VALUE, a batch job's params, else the defaults)",
-    args: &[Param::required(
-        "decls",
-        Type::Dict(&Type::Table(&DECLARATION)),
-        "the parameters by name",
-    )],
-    returns: &[Param::required(
-        "values",
-        Type::Dict(&Type::Data),
-        "each parameter's value, by name",
-    )],
-    example: r#"local P = lustre.params { tiles = { default = 8, min = 1, max = 200, doc = "weave repeats" } }"#,
-};
-
-/// The global `lustre` of scene scripts.
-pub static LUSTRE: Api = Api {
-    name: "lustre",
-    title: "The scene API",
-    doc: "the global `lustre` of scene scripts: the scene's own parameters",
-    fields: &[],
-    functions: &[&PARAMS_FN],
-    tables: &[&DECLARATION],
-};

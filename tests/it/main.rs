@@ -29,6 +29,7 @@ mod lights;
 mod lobes;
 mod measured;
 mod microsurface;
+mod microsurface_grooves;
 mod phong_aniso;
 mod plugins;
 mod readme;
