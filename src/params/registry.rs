@@ -137,26 +137,4 @@ impl<T> Registry<T> {
     }
 }
 
-/// ", did you mean \"x\" or \"y\"?" for the names within a small edit distance, or the full list.
-pub fn suggest(name: &str, known: &[&str]) -> String {
-    let mut scored: Vec<(f64, &str)> = known
-        .iter()
-        .map(|k| (strsim::jaro_winkler(name, k), *k))
-        .filter(|(s, k)| *s > 0.7 || strsim::levenshtein(name, k) <= 2)
-        .collect();
-    scored.sort_by(|a, b| b.0.total_cmp(&a.0));
-    let near: Vec<String> = scored
-        .iter()
-        .take(3)
-        .map(|(_, k)| format!("{k:?}"))
-        .collect();
-    if near.is_empty() {
-        format!("; known: {}", known.join(", "))
-    } else {
-        format!(
-            "; did you mean {}? (known: {})",
-            near.join(" or "),
-            known.join(", ")
-        )
-    }
-}
+pub use crate::script::error::suggest;

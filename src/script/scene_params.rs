@@ -23,6 +23,7 @@ use std::sync::{Arc, Mutex};
 
 use mlua::{Lua, Table, Value};
 
+use super::error::suggest;
 use super::sandbox::caller_where;
 
 /// A value given for a scene parameter.
@@ -94,24 +95,6 @@ fn lock(p: &SharedParams) -> std::sync::MutexGuard<'_, ParamState> {
 /// A number as Lua would print it (`8`, `0.05`).
 fn show_number(x: f64) -> String {
     format!("{x}")
-}
-
-/// "; did you mean \"x\"? (known: …)" for the declared names near `name`, or the list.
-fn suggest(name: &str, known: &[&str]) -> String {
-    let near: Vec<String> = known
-        .iter()
-        .filter(|k| strsim::jaro_winkler(name, k) > 0.7 || strsim::levenshtein(name, k) <= 2)
-        .map(|k| format!("{k:?}"))
-        .collect();
-    if near.is_empty() {
-        format!("; known: {}", known.join(", "))
-    } else {
-        format!(
-            "; did you mean {}? (known: {})",
-            near.join(" or "),
-            known.join(", ")
-        )
-    }
 }
 
 /// A Lua value as Lua source (numbers as `%.14g`-like, strings quoted, lists in braces).

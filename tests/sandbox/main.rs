@@ -404,13 +404,16 @@ fn maps_that_hang_or_explode_somewhere_fail_cleanly() {
             assert_eq!(code, Some(1), "{name} / {map}: {stderr}");
             // A bake gets the time limit once over all its calls, so a slow bake may meet it
             // before the texel that would exhaust the memory.
-            // On a loaded machine the one library call that builds the memory bomb may overrun
-            // the time limit first, which the watchdog reports.
-            let bake_timed_out = map.ends_with("bake")
-                && (stderr.contains("bake (scene.lua), over all its calls")
-                    || stderr.contains("inside a single library call"));
+            // On a loaded machine the one library call that builds the memory bomb
+            // (`string.rep` of 1 MB) may overrun the time limit first, baked or exact, which the
+            // watchdog reports: a clean stop too.
+            let bake_timed_out =
+                map.ends_with("bake") && stderr.contains("bake (scene.lua), over all its calls");
+            let call_timed_out =
+                name == "memory" && stderr.contains("inside a single library call");
             assert!(
-                (stderr.contains(want) || bake_timed_out) && stderr.contains("scene.lua"),
+                (stderr.contains(want) || bake_timed_out || call_timed_out)
+                    && stderr.contains("scene.lua"),
                 "{name} / {map}: {stderr}"
             );
             assert!(!stderr.contains("panicked"), "{stderr}");
