@@ -59,7 +59,7 @@ impl Compact {
     /// bounding sphere to `p` lies outside the emission cone, or the sphere lies below the
     /// tangent plane. Positive values are at least `f32::MIN_POSITIVE` and at most 1e30, so
     /// ratios stay finite.
-    #[inline]
+    #[inline(always)]
     pub fn importance(&self, p: Vec3, n: Vec3) -> f32 {
         let r2 = self.r2;
         let to_p = p - self.c;

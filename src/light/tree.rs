@@ -209,7 +209,7 @@ impl LightTree {
         }
         let scaled = (u.clamp(0.0, 1.0) as f64) * m as f64;
         let slot = (scaled as usize).min(m - 1);
-        let mut u = (scaled - slot as f64).clamp(0.0, 1.0);
+        let u = (scaled - slot as f64).clamp(0.0, 1.0);
         let share = 1.0 / m as f64;
         if let Some(&(light, _)) = self
             .infinite
@@ -220,25 +220,31 @@ impl LightTree {
             return Some((light as usize, to_prob(share), below_one(u)));
         }
         debug_assert!(tree);
+        // `u` stays where it is; the chosen interval [lo, lo + width) shrinks around it (no
+        // division per level), and `u` is rescaled into the leaf's interval at the end.
         let mut prob = share;
+        let (mut lo, mut width) = (0.0f64, 1.0f64);
         let mut i = 0usize;
         loop {
             let node = &self.nodes[i];
             if node.leaf {
-                return Some((node.index as usize, to_prob(prob), below_one(u)));
+                let v = if width > 0.0 { (u - lo) / width } else { 0.5 };
+                return Some((node.index as usize, to_prob(prob), below_one(v)));
             }
             let (c0, c1) = (i + 1, node.index as usize);
             let p0 = self.first_child_prob(c0, c1, p, n);
-            if u < p0 {
-                u /= p0;
+            let split = width * p0;
+            // A dead child is never taken, whatever the rounding of the interval.
+            if p0 >= 1.0 || (p0 > 0.0 && u < lo + split) {
+                width = split;
                 prob *= p0;
                 i = c0;
             } else {
-                u = (u - p0) / (1.0 - p0);
+                lo += split;
+                width -= split;
                 prob *= 1.0 - p0;
                 i = c1;
             }
-            u = u.clamp(0.0, 1.0);
         }
     }
 
