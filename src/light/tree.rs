@@ -77,7 +77,14 @@ pub struct LightTree {
 #[inline]
 fn first_child_prob(i0: f32, i1: f32, phi0: f32, phi1: f32) -> f64 {
     match (i0 > 0.0, i1 > 0.0) {
-        (false, false) => phi0 as f64 / (phi0 as f64 + phi1 as f64),
+        (false, false) => {
+            let q = phi0 as f64 / (phi0 as f64 + phi1 as f64);
+            if q.is_finite() {
+                q
+            } else {
+                0.5 // phi summed past f32::MAX
+            }
+        }
         (true, false) => 1.0,
         (false, true) => 0.0,
         (true, true) => {
@@ -425,6 +432,32 @@ mod tests {
             .collect();
         let tree = LightTree::build(&lights, &GeometryBuilder::default().build());
         assert!(tree.depth() <= 16, "{}", tree.depth());
+    }
+
+    #[test]
+    fn absurd_intensities_keep_probabilities_finite() {
+        let light = |y: f32, i: f32| Light::Point {
+            position: Vec3::new(0.0, y, 0.0),
+            intensity: Rgb::splat(i),
+        };
+        // Two lights whose phi sums past f32::MAX, both behind the point, beside a live one.
+        let lights = vec![light(-2.0, 3e38), light(-3.0, 3e38), light(2.0, 1.0)];
+        let tree = LightTree::build(&lights, &GeometryBuilder::default().build());
+        for p in [
+            Vec3::ZERO,
+            Vec3::new(0.0, -2.5, 0.0),
+            Vec3::new(0.0, -10.0, 0.0),
+        ] {
+            for n in [Vec3::Y, -Vec3::Y] {
+                let pmf: Vec<f32> = (0..3).map(|i| tree.pmf(p, n, false, i)).collect();
+                assert!(pmf.iter().all(|q| q.is_finite()), "{p} {n}: {pmf:?}");
+                let sum: f32 = pmf.iter().sum();
+                assert!(sum == 0.0 || (sum - 1.0).abs() < 1e-5, "{p} {n}: {sum}");
+                if let Some((i, prob, _)) = tree.sample(p, n, false, 0.3) {
+                    assert!(prob > 0.0 && prob == pmf[i]);
+                }
+            }
+        }
     }
 
     #[test]
