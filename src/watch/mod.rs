@@ -101,6 +101,8 @@ struct Supervisor {
     last_good: bool,
     deps: HashSet<PathBuf>,
     live: Option<serve::Shared>,
+    /// The current request's last pass: (request, pass, spp, seconds, image).
+    last_pass: Option<(u64, u32, u32, f64, Arc<crate::film::Image>)>,
     tev: Option<Arc<std::sync::Mutex<tev::Tev>>>,
 }
 
@@ -174,6 +176,9 @@ impl Supervisor {
                     serve::update(live, |p| {
                         p.reload = Some(r);
                         p.reload_ms = ms;
+                        if current {
+                            p.start_render();
+                        }
                     });
                 }
                 say(&info.rebuild_line)?;
@@ -200,13 +205,35 @@ impl Supervisor {
                     }
                 }
                 if let Some(live) = &self.live {
+                    let id = self.latest;
+                    let linear = Arc::new(img.clone());
+                    // Time per pass, the ETA and the noise from the pass before, if it is one
+                    // of this render's (pass 0, the preview, is not).
+                    let prev = self
+                        .last_pass
+                        .take()
+                        .filter(|l| l.0 == id && l.1 >= 1 && pass > l.1);
+                    let pass_seconds = prev.as_ref().map_or(seconds, |l| seconds - l.3);
+                    let eta = prev
+                        .as_ref()
+                        .filter(|l| spp > l.2)
+                        .map(|l| pass_seconds / f64::from(spp - l.2) * f64::from(total_spp - spp));
+                    let noise = prev
+                        .as_ref()
+                        .and_then(|l| serve::noise(&l.4, l.2, &linear, spp));
+                    self.last_pass = Some((id, pass, spp, seconds, linear.clone()));
                     if let Ok(png) = output::png_bytes(&img) {
                         serve::update(live, |p| {
                             p.png = png;
+                            p.image = Some(linear);
+                            p.image_version = p.version + 1;
                             p.pass = pass;
                             p.spp = spp;
                             p.total_spp = total_spp;
                             p.seconds = seconds;
+                            p.pass_seconds = pass_seconds;
+                            p.eta_seconds = eta.or(p.eta_seconds);
+                            p.noise = noise.or(p.noise);
                             p.error = None;
                         });
                     }
@@ -225,6 +252,9 @@ impl Supervisor {
             FromWorker::Done { id, record, .. } => {
                 self.close(id);
                 if current {
+                    if let Some(live) = &self.live {
+                        serve::update(live, |p| p.finish_render());
+                    }
                     let nans = record["nan_samples"].as_u64().unwrap_or(0);
                     if nans > 0 {
                         say(&format!("warning: dropped {nans} NaN/Inf samples"))?;
@@ -317,6 +347,7 @@ pub fn run(opts: Options) -> Result<()> {
         last_good: false,
         deps: HashSet::from([canonical(&scene_path)]),
         live,
+        last_pass: None,
         tev,
     };
     sup.reload();
