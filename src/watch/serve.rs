@@ -136,7 +136,8 @@ pub fn noise(prev: &Image, prev_spp: u32, cur: &Image, cur_spp: u32) -> Option<f
     if prev_spp == 0 || cur_spp <= prev_spp || prev.pixels.len() != cur.pixels.len() {
         return None;
     }
-    let lum = |p: &crate::math::Rgb| 0.2126 * p.x as f64 + 0.7152 * p.y as f64 + 0.0722 * p.z as f64;
+    let lum =
+        |p: &crate::math::Rgb| 0.2126 * p.x as f64 + 0.7152 * p.y as f64 + 0.0722 * p.z as f64;
     let (mut d2, mut s2) = (0.0, 0.0);
     for (p, q) in prev.pixels.iter().zip(&cur.pixels) {
         let (lp, lq) = (lum(p), lum(q));
@@ -171,8 +172,16 @@ pub fn start(addr: &str, shared: Shared) -> anyhow::Result<String> {
                     .with_header(header("Content-Type", "text/html; charset=utf-8")),
                 "/image.bin" | "/before.bin" => {
                     let p = shared.lock().unwrap_or_else(|e| e.into_inner());
-                    let img = if path == "/image.bin" { p.image.clone() } else { p.before.clone() };
-                    let v = if path == "/image.bin" { p.image_version } else { p.before_version };
+                    let img = if path == "/image.bin" {
+                        p.image.clone()
+                    } else {
+                        p.before.clone()
+                    };
+                    let v = if path == "/image.bin" {
+                        p.image_version
+                    } else {
+                        p.before_version
+                    };
                     drop(p);
                     match img {
                         Some(img) => tiny_http::Response::from_data(encode_linear(&img))

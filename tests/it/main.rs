@@ -32,6 +32,7 @@ mod microsurface;
 mod microsurface_grooves;
 mod phong_aniso;
 mod plugins;
+mod preview;
 mod readme;
 mod render;
 mod reuse;

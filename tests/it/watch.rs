@@ -19,15 +19,15 @@ return {
   shapes = { { type = "sphere", material = "m" } },
 }"#;
 
-struct Watch {
-    child: Child,
-    lines: Receiver<String>,
-    seen: Vec<String>,
+pub(crate) struct Watch {
+    pub(crate) child: Child,
+    pub(crate) lines: Receiver<String>,
+    pub(crate) seen: Vec<String>,
 }
 
 impl Watch {
     /// Waits for a line containing `text`; panics with the transcript after `secs`.
-    fn wait_for(&mut self, text: &str, secs: u64) {
+    pub(crate) fn wait_for(&mut self, text: &str, secs: u64) {
         let end = Instant::now() + Duration::from_secs(secs);
         loop {
             let left = end.saturating_duration_since(Instant::now());
@@ -61,7 +61,7 @@ fn start(scene: &std::path::Path, out: &std::path::Path) -> Watch {
 }
 
 /// Starts `lustre watch scene -o out EXTRA…`, with `LUSTRE_CACHE` set when given.
-fn start_with(
+pub(crate) fn start_with(
     scene: &std::path::Path,
     out: &std::path::Path,
     extra: &[&str],
@@ -198,7 +198,7 @@ fn a_soak_of_rapid_edits_ends_with_the_right_image() {
 }
 
 /// A blocking HTTP GET on loopback; returns (status line, body).
-fn get(addr: &str, path: &str) -> (String, Vec<u8>) {
+pub(crate) fn get(addr: &str, path: &str) -> (String, Vec<u8>) {
     use std::io::{Read, Write};
     let mut s = std::net::TcpStream::connect(addr).unwrap();
     write!(
@@ -216,7 +216,7 @@ fn get(addr: &str, path: &str) -> (String, Vec<u8>) {
     )
 }
 
-fn status(addr: &str) -> serde_json::Value {
+pub(crate) fn status(addr: &str) -> serde_json::Value {
     serde_json::from_slice(&get(addr, "/status").1).unwrap()
 }
 
@@ -244,7 +244,7 @@ fn the_preview_server_shows_passes_and_errors() {
     let (head, page) = get(&addr, "/");
     assert!(head.contains("200"), "{head}");
     let page = String::from_utf8(page).unwrap();
-    assert!(page.contains("/status") && page.contains("/image.png"));
+    assert!(page.contains("/status") && page.contains("/image.bin") && page.contains("/image.png"));
     let s = status(&addr);
     assert_eq!(s["spp"], 8);
     assert_eq!(s["total_spp"], 8);
@@ -274,7 +274,7 @@ fn the_preview_server_shows_passes_and_errors() {
 }
 
 /// The page as headless Chromium sees it after its scripts ran (`None` without Chromium).
-fn browser_dom(url: &str, profile: &std::path::Path) -> Option<String> {
+pub(crate) fn browser_dom(url: &str, profile: &std::path::Path) -> Option<String> {
     let chromium = ["/usr/bin/chromium", "/usr/bin/chromium-browser"]
         .into_iter()
         .find(|p| std::path::Path::new(p).exists())?;
@@ -300,7 +300,7 @@ fn browser_dom(url: &str, profile: &std::path::Path) -> Option<String> {
 }
 
 /// The value of `attr="…"` on the element with `id="id"` in a DOM dump.
-fn attr(dom: &str, id: &str, attr: &str) -> Option<String> {
+pub(crate) fn attr(dom: &str, id: &str, attr: &str) -> Option<String> {
     let start = dom.find(&format!("id=\"{id}\""))?;
     let tag_start = dom[..start].rfind('<')?;
     let tag_end = start + dom[start..].find('>')?;
@@ -311,7 +311,7 @@ fn attr(dom: &str, id: &str, attr: &str) -> Option<String> {
 }
 
 /// The text inside the element with `id="id"`.
-fn text(dom: &str, id: &str) -> String {
+pub(crate) fn text(dom: &str, id: &str) -> String {
     let start = dom.find(&format!("id=\"{id}\"")).unwrap();
     let open = start + dom[start..].find('>').unwrap() + 1;
     dom[open..open + dom[open..].find('<').unwrap()].to_string()
