@@ -48,25 +48,15 @@ pub fn declared(
     Ok(sb.scene_params())
 }
 
+/// The type and range of `d`: `number in [1, 200]`.
 fn kind(d: &Declared) -> String {
-    let t = if d.default.starts_with('{') {
-        "list"
-    } else if d.default.starts_with('"') {
-        "string"
-    } else if d.default == "true" || d.default == "false" {
-        "boolean"
-    } else {
-        "number"
-    };
-    match (d.min, d.max) {
-        (None, None) => t.to_string(),
-        (a, b) => {
-            let s = |x: Option<f64>, inf: &str| {
-                x.map_or(inf.to_string(), crate::params::value::show_number)
-            };
-            format!("{t} in [{}, {}]", s(a, "-inf"), s(b, "inf"))
-        }
+    let t = d.kind.trim_start_matches("a ");
+    if d.min.is_none() && d.max.is_none() {
+        return t.to_string();
     }
+    let s =
+        |x: Option<f64>, inf: &str| x.map_or(inf.to_string(), crate::params::value::show_number);
+    format!("{t} in [{}, {}]", s(d.min, "-inf"), s(d.max, "inf"))
 }
 
 /// Runs `lustre params`.

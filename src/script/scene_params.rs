@@ -76,6 +76,8 @@ pub struct Declared {
     pub given: bool,
     /// Where it was declared (`scene.lua:3`).
     pub at: String,
+    /// Its type, as messages name it (`a number`, `a list of 3 numbers`).
+    pub kind: String,
 }
 
 /// The given values and the declarations seen so far.
@@ -301,6 +303,7 @@ fn declare(
         value: show(&value),
         given: given.is_some(),
         at: at.trim_end_matches(": ").to_string(),
+        kind: what,
     });
     Ok(value)
 }
