@@ -71,6 +71,9 @@ pub struct LoadInfo {
     /// The scene's own parameters (`lustre.params`) and the values used, by name (as Lua).
     #[serde(default)]
     pub scene_params: std::collections::BTreeMap<String, String>,
+    /// Its ranged numbers and colours, for the preview's sliders.
+    #[serde(default)]
+    pub sliders: Vec<crate::load::sliders::Slider>,
 }
 
 impl LoadInfo {
@@ -147,6 +150,7 @@ impl Session {
                 .iter()
                 .map(|d| (d.name.clone(), d.value.clone()))
                 .collect(),
+            sliders: loaded.sliders.clone(),
         };
         Ok((loaded, info))
     }

@@ -92,6 +92,7 @@ pub(super) fn build(
     Ok(Loaded {
         warnings,
         scene_params: vec![],
+        sliders: vec![],
         scene,
         camera,
         integrator,

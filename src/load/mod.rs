@@ -10,6 +10,7 @@ pub mod reuse;
 pub mod scene_api;
 pub mod shading;
 pub mod shapes;
+pub mod sliders;
 pub mod yarns;
 
 use crate::scene::Scene;
@@ -122,6 +123,8 @@ pub struct Loaded {
     pub warnings: Vec<String>,
     /// The scene's own parameters (`lustre.params`) with the values used.
     pub scene_params: Vec<crate::script::scene_params::Declared>,
+    /// Its ranged numbers and colours, for the preview's sliders ([`sliders`]).
+    pub sliders: Vec<sliders::Slider>,
 }
 
 /// How to load a scene.
@@ -183,6 +186,7 @@ pub fn load_with(path: &Path, opts: &LoadOptions, reuse: &Reuse) -> Result<Loade
         crate::params::overrides::apply(&mut root, o, &sandbox)
             .map_err(|e| anyhow!("--set {o}: {e}"))?;
     }
+    let sliders = sliders::find(&root, &scene_params);
     yarns::bind(&mut root, &file)?;
     let mut dependencies = sandbox.dependencies();
     if !dependencies.iter().any(|d| d == path) {
@@ -235,6 +239,7 @@ pub fn load_with(path: &Path, opts: &LoadOptions, reuse: &Reuse) -> Result<Loade
         tables: tables.stats().since(&tables0),
         exact: shared.exact,
         scene_params,
+        sliders,
         ..built
     })
 }

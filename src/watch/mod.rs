@@ -28,6 +28,13 @@
 //! rebuilds that material alone (and Kirchhoff tables come from the memory or disk cache when
 //! a microsurface is reverted). After `loaded in …` comes one line saying what was rebuilt:
 //! `rebuilt: map shapes[1].frame_map 41.0 ms; reused: 2 materials, 1 mesh, 1 bvh`.
+//!
+//! What happens when is said with the time of day (UTC, to the millisecond):
+//! `[14:03:07.251] change seen: scene.lua`, `[14:03:07.272] reloading: scene.lua changed`,
+//! and after the reload's first pass `[14:03:07.330] first pass 79 ms after the change`. The
+//! page's sliders ([`serve`]'s `POST /set`) add `--set`/`--param` values on top of the command
+//! line's and reload at once (`[…] slider: --set materials.m.alpha_u=0.3`); a save of a file
+//! drops them (the file wins) and says so, in the terminal and on the page.
 
 pub mod serve;
 pub mod tev;
@@ -37,6 +44,7 @@ use crate::app::protocol::{FromWorker, Job, ToWorker};
 use crate::app::worker::{Heard, Worker};
 use crate::app::{describe, output_path};
 use crate::film::output::{self, Format};
+use crate::load::sliders::Via;
 use anyhow::{Context, Result};
 use notify::{RecursiveMode, Watcher};
 use std::collections::{HashSet, VecDeque};
@@ -83,6 +91,8 @@ fn canonical(p: &Path) -> PathBuf {
 enum Input {
     /// A file changed.
     Changed(PathBuf),
+    /// The page asked for something.
+    Page(serve::Command),
     /// The worker with this serial said something (or died).
     Worker(u64, Heard),
 }
@@ -104,6 +114,20 @@ struct Supervisor {
     /// The current request's last pass: (request, pass, spp, seconds, image).
     last_pass: Option<(u64, u32, u32, f64, Arc<crate::film::Image>)>,
     tev: Option<Arc<std::sync::Mutex<tev::Tev>>>,
+    /// The values the page's sliders set: (path, how, value as Lua).
+    slides: Vec<(String, Via, String)>,
+    /// When the change behind the next reload was seen, and what it was.
+    seen: Option<(Instant, String)>,
+    /// Whether a file changed since the last reload (a save wins over slider values).
+    file_changed: bool,
+    /// The request whose first pass is still to come, and when its change was seen.
+    awaiting: Option<(u64, Instant)>,
+}
+
+/// `[14:03:07.251] text`.
+fn stamped(text: &str) -> (String, String) {
+    let t = serve::clock();
+    (format!("[{t}] {text}"), t)
 }
 
 impl Supervisor {
@@ -114,25 +138,122 @@ impl Supervisor {
         })
     }
 
+    /// Says `text` with the time, in the terminal and in the page's log.
+    fn tell(&self, text: &str) -> Result<()> {
+        let (line, t) = stamped(text);
+        if let Some(live) = &self.live {
+            serve::update(live, |p| p.event(&t, text));
+        }
+        say(&line)
+    }
+
+    /// A change was seen: says `what`; the first of a burst starts the clock to the first
+    /// pass, and its `reason` is what the reload says.
+    fn saw(&mut self, what: &str, reason: String) -> Result<()> {
+        if self.seen.is_none() {
+            self.seen = Some((Instant::now(), reason));
+        }
+        self.tell(what)
+    }
+
+    /// What the page asked for: a slider value (replacing the slider's earlier one) or none.
+    fn command(&mut self, c: serve::Command) -> Result<()> {
+        let what = match c {
+            serve::Command::Slide { path, via, text } => {
+                self.slides.retain(|s| s.0 != path);
+                let flag = match via {
+                    Via::Set => format!("--set {path}={text}"),
+                    Via::Param => format!("--param {path}={text}"),
+                };
+                self.slides.push((path, via, text));
+                format!("slider: {flag}")
+            }
+            serve::Command::Reset => {
+                self.slides.clear();
+                "sliders reset: the values of the files".to_string()
+            }
+        };
+        if let Some(live) = &self.live {
+            let slides = self.slides.clone();
+            serve::update(live, |p| {
+                p.slides = slides;
+                p.notice = None;
+            });
+        }
+        self.saw(&what, what.clone())
+    }
+
     /// Sends a new request (cancelling the ones before it).
-    fn reload(&mut self) {
+    fn reload(&mut self) -> Result<()> {
+        if std::mem::take(&mut self.file_changed) && !self.slides.is_empty() {
+            let flags: Vec<String> = self
+                .slides
+                .drain(..)
+                .map(|(path, via, text)| match via {
+                    Via::Set => format!("--set {path}={text}"),
+                    Via::Param => format!("--param {path}={text}"),
+                })
+                .collect();
+            let name = self
+                .opts
+                .scene
+                .file_name()
+                .unwrap_or_default()
+                .to_string_lossy();
+            let msg = format!(
+                "a save wins over the sliders: dropped {} (the values of {name} and the command line hold again)",
+                flags.join(" ")
+            );
+            if let Some(live) = &self.live {
+                let (m, t) = (msg.clone(), serve::clock());
+                serve::update(live, |p| {
+                    p.slides.clear();
+                    p.notice = Some(format!("[{t}] {m}"));
+                });
+            }
+            self.tell(&msg)?;
+        }
         if let Some(&id) = self.open.back() {
             self.worker.send(&ToWorker::Cancel(id));
         }
         self.latest += 1;
+        let (at, what) = self
+            .seen
+            .take()
+            .unwrap_or_else(|| (Instant::now(), "start".to_string()));
+        self.awaiting = Some((self.latest, at));
+        let reloading = format!("reloading: {what}");
+        if let Some(live) = &self.live {
+            let r = reloading.clone();
+            serve::update(live, |p| p.phase = Some((r, at)));
+        }
+        self.tell(&reloading)?;
         self.submit(self.latest);
+        Ok(())
     }
 
     fn submit(&mut self, id: u64) {
+        let mut overrides = self.opts.overrides.clone();
+        let mut params = self.opts.params.clone();
+        for (path, via, text) in &self.slides {
+            match via {
+                Via::Set => overrides.push(format!("{path}={text}")),
+                Via::Param => params.push(crate::script::scene_params::Given {
+                    name: path.clone(),
+                    text: text.clone(),
+                    strict: true,
+                }),
+            }
+        }
         let request = Request {
             scene: self.opts.scene.clone(),
-            overrides: self.opts.overrides.clone(),
+            overrides,
             time_limit: self.opts.time_limit,
             seed: self.opts.seed,
             spp: None,
             progressive: true,
             progress_bar: false,
-            params: self.opts.params.clone(),
+            params,
         };
         self.open.push_back(id);
         // A worker that is gone reports its death, which resends the newest request.
@@ -148,7 +269,12 @@ impl Supervisor {
     fn error(&mut self, msg: &str) -> Result<()> {
         // Publish before printing: whoever reads the line may look at the page next.
         if let Some(live) = &self.live {
-            serve::update(live, |p| p.error = Some(msg.to_string()));
+            let t = serve::clock();
+            serve::update(live, |p| {
+                p.error = Some(msg.to_string());
+                p.phase = None;
+                p.event(&t, "error (the last good image stays)");
+            });
         }
         say(&format!("error: {msg}"))?;
         if self.last_good {
@@ -173,11 +299,21 @@ impl Supervisor {
                 }
                 if let Some(live) = &self.live {
                     let (r, ms) = (info.rebuild.clone(), info.seconds * 1e3);
+                    let sliders = info.sliders.clone();
+                    let (t, line) = (
+                        serve::clock(),
+                        format!("loaded in {ms:.0} ms; {}", info.rebuild_line),
+                    );
                     serve::update(live, |p| {
                         p.reload = Some(r);
                         p.reload_ms = ms;
                         if current {
                             p.start_render();
+                            p.sliders = sliders;
+                            p.event(&t, &line);
+                            if let Some((what, _)) = &mut p.phase {
+                                *what = format!("{what}; loaded, rendering the first pass");
+                            }
                         }
                     });
                 }
@@ -199,6 +335,11 @@ impl Supervisor {
                 let (Some(img), Some(out), true) = (image, self.out.clone(), current) else {
                     return Ok(());
                 };
+                // From the change seen to this image on the page: the edit-to-first-pass time.
+                let first_ms = self
+                    .awaiting
+                    .take_if(|a| a.0 == self.latest)
+                    .map(|a| a.1.elapsed().as_secs_f64() * 1e3);
                 if let Some(t) = &self.tev {
                     if let Some(w) = t.lock().unwrap_or_else(|e| e.into_inner()).send(&img) {
                         say(&w)?;
@@ -235,11 +376,18 @@ impl Supervisor {
                             p.eta_seconds = eta.or(p.eta_seconds);
                             p.noise = noise.or(p.noise);
                             p.error = None;
+                            if first_ms.is_some() {
+                                p.first_pass_ms = first_ms;
+                                p.phase = Some(("rendering".into(), Instant::now()));
+                            }
                         });
                     }
                 }
                 if let Err(e) = output::write(&img, &out) {
                     return say(&format!("error: {}", describe(&e)));
+                }
+                if let Some(ms) = first_ms {
+                    self.tell(&format!("first pass {ms:.0} ms after the change"))?;
                 }
                 if pass == 0 {
                     say(&format!("preview in {:.0} ms", seconds * 1e3))?;
@@ -253,7 +401,13 @@ impl Supervisor {
                 self.close(id);
                 if current {
                     if let Some(live) = &self.live {
-                        serve::update(live, |p| p.finish_render());
+                        let t = serve::clock();
+                        let line = format!("done: {} spp", record["spp"].as_u64().unwrap_or(0));
+                        serve::update(live, |p| {
+                            p.finish_render();
+                            p.phase = None;
+                            p.event(&t, &line);
+                        });
                     }
                     let nans = record["nan_samples"].as_u64().unwrap_or(0);
                     if nans > 0 {
@@ -331,8 +485,15 @@ pub fn run(opts: Options) -> Result<()> {
         Some(spec) => {
             let shared: serve::Shared = Default::default();
             serve::update(&shared, |p| p.scene = scene_path.display().to_string());
-            let bound = serve::start(&serve::address(spec), shared.clone())?;
+            let page = tx.clone();
+            let on: serve::OnCommand = Box::new(move |c| {
+                let _ = page.send(Input::Page(c));
+            });
+            let bound = serve::start(&serve::address(spec), shared.clone(), on)?;
             say(&format!("serving the preview at http://{bound}/"))?;
+            if !bound.starts_with("127.") && !bound.starts_with("[::1]") {
+                say(&format!("warning: the preview at {bound} is open to other machines, and its sliders re-render the scene; a bare port (--serve 8000) binds loopback only"))?;
+            }
             Some(shared)
         }
     };
@@ -349,8 +510,35 @@ pub fn run(opts: Options) -> Result<()> {
         live,
         last_pass: None,
         tev,
+        slides: Vec::new(),
+        seen: None,
+        file_changed: false,
+        awaiting: None,
     };
-    sup.reload();
+    let result = follow(&mut sup, &mut watcher, &rx, debounce);
+    // Tell the page why it will hear no more (it also sees the connection close).
+    if let Some(live) = &sup.live {
+        let why = match &result {
+            Ok(()) => "the watch ended".to_string(),
+            Err(e) => format!("the watch ended: {}", describe(e)),
+        };
+        let t = serve::clock();
+        serve::update(live, |p| p.stopped = Some(format!("[{t}] {why}")));
+        std::thread::sleep(Duration::from_millis(200));
+    }
+    result
+}
+
+/// The watch's loop: reloads on changes and page commands, follows the worker.
+fn follow(
+    sup: &mut Supervisor,
+    watcher: &mut notify::RecommendedWatcher,
+    rx: &mpsc::Receiver<Input>,
+    debounce: Duration,
+) -> Result<()> {
+    sup.seen = Some((Instant::now(), "start".to_string()));
+    sup.reload()?;
+    let mut burst: HashSet<PathBuf> = HashSet::new();
     let mut watched_dirs: HashSet<PathBuf> = HashSet::new();
     let mut reload_at: Option<Instant> = None;
     loop {
@@ -379,7 +567,13 @@ pub fn run(opts: Options) -> Result<()> {
             // The burst of changes is over: reload.
             None => {
                 reload_at = None;
-                sup.reload();
+                burst.clear();
+                sup.reload()?;
+            }
+            Some(Input::Page(c)) => {
+                sup.command(c)?;
+                // At once: a slider's first pass should come within a frame or two.
+                reload_at = Some(reload_at.map_or(Instant::now(), |t| t.min(Instant::now())));
             }
             Some(Input::Changed(p)) => {
                 // A change to a dependency (or any Lua file next to one: a new module); the
@@ -388,6 +582,11 @@ pub fn run(opts: Options) -> Result<()> {
                 let relevant = sup.deps.contains(&c)
                     || (p.extension().is_some_and(|e| e == "lua")
                         && c.parent().is_some_and(|d| watched_dirs.contains(d)));
+                if relevant && burst.insert(c.clone()) {
+                    sup.file_changed = true;
+                    let name = c.file_name().unwrap_or_default().to_string_lossy();
+                    sup.saw(&format!("change seen: {name}"), format!("{name} changed"))?;
+                }
                 if relevant || reload_at.is_some() {
                     reload_at = Some(Instant::now() + debounce);
                 }

@@ -18,12 +18,29 @@
 //!   last reload rebuilt — `{rebuilt: [{kind, path, seconds}], reused: {kind: n}}` — and
 //!   `reload_ms`.
 //!
-//! The page polls `/status` four times a second and fetches the image when `image_version`
-//! changes. A bare port (`--serve 8000`) binds to 127.0.0.1; another interface must be named
-//! explicitly.
+//!   `sliders` (the scene's ranged values, [`crate::load::sliders`]), `slides` (the values the
+//!   page set, with their `--set`/`--param` flags), `notice`, `log` (timestamped events:
+//!   changes seen, reloads, first passes), `phase` (what is under way and for how long),
+//!   `first_pass_ms` (from the change to the first pass of the latest reload) and `stopped`.
+//! - `/events`: the same status as server-sent events, one `data:` line per change, so the page
+//!   is told instead of asking (it falls back to polling `/status` when events fail).
+//! - `POST /set` (JSON `{path, value}`, `value` a number or three): moves a slider — the value
+//!   is checked against the slider's declared range and re-renders as `--set path=value` (or
+//!   `--param`) would; the answer is `{flag}`, the equivalent command-line flag. `POST /reset`
+//!   drops every slider value. Both want `Content-Type: application/json` and, from a page,
+//!   the preview's own origin (so another site open in the browser cannot post to them).
+//!
+//! A bare port (`--serve 8000`) binds to 127.0.0.1; another interface must be named explicitly.
 
 use crate::film::Image;
-use std::sync::{Arc, Mutex};
+use crate::load::sliders::{Slider, Via};
+use std::collections::VecDeque;
+use std::io::{Read, Write};
+use std::sync::{Arc, Condvar, Mutex};
+use std::time::{Duration, Instant};
+
+/// Events kept for the page's log.
+const LOG_LINES: usize = 40;
 
 /// What the page shows.
 #[derive(Default)]
@@ -68,16 +85,61 @@ pub struct Preview {
     pub reload: Option<serde_json::Value>,
     /// Milliseconds the last good reload took.
     pub reload_ms: f64,
+    /// The scene's slidable values (from the latest good load).
+    pub sliders: Vec<Slider>,
+    /// The values the page's sliders set: (path, how, value as Lua).
+    pub slides: Vec<(String, Via, String)>,
+    /// A message for the page (a save that replaced the slider values).
+    pub notice: Option<String>,
+    /// Timestamped events, oldest first: (UTC time, text).
+    pub log: VecDeque<(String, String)>,
+    /// What is under way (`reloading: …`), since when.
+    pub phase: Option<(String, Instant)>,
+    /// Milliseconds from the change to the first pass of the latest reload.
+    pub first_pass_ms: Option<f64>,
+    /// Why the watch stopped, once it did.
+    pub stopped: Option<String>,
+}
+
+/// The preview state and a signal for its changes.
+#[derive(Default)]
+pub struct Live {
+    state: Mutex<Preview>,
+    changed: Condvar,
+}
+
+impl Live {
+    /// The state, locked.
+    pub fn lock(&self) -> std::sync::MutexGuard<'_, Preview> {
+        self.state.lock().unwrap_or_else(|e| e.into_inner())
+    }
 }
 
 /// Shared handle to the preview state.
-pub type Shared = Arc<Mutex<Preview>>;
+pub type Shared = Arc<Live>;
 
-/// Updates the shared state (and bumps its version).
+/// Updates the shared state (and bumps its version, waking the event streams).
 pub fn update(shared: &Shared, f: impl FnOnce(&mut Preview)) {
-    let mut p = shared.lock().unwrap_or_else(|e| e.into_inner());
+    let mut p = shared.lock();
     f(&mut p);
     p.version += 1;
+    drop(p);
+    shared.changed.notify_all();
+}
+
+/// The time of day (UTC) with milliseconds: `14:03:07.251`.
+pub fn clock() -> String {
+    let ms = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_millis() as u64);
+    let s = ms / 1000;
+    format!(
+        "{:02}:{:02}:{:02}.{:03}",
+        s / 3600 % 24,
+        s / 60 % 60,
+        s % 60,
+        ms % 1000
+    )
 }
 
 impl Preview {
@@ -99,6 +161,51 @@ impl Preview {
         self.done = true;
         self.eta_seconds = Some(0.0);
         self.finished = self.image.clone();
+    }
+
+    /// Adds a timestamped event to the log.
+    pub fn event(&mut self, time: &str, text: &str) {
+        self.log.push_back((time.to_string(), text.to_string()));
+        while self.log.len() > LOG_LINES {
+            self.log.pop_front();
+        }
+    }
+
+    /// The status the page reads (`/status`, `/events`).
+    pub fn status(&self) -> serde_json::Value {
+        let slides: Vec<serde_json::Value> = self
+            .slides
+            .iter()
+            .map(|(path, via, text)| {
+                let flag = match via {
+                    Via::Set => format!("--set {path}={text}"),
+                    Via::Param => format!("--param {path}={text}"),
+                };
+                serde_json::json!({ "path": path, "via": via, "value": text, "flag": flag })
+            })
+            .collect();
+        let log: Vec<serde_json::Value> = self
+            .log
+            .iter()
+            .map(|(t, e)| serde_json::json!({ "time": t, "text": e }))
+            .collect();
+        let phase = self.phase.as_ref().map(
+            |(what, since)| serde_json::json!({ "what": what, "seconds": since.elapsed().as_secs_f64() }),
+        );
+        serde_json::json!({
+            "version": self.version, "pass": self.pass, "spp": self.spp,
+            "total_spp": self.total_spp, "seconds": self.seconds,
+            "image_version": self.image.as_ref().map(|_| self.image_version),
+            "before_version": self.before.as_ref().map(|_| self.before_version),
+            "width": self.image.as_ref().map(|i| i.width),
+            "height": self.image.as_ref().map(|i| i.height),
+            "render": self.render, "pass_seconds": self.pass_seconds,
+            "eta_seconds": self.eta_seconds, "done": self.done, "noise": self.noise,
+            "error": self.error, "scene": self.scene,
+            "reload": self.reload, "reload_ms": self.reload_ms,
+            "sliders": self.sliders, "slides": slides, "notice": self.notice, "log": log,
+            "phase": phase, "first_pass_ms": self.first_pass_ms, "stopped": self.stopped,
+        })
     }
 }
 
@@ -152,8 +259,157 @@ pub fn noise(prev: &Image, prev_spp: u32, cur: &Image, cur_spp: u32) -> Option<f
 /// The page: one self-contained file.
 pub const PAGE: &str = include_str!("page.html");
 
-/// Serves the preview on `addr` from a background thread.
-pub fn start(addr: &str, shared: Shared) -> anyhow::Result<String> {
+/// What the page asks the watch to do.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Command {
+    /// Set the slider at `path` to `text` (Lua, checked against its range).
+    Slide {
+        /// The key path or parameter name.
+        path: String,
+        /// How it is set.
+        via: Via,
+        /// The value as Lua.
+        text: String,
+    },
+    /// Drop every slider value.
+    Reset,
+}
+
+/// Where the page's commands go.
+pub type OnCommand = Box<dyn Fn(Command) + Send>;
+
+fn header(k: &str, v: &str) -> tiny_http::Header {
+    tiny_http::Header::from_bytes(k.as_bytes(), v.as_bytes()).expect("valid header")
+}
+
+fn json_response(
+    status: u16,
+    v: serde_json::Value,
+) -> tiny_http::Response<std::io::Cursor<Vec<u8>>> {
+    tiny_http::Response::from_data(v.to_string().into_bytes())
+        .with_status_code(status)
+        .with_header(header("Content-Type", "application/json"))
+        .with_header(header("Cache-Control", "no-store"))
+}
+
+/// Whether a POST comes from the page itself: JSON (which a cross-site form cannot send
+/// without the preflight this server never answers) and, when the browser names an origin,
+/// this server's.
+fn same_origin(req: &tiny_http::Request) -> bool {
+    let get = |name: &str| {
+        req.headers()
+            .iter()
+            .find(|h| h.field.as_str().as_str().eq_ignore_ascii_case(name))
+            .map(|h| h.value.as_str().to_string())
+    };
+    let json = get("Content-Type").is_some_and(|c| c.starts_with("application/json"));
+    let origin_ok = match (get("Origin"), get("Host")) {
+        (None, _) => true,
+        (Some(o), Some(h)) => o == format!("http://{h}"),
+        (Some(_), None) => false,
+    };
+    json && origin_ok
+}
+
+/// Answers `POST /set`: checks the slider and the value, hands the command on.
+fn set(req: &mut tiny_http::Request, shared: &Shared, on: &OnCommand) -> (u16, serde_json::Value) {
+    let mut body = String::new();
+    if req
+        .as_reader()
+        .take(1 << 16)
+        .read_to_string(&mut body)
+        .is_err()
+    {
+        return (400, serde_json::json!({ "error": "unreadable body" }));
+    }
+    let parsed: Result<serde_json::Value, _> = serde_json::from_str(&body);
+    let Ok(v) = parsed else {
+        return (
+            400,
+            serde_json::json!({ "error": "expected JSON {path, value}" }),
+        );
+    };
+    let path = v["path"].as_str().unwrap_or_default().to_string();
+    let value: Option<Vec<f64>> = match &v["value"] {
+        serde_json::Value::Number(n) => n.as_f64().map(|x| vec![x]),
+        serde_json::Value::Array(a) => a.iter().map(|x| x.as_f64()).collect(),
+        _ => None,
+    };
+    let Some(value) = value else {
+        return (
+            400,
+            serde_json::json!({ "error": format!("{path}: expected a number or a list of numbers") }),
+        );
+    };
+    let slider = shared
+        .lock()
+        .sliders
+        .iter()
+        .find(|s| s.path == path)
+        .cloned();
+    let Some(slider) = slider else {
+        return (
+            404,
+            serde_json::json!({ "error": format!("{path}: no such slider in this scene") }),
+        );
+    };
+    match slider.accept(&value) {
+        Ok(text) => {
+            let flag = slider.flag(&text);
+            on(Command::Slide {
+                path,
+                via: slider.via,
+                text,
+            });
+            (200, serde_json::json!({ "flag": flag }))
+        }
+        Err(e) => (400, serde_json::json!({ "error": e })),
+    }
+}
+
+/// Streams the status as server-sent events until the client goes away.
+fn events(req: tiny_http::Request, shared: Shared) {
+    std::thread::spawn(move || {
+        let mut w = req.into_writer();
+        let head = "HTTP/1.1 200 OK\r\nContent-Type: text/event-stream\r\nCache-Control: no-store\r\nConnection: close\r\n\r\nretry: 1000\n\n";
+        if w.write_all(head.as_bytes())
+            .and_then(|_| w.flush())
+            .is_err()
+        {
+            return;
+        }
+        let mut sent = None;
+        loop {
+            let (text, version) = {
+                let mut p = shared.lock();
+                let deadline = Instant::now() + Duration::from_secs(10);
+                while sent == Some(p.version) && Instant::now() < deadline {
+                    let left = deadline.saturating_duration_since(Instant::now());
+                    p = shared
+                        .changed
+                        .wait_timeout(p, left)
+                        .unwrap_or_else(|e| e.into_inner())
+                        .0;
+                }
+                if sent == Some(p.version) {
+                    (": still here\n\n".to_string(), p.version)
+                } else {
+                    (format!("data: {}\n\n", p.status()), p.version)
+                }
+            };
+            sent = Some(version);
+            if w.write_all(text.as_bytes())
+                .and_then(|_| w.flush())
+                .is_err()
+            {
+                return;
+            }
+        }
+    });
+}
+
+/// Serves the preview on `addr` from a background thread; the page's commands go to `on`.
+pub fn start(addr: &str, shared: Shared, on: OnCommand) -> anyhow::Result<String> {
     let server = tiny_http::Server::http(addr)
         .map_err(|e| anyhow::anyhow!("--serve {addr}: cannot listen: {e}"))?;
     let bound = server
@@ -162,25 +418,36 @@ pub fn start(addr: &str, shared: Shared) -> anyhow::Result<String> {
         .map(|a| a.to_string())
         .unwrap_or_else(|| addr.to_string());
     std::thread::spawn(move || {
-        for req in server.incoming_requests() {
+        for mut req in server.incoming_requests() {
             let path = req.url().split('?').next().unwrap_or("/").to_string();
-            let header = |k: &str, v: &str| {
-                tiny_http::Header::from_bytes(k.as_bytes(), v.as_bytes()).expect("valid header")
-            };
-            let response = match path.as_str() {
-                "/" | "/index.html" => tiny_http::Response::from_data(PAGE.as_bytes().to_vec())
-                    .with_header(header("Content-Type", "text/html; charset=utf-8")),
-                "/image.bin" | "/before.bin" => {
-                    let p = shared.lock().unwrap_or_else(|e| e.into_inner());
-                    let img = if path == "/image.bin" {
-                        p.image.clone()
+            let post = *req.method() == tiny_http::Method::Post;
+            let response = match (post, path.as_str()) {
+                (false, "/" | "/index.html") => {
+                    tiny_http::Response::from_data(PAGE.as_bytes().to_vec())
+                        .with_header(header("Content-Type", "text/html; charset=utf-8"))
+                }
+                (false, "/events") => {
+                    events(req, shared.clone());
+                    continue;
+                }
+                (true, "/set" | "/reset") if !same_origin(&req) => json_response(
+                    403,
+                    serde_json::json!({ "error": "only the preview page may change the scene (JSON from its own origin)" }),
+                ),
+                (true, "/set") => {
+                    let (code, v) = set(&mut req, &shared, &on);
+                    json_response(code, v)
+                }
+                (true, "/reset") => {
+                    on(Command::Reset);
+                    json_response(200, serde_json::json!({}))
+                }
+                (false, "/image.bin" | "/before.bin") => {
+                    let p = shared.lock();
+                    let (img, v) = if path == "/image.bin" {
+                        (p.image.clone(), p.image_version)
                     } else {
-                        p.before.clone()
-                    };
-                    let v = if path == "/image.bin" {
-                        p.image_version
-                    } else {
-                        p.before_version
+                        (p.before.clone(), p.before_version)
                     };
                     drop(p);
                     match img {
@@ -192,30 +459,13 @@ pub fn start(addr: &str, shared: Shared) -> anyhow::Result<String> {
                             .with_status_code(404),
                     }
                 }
-                "/image.png" => {
-                    let png = shared.lock().unwrap_or_else(|e| e.into_inner()).png.clone();
+                (false, "/image.png") => {
+                    let png = shared.lock().png.clone();
                     tiny_http::Response::from_data(png)
                         .with_header(header("Content-Type", "image/png"))
                         .with_header(header("Cache-Control", "no-store"))
                 }
-                "/status" => {
-                    let p = shared.lock().unwrap_or_else(|e| e.into_inner());
-                    let json = serde_json::json!({
-                        "version": p.version, "pass": p.pass, "spp": p.spp,
-                        "total_spp": p.total_spp, "seconds": p.seconds,
-                        "image_version": p.image.as_ref().map(|_| p.image_version),
-                        "before_version": p.before.as_ref().map(|_| p.before_version),
-                        "width": p.image.as_ref().map(|i| i.width),
-                        "height": p.image.as_ref().map(|i| i.height),
-                        "render": p.render, "pass_seconds": p.pass_seconds,
-                        "eta_seconds": p.eta_seconds, "done": p.done, "noise": p.noise,
-                        "error": p.error, "scene": p.scene,
-                        "reload": p.reload, "reload_ms": p.reload_ms,
-                    });
-                    tiny_http::Response::from_data(json.to_string().into_bytes())
-                        .with_header(header("Content-Type", "application/json"))
-                        .with_header(header("Cache-Control", "no-store"))
-                }
+                (false, "/status") => json_response(200, shared.lock().status()),
                 _ => tiny_http::Response::from_data(b"not found".to_vec()).with_status_code(404),
             };
             let _ = req.respond(response);

@@ -33,6 +33,7 @@ mod microsurface_grooves;
 mod phong_aniso;
 mod plugins;
 mod preview;
+mod preview_sliders;
 mod readme;
 mod render;
 mod reuse;

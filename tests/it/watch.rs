@@ -273,8 +273,17 @@ fn the_preview_server_shows_passes_and_errors() {
     assert!(get(&addr, "/nope").0.contains("404"));
 }
 
-/// The page as headless Chromium sees it after its scripts ran (`None` without Chromium).
+/// The page as headless Chromium sees it after its scripts ran (`None` without Chromium). The
+/// page is asked to `settle`: to close its event stream once it has nothing more to wait for,
+/// so that the browser's virtual time (which an open stream holds) runs out and it prints.
 pub(crate) fn browser_dom(url: &str, profile: &std::path::Path) -> Option<String> {
+    let url = if !url.starts_with("http") {
+        url.to_string()
+    } else if url.contains('?') {
+        format!("{url}&settle=1")
+    } else {
+        format!("{url}?settle=1")
+    };
     let chromium = ["/usr/bin/chromium", "/usr/bin/chromium-browser"]
         .into_iter()
         .find(|p| std::path::Path::new(p).exists())?;
@@ -292,7 +301,7 @@ pub(crate) fn browser_dom(url: &str, profile: &std::path::Path) -> Option<String
             "--dump-dom",
         ])
         .arg(format!("--user-data-dir={}", profile.display()))
-        .arg(url)
+        .arg(&url)
         .stderr(Stdio::null())
         .output()
         .ok()?;
