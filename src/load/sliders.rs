@@ -44,8 +44,11 @@ pub struct Slider {
     pub min_open: bool,
     /// Whether the upper end itself is excluded.
     pub max_open: bool,
-    /// Whether the upper end is only the slider's (the declared range has none).
+    /// Whether the upper end is only the slider's: the declared range has none, or one far
+    /// beyond the value (`film.spp` ≤ 16777216), and the slider ends at four times the value.
     pub soft_max: bool,
+    /// The declared upper end, if any (a soft slider's number field may go up to it).
+    pub limit: Option<f64>,
     /// The declared meaning, and the declared range.
     pub doc: String,
 }
@@ -79,12 +82,11 @@ impl Slider {
             } else {
                 x >= self.min
             };
-            let hi_ok = self.soft_max
-                || if self.max_open {
-                    x < self.max
-                } else {
-                    x <= self.max
-                };
+            let hi_ok = match self.limit {
+                None => true,
+                Some(h) if self.max_open => x < h,
+                Some(h) => x <= h,
+            };
             if !x.is_finite() || !lo_ok || !hi_ok || (self.kind == "integer" && x.fract() != 0.0) {
                 return Err(format!("{}: {}; got {}", self.path, self.doc, show(x)));
             }
@@ -205,7 +207,13 @@ fn walk(v: &Value, ty: &Type, path: &str, doc: &str, out: &mut Vec<Slider>) {
                 return;
             };
             if let Some((common, own)) = plugin(*kind, name) {
-                fields(t, &[own, common], path, out);
+                // A shape in `shapes` also takes the keys the loader reads (its frame map).
+                let entry: &[Param] = if *kind == Kind::Shape {
+                    &crate::load::shapes::ENTRY_KEYS
+                } else {
+                    &[]
+                };
+                fields(t, &[own, common, entry], path, out);
             }
         }
         (Type::List(t), Value::List(l)) => {
@@ -272,9 +280,12 @@ fn slider(
     }
     let big = value.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let (min, min_open) = lo.unwrap_or((hi.map_or(0.0, |h| h.0) - (4.0 * big).max(1.0), false));
+    let soft = (4.0 * big).max(min + 1.0);
     let (max, max_open, soft_max) = match hi {
+        // A declared end a thousand times the value away: the slider would be all one end.
+        Some((h, open)) if h - min > 1000.0 * big.max(1.0) && soft < h => (soft, open, true),
         Some((h, open)) => (h, open, false),
-        None => ((4.0 * big).max(min + 1.0), false, true),
+        None => (soft, false, true),
     };
     Some(Slider {
         path: path.to_string(),
@@ -286,6 +297,7 @@ fn slider(
         min_open,
         max_open,
         soft_max,
+        limit: hi.map(|h| h.0),
         doc: format!("{doc}; {}", Type::Number(*r).describe()),
     })
 }

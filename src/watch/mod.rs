@@ -335,19 +335,14 @@ impl Supervisor {
                 let (Some(img), Some(out), true) = (image, self.out.clone(), current) else {
                     return Ok(());
                 };
-                // From the change seen to this image on the page: the edit-to-first-pass time.
-                let first_ms = self
-                    .awaiting
-                    .take_if(|a| a.0 == self.latest)
-                    .map(|a| a.1.elapsed().as_secs_f64() * 1e3);
-                if let Some(t) = &self.tev {
-                    if let Some(w) = t.lock().unwrap_or_else(|e| e.into_inner()).send(&img) {
-                        say(&w)?;
-                    }
-                }
+                // From the change seen to this image on the page (or, without one, to the
+                // pass arriving here): the edit-to-first-pass time.
+                let since = self.awaiting.take_if(|a| a.0 == self.latest).map(|a| a.1);
+                let mut first_ms = since.map(|at| at.elapsed().as_secs_f64() * 1e3);
+                let img = Arc::new(img);
                 if let Some(live) = &self.live {
                     let id = self.latest;
-                    let linear = Arc::new(img.clone());
+                    let linear = img.clone();
                     // Time per pass, the ETA and the noise from the pass before, if it is one
                     // of this render's (pass 0, the preview, is not).
                     let prev = self
@@ -363,9 +358,9 @@ impl Supervisor {
                         .as_ref()
                         .and_then(|l| serve::noise(&l.4, l.2, &linear, spp));
                     self.last_pass = Some((id, pass, spp, seconds, linear.clone()));
-                    if let Ok(png) = output::png_bytes(&img) {
+                    first_ms = since.map(|at| at.elapsed().as_secs_f64() * 1e3);
+                    {
                         serve::update(live, |p| {
-                            p.png = png;
                             p.image = Some(linear);
                             p.image_version = p.version + 1;
                             p.pass = pass;
@@ -381,6 +376,11 @@ impl Supervisor {
                                 p.phase = Some(("rendering".into(), Instant::now()));
                             }
                         });
+                    }
+                }
+                if let Some(t) = &self.tev {
+                    if let Some(w) = t.lock().unwrap_or_else(|e| e.into_inner()).send(&img) {
+                        say(&w)?;
                     }
                 }
                 if let Err(e) = output::write(&img, &out) {

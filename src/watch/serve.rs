@@ -47,8 +47,6 @@ const LOG_LINES: usize = 40;
 pub struct Preview {
     /// Bumped on every change.
     pub version: u64,
-    /// The latest image as PNG bytes.
-    pub png: Vec<u8>,
     /// The latest image, linear.
     pub image: Option<Arc<Image>>,
     /// The [`Preview::version`] at which `image` last changed.
@@ -460,8 +458,10 @@ pub fn start(addr: &str, shared: Shared, on: OnCommand) -> anyhow::Result<String
                     }
                 }
                 (false, "/image.png") => {
-                    let png = shared.lock().png.clone();
-                    tiny_http::Response::from_data(png)
+                    // Encoded when asked for: the page itself reads `/image.bin`.
+                    let img = shared.lock().image.clone();
+                    let png = img.and_then(|i| crate::film::output::png_bytes(&i).ok());
+                    tiny_http::Response::from_data(png.unwrap_or_default())
                         .with_header(header("Content-Type", "image/png"))
                         .with_header(header("Cache-Control", "no-store"))
                 }
