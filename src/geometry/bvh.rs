@@ -1,10 +1,11 @@
-//! All shapes of a scene in a two-level structure: spheres and rectangles are top-level
+//! All shapes of a scene in a two-level structure: spheres, rectangles and cylinders are top-level
 //! primitives; each mesh is one top-level primitive with its own triangle BVH
 //! ([`MeshBvh`]), shared by `Arc`, so an edit to one mesh rebuilds that mesh alone.
 //! Both levels use obvhs ([`AccelKind`]); scenes with a handful of shapes skip the top BVH.
 
 pub use super::accel::AccelKind;
 use super::accel::{aabb, Accel, FLAT_MAX};
+use super::cylinder::Cylinder;
 use super::mesh::Mesh;
 use super::mesh_bvh::MeshBvh;
 use super::rectangle::Rectangle;
@@ -12,7 +13,7 @@ use super::sphere::Sphere;
 use super::{Hit, Ray};
 use std::sync::Arc;
 
-/// A shape as the scene sees it: one sphere, rectangle or mesh.
+/// A shape as the scene sees it: one sphere, rectangle, cylinder or mesh.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ShapeRef {
     /// Index into the spheres.
@@ -21,6 +22,8 @@ pub enum ShapeRef {
     Rect(u32),
     /// Index into the meshes.
     Mesh(u32),
+    /// Index into the cylinders.
+    Cylinder(u32),
 }
 
 /// Collects shapes, then builds the BVH.
@@ -28,6 +31,7 @@ pub enum ShapeRef {
 pub struct GeometryBuilder {
     spheres: Vec<Sphere>,
     rects: Vec<Rectangle>,
+    cylinders: Vec<Cylinder>,
     meshes: Vec<MeshSlot>,
     shapes: Vec<ShapeRef>,
 }
@@ -48,6 +52,12 @@ impl GeometryBuilder {
     pub fn add_rect(&mut self, r: Rectangle) -> u32 {
         self.rects.push(r);
         self.push(ShapeRef::Rect(self.rects.len() as u32 - 1))
+    }
+
+    /// Adds an open cylinder; returns its shape index.
+    pub fn add_cylinder(&mut self, c: Cylinder) -> u32 {
+        self.cylinders.push(c);
+        self.push(ShapeRef::Cylinder(self.cylinders.len() as u32 - 1))
     }
 
     /// Adds a mesh (its BVH is built by [`GeometryBuilder::build`]); returns its shape index.
@@ -88,6 +98,7 @@ impl GeometryBuilder {
             let b = match *s {
                 ShapeRef::Sphere(i) => self.spheres[i as usize].bounds(),
                 ShapeRef::Rect(i) => self.rects[i as usize].bounds(),
+                ShapeRef::Cylinder(i) => self.cylinders[i as usize].bounds(),
                 ShapeRef::Mesh(m) if meshes[m as usize].is_empty() => continue,
                 ShapeRef::Mesh(m) => meshes[m as usize].bounds(),
             };
@@ -101,6 +112,7 @@ impl GeometryBuilder {
                 match self.shapes[shape as usize] {
                     ShapeRef::Sphere(i) => flat.spheres.push((shape, i)),
                     ShapeRef::Rect(i) => flat.rects.push((shape, i)),
+                    ShapeRef::Cylinder(i) => flat.cylinders.push((shape, i)),
                     ShapeRef::Mesh(i) => flat.meshes.push((shape, i)),
                 }
             }
@@ -108,6 +120,7 @@ impl GeometryBuilder {
         Geometry {
             spheres: self.spheres,
             rects: self.rects,
+            cylinders: self.cylinders,
             meshes,
             shapes: self.shapes,
             top,
@@ -123,6 +136,7 @@ impl GeometryBuilder {
 struct Flat {
     spheres: Vec<(u32, u32)>,
     rects: Vec<(u32, u32)>,
+    cylinders: Vec<(u32, u32)>,
     meshes: Vec<(u32, u32)>,
 }
 
@@ -132,6 +146,8 @@ pub struct Geometry {
     pub spheres: Vec<Sphere>,
     /// Rectangles.
     pub rects: Vec<Rectangle>,
+    /// Open cylinders.
+    pub cylinders: Vec<Cylinder>,
     /// Meshes with their triangle BVHs.
     pub meshes: Vec<Arc<MeshBvh>>,
     /// Scene shapes, by shape index.
@@ -151,6 +167,7 @@ impl Geometry {
         Some(match self.shapes[shape] {
             ShapeRef::Sphere(i) => self.spheres[i as usize].bounds(),
             ShapeRef::Rect(i) => self.rects[i as usize].bounds(),
+            ShapeRef::Cylinder(i) => self.cylinders[i as usize].bounds(),
             ShapeRef::Mesh(m) if self.meshes[m as usize].is_empty() => return None,
             ShapeRef::Mesh(m) => self.meshes[m as usize].bounds(),
         })
@@ -174,6 +191,7 @@ impl Geometry {
         match self.shapes[shape as usize] {
             ShapeRef::Sphere(i) => miss(self.spheres[i as usize].intersect_t(ray)),
             ShapeRef::Rect(i) => miss(self.rects[i as usize].intersect_t(ray)),
+            ShapeRef::Cylinder(i) => miss(self.cylinders[i as usize].intersect_t(ray)),
             ShapeRef::Mesh(m) => {
                 let mesh = &self.meshes[m as usize];
                 let h = if flat {
@@ -191,6 +209,7 @@ impl Geometry {
         match self.shapes[shape as usize] {
             ShapeRef::Sphere(i) => self.spheres[i as usize].intersect_t(ray) < ray.tmax,
             ShapeRef::Rect(i) => self.rects[i as usize].intersect_t(ray) < ray.tmax,
+            ShapeRef::Cylinder(i) => self.cylinders[i as usize].intersect_t(ray) < ray.tmax,
             ShapeRef::Mesh(m) => self.meshes[m as usize].occluded(ray),
         }
     }
@@ -210,6 +229,13 @@ impl Geometry {
                 }
                 for &(shape, i) in &self.flat.rects {
                     let t = self.rects[i as usize].intersect_t(&r);
+                    if t < r.tmax {
+                        r.tmax = t;
+                        best = Some((t, shape, 0, 0.0, 0.0));
+                    }
+                }
+                for &(shape, i) in &self.flat.cylinders {
+                    let t = self.cylinders[i as usize].intersect_t(&r);
                     if t < r.tmax {
                         r.tmax = t;
                         best = Some((t, shape, 0, 0.0, 0.0));
@@ -254,6 +280,7 @@ impl Geometry {
         match self.shapes[shape as usize] {
             ShapeRef::Sphere(i) => self.spheres[i as usize].hit(ray, t, shape),
             ShapeRef::Rect(i) => self.rects[i as usize].hit(ray, t, shape),
+            ShapeRef::Cylinder(i) => self.cylinders[i as usize].hit(ray, t, shape),
             ShapeRef::Mesh(m) => self.meshes[m as usize].mesh.hit(tri, t, b1, b2, shape),
         }
     }
@@ -290,6 +317,9 @@ impl Geometry {
                     || f.rects
                         .iter()
                         .any(|&(_, i)| self.rects[i as usize].intersect_t(ray) < ray.tmax)
+                    || f.cylinders
+                        .iter()
+                        .any(|&(_, i)| self.cylinders[i as usize].intersect_t(ray) < ray.tmax)
                     || f.meshes
                         .iter()
                         .any(|&(_, i)| self.meshes[i as usize].occluded(ray))

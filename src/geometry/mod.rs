@@ -1,12 +1,15 @@
-//! Geometry: analytic spheres and rectangles, triangle meshes, transforms, and the BVH over them.
+//! Geometry: analytic spheres, rectangles and open cylinders, triangle meshes (swept tubes among
+//! them), transforms, and the BVH over them.
 
 pub mod accel;
 pub mod bvh;
+pub mod cylinder;
 pub mod mesh;
 pub mod mesh_bvh;
 pub mod rectangle;
 pub mod sphere;
 pub mod transform;
+pub mod tube;
 
 use crate::math::{Vec2, Vec3};
 
@@ -51,9 +54,12 @@ pub struct Hit {
     pub ns: Vec3,
     /// Surface parameterization.
     pub uv: Vec2,
-    /// ∂p/∂u.
+    /// The shading tangent's derivative (the plain frame's x comes from it): ∂p/∂u for spheres,
+    /// rectangles and meshes without tangents; a mesh's interpolated tangent when it has them;
+    /// ∂p/∂v, along the axis, for cylinders and tubes (their u runs around, their highlights
+    /// across the axis).
     pub dpdu: Vec3,
-    /// ∂p/∂v.
+    /// The other derivative: ∂p/∂v, or ∂p/∂u (around) for cylinders.
     pub dpdv: Vec3,
     /// Index of the shape (scene-level) that was hit.
     pub shape: u32,

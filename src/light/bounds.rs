@@ -183,7 +183,7 @@ impl LightBounds {
                         cos_e: 0.0,
                     }
                 }
-                ShapeRef::Mesh(_) => return None,
+                ShapeRef::Mesh(_) | ShapeRef::Cylinder(_) => return None,
             },
             Light::Directional { .. } | Light::Constant { .. } | Light::Envmap(_) => return None,
         };

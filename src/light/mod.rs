@@ -272,7 +272,7 @@ impl Light {
                         let cos_max = (1.0 - r * r / d2).max(0.0).sqrt();
                         uniform_cone_pdf(cos_max)
                     }
-                    ShapeRef::Mesh(_) => 0.0,
+                    ShapeRef::Mesh(_) | ShapeRef::Cylinder(_) => 0.0,
                 }
             }
         }
@@ -328,6 +328,6 @@ fn sample_shape(geo: &Geometry, shape: u32, p: Vec3, u: Vec2) -> Option<(Vec3, V
             let n = (q - s.center).normalize();
             Some((q, n, uniform_cone_pdf(cos_max), true))
         }
-        ShapeRef::Mesh(_) => None,
+        ShapeRef::Mesh(_) | ShapeRef::Cylinder(_) => None,
     }
 }

@@ -329,7 +329,7 @@ impl Estimator {
                     },
                     None => Estimator::Never, // an ellipsoid is not sampled
                 },
-                ShapeRef::Mesh(_) => Estimator::Never,
+                ShapeRef::Mesh(_) | ShapeRef::Cylinder(_) => Estimator::Never,
             },
         }
     }

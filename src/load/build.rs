@@ -43,6 +43,7 @@ impl Shapes {
             ShapeDesc::Sphere(s) => self.geo.add_sphere(s),
             ShapeDesc::Rect(r) => self.geo.add_rect(r),
             ShapeDesc::Mesh(m) => self.geo.add_mesh(m),
+            ShapeDesc::Cylinder(c) => self.geo.add_cylinder(c),
         }
     }
 
@@ -215,7 +216,7 @@ fn add_shapes(
             digest::combine("shape", &[k, scene_dir_digest, t])
         });
         shapes.key(key);
-        if matches!(sp.peek("type"), Some(Value::Str(t)) if t == "mesh") {
+        if matches!(sp.peek("type"), Some(Value::Str(t)) if t == "mesh" || t == "tube") {
             let mesh = mesh(shading.reuse, &mut sp, key, &path, needs_tangents, report)?;
             // The BVH over the shapes depends on the mesh itself (its file may have changed
             // under the same table): keyed by the mesh's content.
@@ -234,7 +235,7 @@ fn add_shapes(
     Ok(())
 }
 
-/// A mesh shape with its BVH (and smooth tangents when its material or frame map needs them),
+/// A mesh shape (an OBJ file, inline data or a swept tube) with its BVH (and smooth tangents when its material or frame map needs them),
 /// reused from an earlier load when its digest matches.
 fn mesh(
     reuse: &Reuse,

@@ -329,7 +329,7 @@ fn area(p: &mut Params) -> Result<LightDesc> {
     let material = sp.take("material").map(|v| (sp.key_path("material"), v));
     let shape = SHAPES.build(&mut sp, None)?;
     match &shape {
-        ShapeDesc::Mesh(_) => {
+        ShapeDesc::Mesh(_) | ShapeDesc::Cylinder(_) => {
             return Err(sp.error_at("type", "area lights support rectangle and sphere shapes"))
         }
         ShapeDesc::Sphere(s) if s.radius.is_none() => {

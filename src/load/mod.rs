@@ -4,6 +4,7 @@
 
 mod build;
 pub mod digest;
+pub mod inline_mesh;
 pub mod lights;
 mod materials;
 pub mod reuse;

@@ -39,6 +39,7 @@ mod render;
 mod reuse;
 mod scene_params;
 mod scenes;
+mod shapes;
 mod slurm;
 mod soak;
 mod stress_brdf;
