@@ -40,6 +40,7 @@ mod reuse;
 mod scene_params;
 mod scenes;
 mod shapes;
+mod shapes_inline;
 mod slurm;
 mod soak;
 mod stress_brdf;
