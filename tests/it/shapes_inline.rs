@@ -17,14 +17,21 @@ fn grid() -> Mesh {
     for j in 0..9 {
         for i in 0..9 {
             let h = ((i * j) % 5) as f32 / 16.0;
-            m.positions.push(Vec3::new(i as f32 / 8.0, j as f32 / 8.0, h));
-            m.normals.push(Vec3::new((i % 3) as f32 / 8.0, (j % 2) as f32 / 8.0, 1.0));
+            m.positions
+                .push(Vec3::new(i as f32 / 8.0, j as f32 / 8.0, h));
+            m.normals
+                .push(Vec3::new((i % 3) as f32 / 8.0, (j % 2) as f32 / 8.0, 1.0));
             m.uvs.push(Vec2::new(i as f32 / 8.0, j as f32 / 64.0));
         }
     }
     for j in 0..8u32 {
         for i in 0..8u32 {
-            let (a, b, c, d) = (j * 9 + i, j * 9 + i + 1, (j + 1) * 9 + i, (j + 1) * 9 + i + 1);
+            let (a, b, c, d) = (
+                j * 9 + i,
+                j * 9 + i + 1,
+                (j + 1) * 9 + i,
+                (j + 1) * 9 + i + 1,
+            );
             m.triangles.push([a, b, d]);
             m.triangles.push([a, d, c]);
         }
@@ -47,7 +54,8 @@ fn inline_meshes_hit_exactly_like_the_obj_mesh() {
     let m = grid();
     let dir = tempfile::tempdir().unwrap();
     write(dir.path(), "grid.obj", &m.to_obj());
-    let place = r#"to_world = { {rotate = {1, 0, 0, -60}}, {translate = {0, 0.2, 0}} }, material = "silk""#;
+    let place =
+        r#"to_world = { {rotate = {1, 0, 0, -60}}, {translate = {0, 0.2, 0}} }, material = "silk""#;
     let scene = |shape: String| {
         let text = format!(
             "return {{ materials = {{ silk = {{ type = \"microfacet\", alpha_u = 0.3, alpha_v = 0.05 }} }},
@@ -56,7 +64,9 @@ fn inline_meshes_hit_exactly_like_the_obj_mesh() {
         let path = write(dir.path(), "scene.lua", &text);
         load(&path, &LoadOptions::default()).unwrap_or_else(|e| panic!("{e:#}"))
     };
-    let obj = scene(format!(r#"{{ type = "mesh", file = "grid.obj", {place} }}"#));
+    let obj = scene(format!(
+        r#"{{ type = "mesh", file = "grid.obj", {place} }}"#
+    ));
     let flat_data = scene(format!(
         r#"{{ type = "mesh", positions = {{ {} }}, normals = {{ {} }}, uvs = {{ {} }}, indices = {{ {} }}, {place} }}"#,
         flat(m.positions.iter().flat_map(|p| p.to_array())),
@@ -103,7 +113,11 @@ fn inline_tangents_are_the_hits_tangent() {
         .intersect(&Ray::new(Vec3::new(0.3, 0.3, 1.0), -Vec3::Z))
         .unwrap();
     // Tangents are directions: placed by to_world (x doubled) and normalized.
-    assert!((h.dpdu - Vec3::new(2.0, 1.0, 0.0).normalize()).length() < 1e-6, "{}", h.dpdu);
+    assert!(
+        (h.dpdu - Vec3::new(2.0, 1.0, 0.0).normalize()).length() < 1e-6,
+        "{}",
+        h.dpdu
+    );
 }
 
 #[test]

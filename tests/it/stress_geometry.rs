@@ -1,6 +1,8 @@
 //! Geometry stress (issue 7 item 3): rays from inside closed meshes with zero-area triangles and
 //! duplicate vertices, aimed exactly at edges and vertices, never escape, and hits are finite and
-//! consistent (10⁵ proptest cases; `LUSTRE_STRESS_CASES=N` scales).
+//! consistent (10⁵ proptest cases; `LUSTRE_STRESS_CASES=N` scales). The fibre shapes (issue 16):
+//! closed tubes of every curve, section and resolution never let a ray out, and cylinder hits
+//! are finite and agree between the BVH and the flat loop.
 
 use crate::common::stress;
 
@@ -13,6 +15,17 @@ fn rays_along_edges_never_leak_out_of_closed_meshes() {
         cases(SUITE_CASES) / BATCH as u64,
         triangle_batch(),
         check_triangle_batch,
+    );
+}
+
+#[test]
+fn rays_never_leak_out_of_closed_tubes_and_cylinder_hits_are_sound() {
+    use crate::common::stress_shapes::{check_fibre, fibre_case};
+    run_proptest(
+        "fibre",
+        cases(SUITE_CASES) / BATCH as u64,
+        fibre_case(),
+        check_fibre,
     );
 }
 

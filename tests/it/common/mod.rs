@@ -39,6 +39,7 @@ pub fn render_file(path: &Path, spp: u32, seed: u64, threads: usize) -> (Image, 
 }
 
 pub mod stress;
+pub mod stress_shapes;
 
 /// Asserts that two EXR images are equal up to float summation order (relative 1e-5).
 pub fn assert_same_image(a: &Path, b: &Path) {
