@@ -14,7 +14,7 @@ local function helix(phase, radius, turns, y, z, n)
 end
 
 local shapes = {
-  { type = "rectangle", to_world = { {scale = 8}, {rotate = {1, 0, 0, -90}} }, material = "floor" },
+  { type = "rectangle", to_world = { {scale = 30}, {rotate = {1, 0, 0, -90}} }, material = "floor" },
 }
 -- The yarn: six fibres around a core, twisted 3 turns over the length.
 shapes[#shapes + 1] = { type = "tube", points = helix(0, 0, 0, 1.25, 0, 2), radius = 0.07,
@@ -33,14 +33,14 @@ shapes[#shapes + 1] = { type = "tube", points = wave, radius = {0.05, 0.16}, up 
                         material = "fibre_red" }
 -- Three brushed rods: open cylinders from p0 to p1.
 for k = 0, 2 do
-  shapes[#shapes + 1] = { type = "cylinder", p0 = {-2.2, 0.18, 1.1 - 0.45 * k},
-                          p1 = {2.2, 0.18, 1.1 - 0.45 * k}, radius = 0.18, material = "rod" }
+  shapes[#shapes + 1] = { type = "cylinder", p0 = {-2.2, 0.15, 0.95 - 0.4 * k},
+                          p1 = {2.2, 0.15, 0.95 - 0.4 * k}, radius = 0.15, material = "rod" }
 end
 
 return {
   film = { width = 640, height = 400, spp = 64, filter = "box", output = "fibres.png" },
-  camera = { type = "perspective", origin = {0.4, 2.1, 4.6}, target = {0, 0.75, 0}, up = {0, 1, 0},
-             fov = 48, fov_axis = "x" },
+  camera = { type = "perspective", origin = {0.8, 2.6, 6.4}, target = {0, 0.7, 0.2}, up = {0, 1, 0},
+             fov = 42, fov_axis = "x" },
   integrator = { type = "path", max_depth = 5 },
   lights = {
     { type = "area", radiance = {9, 8.5, 8},

@@ -45,6 +45,8 @@
 ---| lustre.shape.sphere
 ---| lustre.shape.rectangle
 ---| lustre.shape.mesh
+---| lustre.shape.cylinder
+---| lustre.shape.tube
 
 ---Any light plugin table.
 ---@alias lustre.Light
@@ -257,7 +259,31 @@
 ---Shape `mesh`: triangle mesh from an OBJ file.
 ---@class lustre.shape.mesh: lustre.ShapeKeys
 ---@field type "mesh" which plugin
----@field file string the OBJ file (normals and uvs are taken from it)
+---@field file? string the OBJ file (normals and uvs are taken from it); or give inline data
+---@field positions? number[]|number[][] inline vertex positions: flat {x1, y1, z1, x2, …} or {{x, y, z}, …}
+---@field indices? number[]|number[][] inline triangles as 0-based vertex indices: flat {i1, j1, k1, …} or {{i, j, k}, …}
+---@field normals? number[]|number[][] inline per-vertex shading normals, flat or triples (default: flat shading)
+---@field uvs? number[]|number[][] inline per-vertex uvs, flat or pairs (default: barycentrics)
+---@field tangents? number[]|number[][] inline per-vertex tangents, flat or triples (default: from the uvs when needed)
+
+---Shape `cylinder`: open cylinder (axis local +z from z = 0 to 1, or p0 to p1); tangent along the axis.
+---@class lustre.shape.cylinder: lustre.ShapeKeys
+---@field type "cylinder" which plugin
+---@field radius? number the cylinder's radius; > 0 (default 1)
+---@field p0? lustre.Vec3 the axis's start (with p1; default: the local origin)
+---@field p1? lustre.Vec3 the axis's end (with p0; default: local {0, 0, 1})
+
+---Shape `tube`: round or elliptical tube swept along a smooth curve (centripetal Catmull–Rom) or a polyline through points; tangent along the curve.
+---@class lustre.shape.tube: lustre.ShapeKeys
+---@field type "tube" which plugin
+---@field points lustre.Vec3[] the points the tube's axis passes through, in the shape's frame
+---@field radius? number|number[] the cross-section: a radius, or semi-axes {a, b} (a along up); > 0 (default 0.1)
+---@field radii? (number|number[])[] one radius (or {a, b}) per point, instead of radius
+---@field curve? "smooth"|"polyline" smooth (centripetal Catmull–Rom through the points) or polyline (mitred joints) (default "smooth")
+---@field closed? boolean whether the curve returns to its first point (default false)
+---@field up? lustre.Vec3 the direction of the section's a axis, projected perpendicular to the curve (default {0, 0, 1})
+---@field sides? integer vertices around each ring; in [3, 1024] (default 24)
+---@field steps? integer rings per span between consecutive points (smooth curves); in [1, 256] (default 8)
 
 ---Light `point`: isotropic point light (intensity in W/sr).
 ---@class lustre.light.point

@@ -72,6 +72,9 @@ struct Ring {
     v: f32,
 }
 
+/// The rings and the pairs of rings stitched into bands of triangles.
+type Rings = (Vec<Ring>, Vec<(usize, usize)>);
+
 /// A point on the curve: centre, unit tangent, semi-axes and their derivative along the arc.
 #[derive(Clone, Copy)]
 struct Sample {
@@ -286,7 +289,7 @@ impl Tube {
         (pos, nrm)
     }
 
-    fn smooth_rings(&self) -> (Vec<Ring>, Vec<(usize, usize)>) {
+    fn smooth_rings(&self) -> Rings {
         let samples = self.smooth_samples();
         let axes = self.axes(&samples.iter().map(|s| s.t).collect::<Vec<_>>());
         let mut rings = Vec::new();
@@ -320,7 +323,7 @@ impl Tube {
         (rings, bands)
     }
 
-    fn polyline_rings(&self) -> Result<(Vec<Ring>, Vec<(usize, usize)>), SweepError> {
+    fn polyline_rings(&self) -> Result<Rings, SweepError> {
         let n = self.points.len();
         let segs = if self.closed { n } else { n - 1 };
         let p = |i: usize| self.points[i % n];

@@ -21,7 +21,12 @@ fn check_param(owner: &str, p: &Param, problems: &mut Vec<String>) {
     if p.doc.trim().is_empty() {
         problems.push(format!("{at}: no meaning"));
     }
-    if p.name.is_empty() || !p.name.chars().all(|c| c.is_ascii_lowercase() || c == '_') {
+    // Lowercase words with underscores, digits after the first letter (`p0`, `p1`).
+    let plain = p.name.starts_with(|c: char| c.is_ascii_lowercase())
+        && p.name
+            .chars()
+            .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_');
+    if !plain {
         problems.push(format!("{at}: not a plain key"));
     }
     let alts = p.ty.alternatives();
