@@ -39,12 +39,7 @@ struct Shapes {
 
 impl Shapes {
     fn add(&mut self, s: ShapeDesc) -> u32 {
-        match s {
-            ShapeDesc::Sphere(s) => self.geo.add_sphere(s),
-            ShapeDesc::Rect(r) => self.geo.add_rect(r),
-            ShapeDesc::Mesh(m) => self.geo.add_mesh(m),
-            ShapeDesc::Cylinder(c) => self.geo.add_cylinder(c),
-        }
+        s.add_to(&mut self.geo)
     }
 
     fn key(&mut self, k: Option<Digest>) {

@@ -33,6 +33,7 @@
 //!   `normals`, `uvs`, `tangents`, each a flat list of numbers or a list of tuples.
 
 use super::inline_mesh;
+use crate::geometry::bvh::GeometryBuilder;
 use crate::geometry::cylinder::Cylinder;
 use crate::geometry::mesh::Mesh;
 use crate::geometry::rectangle::Rectangle;
@@ -56,6 +57,18 @@ pub enum ShapeDesc {
     Mesh(Mesh),
     /// An open cylinder.
     Cylinder(Cylinder),
+}
+
+impl ShapeDesc {
+    /// Adds the shape to `geo` (a scene's or a tile's); returns its shape index.
+    pub fn add_to(self, geo: &mut GeometryBuilder) -> u32 {
+        match self {
+            ShapeDesc::Sphere(s) => geo.add_sphere(s),
+            ShapeDesc::Rect(r) => geo.add_rect(r),
+            ShapeDesc::Mesh(m) => geo.add_mesh(m),
+            ShapeDesc::Cylinder(c) => geo.add_cylinder(c),
+        }
+    }
 }
 
 static POINT: Type = Type::Vec3;
