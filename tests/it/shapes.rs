@@ -510,3 +510,49 @@ fn rays_from_inside_a_closed_tube_all_hit_its_wall() {
         );
     }
 }
+
+#[test]
+fn an_elliptical_section_puts_a_along_up_and_a_growing_radius_tilts_the_normal() {
+    let hit = |g: &Geometry, o: Vec3, d: Vec3| g.intersect(&Ray::new(o, d)).expect("a hit");
+    // Semi-axes {a, b} = {0.1, 0.3} along x: a lies along `up` projected off the curve.
+    for (up, a_axis, b_axis) in [
+        ("{0.5, 1, 0}", Vec3::Y, Vec3::Z),
+        ("{0, 0, 1}", Vec3::Z, -Vec3::Y),
+    ] {
+        let g = geometry(&format!(
+            r#"{{ type = "tube", points = {{ {{-1, 0, 0}}, {{1, 0, 0}} }}, radius = {{0.1, 0.3}},
+                  up = {up}, sides = 256 }}"#
+        ));
+        let ha = hit(&g, a_axis * 2.0, -a_axis);
+        let hb = hit(&g, b_axis * 2.0, -b_axis);
+        assert!(
+            (ha.t - 1.9).abs() < 1e-4 && (hb.t - 1.7).abs() < 1e-4,
+            "up {up}: {} {}",
+            ha.t,
+            hb.t
+        );
+        // u = 0 on the a axis, ¼ on tangent × a (the b axis).
+        assert!(
+            wrap_diff(ha.uv.x as f64, 0.0) < 1e-3 && (hb.uv.x - 0.25).abs() < 1e-3,
+            "up {up}"
+        );
+        assert!(
+            (ha.ns - a_axis).length() < 1e-4 && (hb.ns - b_axis).length() < 1e-4,
+            "up {up}"
+        );
+    }
+    // Radii 0.1 → 0.3 over a length of 2: a cone with slope 0.1; at the middle r = 0.2 and
+    // the normal leans back against the growth: (−0.1, 1) / √1.01 in the (x, radial) plane.
+    let g = geometry(
+        r#"{ type = "tube", points = { {-1, 0, 0}, {1, 0, 0} }, radii = {0.1, 0.3}, sides = 256 }"#,
+    );
+    let h = hit(&g, Vec3::new(0.0, 0.0, 2.0), -Vec3::Z);
+    assert!((h.t - 1.8).abs() < 1e-4, "{}", h.t);
+    let want = Vec3::new(-0.1, 0.0, 1.0) / 1.01f32.sqrt();
+    assert!((h.ns - want).length() < 1e-3, "{} vs {want}", h.ns);
+    assert!(
+        (h.dpdu.normalize() - Vec3::X).length() < 1e-5,
+        "tangent {}",
+        h.dpdu
+    );
+}
