@@ -229,6 +229,12 @@ fn browser_probe_and_exposure_show_the_linear_values_as_computed() {
     let (_, f1, _) = probe(&url, "mode=false&exposure=3&probe=0,0", &d.join("p6"));
     assert_ne!(f0, f1);
     assert_ne!(f0, srgb8_of(SKY_A, 0.0));
+    // The page's sRGB table gives what the formula gives, at a million values.
+    let dom = browser_dom(&format!("{url}?selftest=1"), &d.join("p8")).unwrap();
+    assert_eq!(
+        attr(&dom, "readout", "data-lut-mismatches").as_deref(),
+        Some("0")
+    );
     // A pixel on the sphere, zoomed in 8× (nearest neighbour): the probe shows the render's
     // EXR value there, the canvas its sRGB at −0.5 stops.
     let (x, y) = (20, 15);
