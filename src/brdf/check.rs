@@ -2,7 +2,9 @@
 //! the sample weight, energy conservation (white furnace), reciprocity and numeric sanity.
 //!
 //! Every check takes a `&dyn Brdf`, an incident direction in the local frame and a seed, and is
-//! deterministic. Random numbers come from [`Pcg32`], independent uniform points (not the
+//! deterministic. Materials that transmit are binned over the whole sphere; their reciprocity
+//! carries the indices ([`reciprocity_eta_max_error`]) and their energy is counted in flux
+//! ([`flux_furnace`]). Random numbers come from [`Pcg32`], independent uniform points (not the
 //! renderer's low-discrepancy sampler, whose correlations would void the χ² statistics).
 //!
 //! The χ² test (design §3, as in Mitsuba 3 and pbrt-v4): directions are binned over (φ, cos θ),
@@ -26,6 +28,7 @@
 // `!(x > 0.0)` is deliberate throughout: NaN must take the rejecting branch.
 
 mod quadrature;
+mod transmission;
 
 use super::Brdf;
 use crate::math::{Rgb, Vec2, Vec3};
@@ -33,6 +36,7 @@ use quadrature::integrate_bin;
 pub use quadrature::integrate_sphere;
 use statrs::function::gamma::checked_gamma_ur;
 use std::f64::consts::PI;
+pub use transmission::{flux_furnace, reciprocity_eta_max_error, transmitting_case};
 
 /// The surface parameterization point passed to the BRDF in all checks.
 const UV: Vec2 = Vec2::new(0.5, 0.5);
@@ -462,7 +466,7 @@ fn statistic(pooled: &[(f64, u64)], failures: &mut Vec<String>) -> (f64, usize, 
     (chi2, dof, p_value)
 }
 
-/// Checks that each sampled weight equals `eval · cos θo / pdf` within relative 1e-3 over `n`
+/// Checks that each sampled weight equals `eval · |cos θo| / pdf` within relative 1e-3 over `n`
 /// samples; returns the largest relative difference, or a description of the first mismatch.
 pub fn weight_matches_eval(brdf: &dyn Brdf, wi: Vec3, n: usize, seed: u64) -> Result<f64, String> {
     let mut rng = Pcg32::new(seed, 0xda3e_39cb);
@@ -476,7 +480,7 @@ pub fn weight_matches_eval(brdf: &dyn Brdf, wi: Vec3, n: usize, seed: u64) -> Re
             continue;
         }
         let f = brdf.eval(wi, s.wo, UV);
-        let expect = f.as_dvec3() * (s.wo.z as f64 / s.pdf as f64);
+        let expect = f.as_dvec3() * ((s.wo.z as f64).abs() / s.pdf as f64);
         let got = s.weight.as_dvec3();
         for c in 0..3 {
             let (a, b) = (got[c], expect[c]);

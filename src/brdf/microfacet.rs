@@ -92,7 +92,8 @@ pub struct Microfacet {
     pub alpha_v: f64,
 }
 
-const ALPHA: Range = Range::closed(MIN_ALPHA, 1.0);
+/// The accepted roughnesses.
+pub const ALPHA: Range = Range::closed(MIN_ALPHA, 1.0);
 
 /// The registered plugin and its parameters.
 pub const ENTRY: Entry<BrdfRef> = Entry {
@@ -134,14 +135,31 @@ pub const ENTRY: Entry<BrdfRef> = Entry {
 /// Builds a [`Microfacet`] from its parameters.
 pub fn build(p: &mut Params) -> Result<BrdfRef> {
     let reflectance = p.texture("reflectance")?;
-    let distribution = match p.choice("distribution")?.as_str() {
-        "beckmann" => Distribution::Beckmann,
-        _ => Distribution::Ggx,
-    };
+    let distribution = read_distribution(p)?;
     let shadowing = match p.choice("shadowing")?.as_str() {
         "correlated" => Shadowing::Correlated,
         _ => Shadowing::Separable,
     };
+    let (alpha_u, alpha_v) = read_alphas(p)?;
+    Ok(Arc::new(Microfacet::new(
+        distribution,
+        shadowing,
+        alpha_u,
+        alpha_v,
+        reflectance,
+    )))
+}
+
+/// Reads `distribution` (declared as a choice of `"ggx"` and `"beckmann"`).
+pub fn read_distribution(p: &mut Params) -> Result<Distribution> {
+    Ok(match p.choice("distribution")?.as_str() {
+        "beckmann" => Distribution::Beckmann,
+        _ => Distribution::Ggx,
+    })
+}
+
+/// Reads the roughness: `alpha`, or `alpha_u` and `alpha_v` together (declared as here).
+pub fn read_alphas(p: &mut Params) -> Result<(f64, f64)> {
     let has_alpha = p.has("alpha");
     let has_u = p.has("alpha_u");
     let has_v = p.has("alpha_v");
@@ -164,13 +182,7 @@ pub fn build(p: &mut Params) -> Result<BrdfRef> {
         let a = p.number("alpha")?;
         (a, a)
     };
-    Ok(Arc::new(Microfacet::new(
-        distribution,
-        shadowing,
-        alpha_u,
-        alpha_v,
-        reflectance,
-    )))
+    Ok((alpha_u, alpha_v))
 }
 
 impl Microfacet {

@@ -4,8 +4,25 @@
 //! z = normal). `wi` is the direction the path arrived from (towards the camera or the previous
 //! vertex), `wo` the other one (towards the light, or the sampled continuation); both point away
 //! from the surface. `uv` is the surface parameterization, for color maps.
+//!
+//! **Two-sided reflection and transmission.** A material whose [`Brdf::transmits`] is false is
+//! two-sided: the frame is turned to face `wi` (`wi.z > 0`), and `eval`, `pdf` and `sample`
+//! are zero / `None` when either direction is below the horizon. A material that transmits
+//! (`dielectric`, `rough_dielectric`) sees the frame as the shape made it: z is the front-side
+//! shading normal (`Hit::ns`, on the side of the geometric normal `Hit::ng`; the geometric
+//! normal replaces it where `wi` sees the two on different sides), so `wi.z > 0` means the path
+//! arrives from outside (the exterior index) and `wi.z < 0` from inside. Its `eval`, `pdf` and
+//! `sample` accept `wi` and `wo` on either side (same side: reflection, opposite sides:
+//! transmission), and weights and `eval` use |cos θo|. Transmission carries **radiance**: a
+//! transmitted `eval` and sample weight include the factor 1/η², η = n(`wo`'s side) /
+//! n(`wi`'s side), the relative index along the traced ray (pbrt-v4's `TransportMode::Radiance`,
+//! Mitsuba 3's radiance mode), so f(wi, wo)/n(wi)² = f(wo, wi)/n(wo)². `integrator::surface_frame`
+//! builds frames by this rule; the path tracer then accepts a continuation on the far side when
+//! the sign of `wo.z` agrees with the side of the world direction against the geometric normal,
+//! and next-event estimation counts lights on both sides.
 
 pub mod check;
+pub mod dielectric;
 pub mod hit;
 pub mod kirchhoff;
 pub mod lambert;
@@ -13,6 +30,7 @@ pub mod measured;
 pub mod microfacet;
 pub mod mirror;
 pub mod phong_aniso;
+pub mod rough_dielectric;
 pub mod table;
 pub mod tabulated;
 pub mod yarns;
@@ -64,6 +82,12 @@ pub trait Brdf: Send + Sync {
     fn is_delta(&self) -> bool {
         false
     }
+    /// Whether the material has a transmission lobe: `wo` may lie below the surface. Then the
+    /// frame's z is the shape's front-side shading normal, not turned towards `wi`, so
+    /// `wi.z < 0` means the path arrives from inside (see the module docs).
+    fn transmits(&self) -> bool {
+        false
+    }
     /// The hemispherical reflectance at normal incidence, roughly (for AOVs and Russian roulette).
     fn albedo(&self, uv: Vec2) -> Rgb;
     /// This BRDF bound to one vertex, when it has per-vertex work to share between the vertex's
@@ -89,6 +113,8 @@ pub static BRDFS: Registry<BrdfRef> = Registry {
         lambert::ENTRY,
         mirror::ENTRY,
         microfacet::ENTRY,
+        dielectric::ENTRY,
+        rough_dielectric::ENTRY,
         phong_aniso::ENTRY,
         kirchhoff::ENTRY,
         tabulated::ENTRY,

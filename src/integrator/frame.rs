@@ -1,5 +1,6 @@
 //! Shading frames at a hit: the plain frame (tangent override, Gram–Schmidt), the frame map on
-//! top, and the two-sided orientation; isotropic materials get only a normal.
+//! top, and the orientation (two-sided, or front-side for transmitting materials); isotropic
+//! materials get only a normal.
 
 use super::Counters;
 use crate::brdf::Brdf;
@@ -52,9 +53,21 @@ pub fn shading_frame(
     }
 }
 
-/// The oriented geometric normal and the shading frame at `hit` seen from `wi_world` (two-sided
-/// shading: both normals face the viewer). The full frame (tangent, frame map) is built only when
-/// the material or the shape needs it, or when `full` asks for it (AOVs); uvs likewise.
+/// The oriented geometric normal and the shading frame at `hit` seen from `wi_world`. The
+/// returned geometric normal always faces `wi_world` (for ray offsets and light culling). The
+/// frame's normal depends on the material:
+/// - a material that does not [transmit](Brdf::transmits) is two-sided: the shading normal is
+///   turned to face the viewer too (and replaced by the geometric normal when it still faces
+///   away), so `wi.z > 0` in the frame;
+/// - a material that transmits keeps the shape's front-side shading normal `hit.ns` (the side
+///   of `hit.ng`, the exterior), replaced by the front geometric normal `hit.ng` where `wi_world`
+///   sees the two on different sides; so in the frame the sign of `wi.z` is the side of
+///   `wi_world` against `hit.ng`: `wi.z < 0` means the path arrives from inside.
+///
+/// Callers of a transmitting material accept a direction `wo` on either side when the sign of
+/// `wo.z` equals the sign of its world direction against `hit.ng`. The full frame (tangent,
+/// frame map) is built only when the material or the shape needs it, or when `full` asks for it
+/// (AOVs); uvs likewise.
 pub(crate) fn surface_frame(
     scene: &Scene,
     hit: &mut Hit,
@@ -71,12 +84,22 @@ pub(crate) fn surface_frame(
         scene.geometry.fill_tangent(hit);
     }
     let (mut ng, mut ns) = (hit.ng, hit.ns);
-    if wi_world.dot(ng) < 0.0 {
-        ng = -ng;
-        ns = -ns;
-    }
-    if wi_world.dot(ns) <= 0.0 {
-        ns = ng;
+    if brdf.transmits() {
+        let side = wi_world.dot(ng);
+        if !(side * wi_world.dot(ns) > 0.0) {
+            ns = ng;
+        }
+        if side < 0.0 {
+            ng = -ng;
+        }
+    } else {
+        if wi_world.dot(ng) < 0.0 {
+            ng = -ng;
+            ns = -ns;
+        }
+        if wi_world.dot(ns) <= 0.0 {
+            ns = ng;
+        }
     }
     let frame = if needs_frame {
         shading_frame(shading, hit, ns, counters)

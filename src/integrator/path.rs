@@ -12,24 +12,28 @@ use crate::math::{luminance, max_channel, Frame, Rgb, Vec2, Vec3};
 use crate::scene::{Scene, NONE};
 
 /// What MIS needs of the vertex the current ray left: its BRDF pdf for the ray, whether that
-/// bounce was a delta one, its position and oriented geometric normal, and the light-choice
-/// probabilities there.
+/// bounce was a delta one, its position and oriented geometric normal, whether it was lit from
+/// both sides (a transmitting material), and the light-choice probabilities there.
 struct PrevVertex<'s> {
     pdf: f32,
     delta: bool,
     p: Vec3,
     ng: Vec3,
+    two_sided: bool,
     choice: LightChoice<'s>,
 }
 
 /// A surface vertex ready for shading: the hit, its material (and that material bound to the
-/// vertex to the incident direction), oriented geometric normal and shading frame.
+/// vertex to the incident direction), geometric normal oriented towards the incident
+/// direction, shading frame, and whether the material transmits (then the frame's z is the
+/// front-side normal and directions on both sides count, see `surface_frame`).
 struct Vertex<'a> {
     hit: Hit,
     brdf: &'a dyn Brdf,
     bsdf: HitBrdf<'a>,
     ng: Vec3,
     frame: Frame,
+    transmits: bool,
 }
 
 impl Integrator {
@@ -54,6 +58,7 @@ impl Integrator {
             delta: true,
             p: ray.o,
             ng: Vec3::Z,
+            two_sided: false,
             choice: LightChoice::EMPTY,
         };
         loop {
@@ -87,6 +92,8 @@ impl Integrator {
             prev.delta = v.brdf.is_delta();
             prev.p = v.hit.p;
             prev.ng = v.ng;
+            prev.two_sided = v.transmits;
+            // The offset follows the side of `wo_world`: through the surface for a refraction.
             ray = spawn_ray(v.hit.p, v.ng, wo_world);
             depth += 1;
             if depth >= self.rr_depth {
@@ -128,10 +135,11 @@ impl Integrator {
             return None;
         }
         let w = self.emitter_weight(prev, || {
-            let lp = light.pdf(
+            let lp = light.pdf_sided(
                 &scene.geometry,
                 prev.p,
                 prev.ng,
+                prev.two_sided,
                 ray.d,
                 Vec3::ZERO,
                 Vec3::ZERO,
@@ -186,6 +194,7 @@ impl Integrator {
             brdf,
             ng,
             frame,
+            transmits: brdf.transmits(),
         })
     }
 
@@ -207,11 +216,21 @@ impl Integrator {
         *choice = self.light_choice(scene, v, use_brdf_hits);
         let (idx, select_pdf, ux) = choice.choose(u.x)?;
         let light = &scene.lights[idx];
-        let ls = light.sample(&scene.geometry, v.hit.p, v.ng, Vec2::new(ux, u.y))?;
+        let u = Vec2::new(ux, u.y);
+        let ls = light.sample_sided(&scene.geometry, v.hit.p, v.ng, v.transmits, u)?;
         let wo = v.frame.to_local(ls.wi);
-        if !(ls.wi.dot(v.ng) > 0.0 && wo.z > 0.0) {
-            return None;
-        }
+        let cos = if v.transmits {
+            // Either side, when the frame and the geometry agree on which.
+            if !(ls.wi.dot(v.hit.ng) * wo.z > 0.0) {
+                return None;
+            }
+            wo.z.abs()
+        } else {
+            if !(ls.wi.dot(v.ng) > 0.0 && wo.z > 0.0) {
+                return None;
+            }
+            wo.z
+        };
         let (f, pdf) = v.bsdf.eval_with_pdf(wo);
         if f == Rgb::ZERO {
             return None;
@@ -221,7 +240,7 @@ impl Integrator {
             return None;
         }
         Some(if light.is_delta() {
-            f * wo.z * ls.li / select_pdf
+            f * cos * ls.li / select_pdf
         } else {
             let pl = ls.pdf * select_pdf;
             let w = if use_brdf_hits {
@@ -229,7 +248,7 @@ impl Integrator {
             } else {
                 1.0
             };
-            f * wo.z * ls.li * (w / pl)
+            f * cos * ls.li * (w / pl)
         })
     }
 
@@ -257,11 +276,12 @@ impl Integrator {
         };
         let response: Option<&dyn Fn(Vec3) -> f32> =
             (albedo > 0.0).then_some(&response as &dyn Fn(Vec3) -> f32);
-        LightChoice::with_tree(
+        LightChoice::with_tree_sided(
             &scene.light_estimators,
             &scene.light_tree,
             v.hit.p,
             v.ng,
+            v.transmits,
             self.light_selection,
             response,
             use_brdf_hits && brdf.samples_whole_lobe(),
@@ -269,11 +289,17 @@ impl Integrator {
     }
 
     /// Samples the BRDF at `v` for the continuation: (weight f·cos/pdf, pdf, world direction),
-    /// or `None` when the path ends (no sample, or one below the geometric surface).
+    /// or `None` when the path ends (no sample, or one on the wrong side of the geometric
+    /// surface).
     fn bounce(v: &mut Vertex, sampler: &mut Sampler) -> Option<(Rgb, f32, Vec3)> {
         let bs = v.bsdf.sample(sampler.next_2d())?;
         let wo_world = v.frame.to_world(bs.wo);
-        if wo_world.dot(v.ng) <= 0.0 || bs.weight == Rgb::ZERO {
+        if v.transmits {
+            // Reflected or refracted: the frame's side must be the geometry's, else light leaks.
+            if !(wo_world.dot(v.hit.ng) * bs.wo.z > 0.0) || bs.weight == Rgb::ZERO {
+                return None;
+            }
+        } else if wo_world.dot(v.ng) <= 0.0 || bs.weight == Rgb::ZERO {
             return None; // below the geometric surface: no transmission, no light leaks
         }
         Some((bs.weight, bs.pdf, wo_world))

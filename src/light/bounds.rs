@@ -61,6 +61,14 @@ impl Compact {
     /// ratios stay finite.
     #[inline(always)]
     pub fn importance(&self, p: Vec3, n: Vec3) -> f32 {
+        self.importance_sided(p, n, false)
+    }
+
+    /// [`Compact::importance`], or with `two_sided` the bound for a surface lit from either side
+    /// (a transmitting material): the angle to the normal is measured to the nearer of `n` and
+    /// −`n`, so the bound is the larger of the two one-sided ones.
+    #[inline(always)]
+    pub fn importance_sided(&self, p: Vec3, n: Vec3, two_sided: bool) -> f32 {
         let r2 = self.r2;
         let to_p = p - self.c;
         let d2 = to_p.length_squared();
@@ -77,6 +85,7 @@ impl Compact {
         };
         // The smallest angle between the normal and a direction from `p` into the sphere.
         let cos_i = -n.dot(wi);
+        let cos_i = if two_sided { cos_i.abs() } else { cos_i };
         let sin_i = safe_sqrt(1.0 - cos_i * cos_i);
         let cos_ip = cos_sub_clamped(sin_i, cos_i, sin_b, cos_b);
         if !(cos_ip > 0.0) {

@@ -134,7 +134,23 @@ impl Light {
     }
 
     /// Samples incident light at `p` (geometric normal `ng`, oriented to the side being lit).
+    #[inline]
     pub fn sample(&self, geo: &Geometry, p: Vec3, ng: Vec3, u: Vec2) -> Option<LightSample> {
+        self.sample_sided(geo, p, ng, false, u)
+    }
+
+    /// [`Light::sample`], for a point lit from both sides of `ng` when `two_sided` (a
+    /// transmitting material): light from behind the tangent plane is not culled, and a constant
+    /// environment is sampled over the whole sphere (a cosine lobe on each side, half the
+    /// density each; see [`Light::pdf_sided`]).
+    pub fn sample_sided(
+        &self,
+        geo: &Geometry,
+        p: Vec3,
+        ng: Vec3,
+        two_sided: bool,
+        u: Vec2,
+    ) -> Option<LightSample> {
         match self {
             Light::Point {
                 position,
@@ -181,7 +197,7 @@ impl Light {
                 irradiance,
             } => {
                 let wi = -*direction;
-                (wi.dot(ng) > 0.0).then(|| LightSample {
+                (two_sided || wi.dot(ng) > 0.0).then(|| LightSample {
                     wi,
                     li: *irradiance,
                     pdf: f32::INFINITY,
@@ -190,7 +206,7 @@ impl Light {
             }
             Light::Envmap(map) => {
                 let (wi, li, pdf) = map.sample((u.x, u.y))?;
-                if !(wi.dot(ng) > 0.0) || li == Rgb::ZERO {
+                if !(two_sided || wi.dot(ng) > 0.0) || li == Rgb::ZERO {
                     return None; // below the surface, or a black texel
                 }
                 Some(LightSample {
@@ -201,9 +217,14 @@ impl Light {
                 })
             }
             Light::Constant { radiance } => {
-                let frame = Frame::from_normal(ng);
+                let (n, u, share) = match two_sided {
+                    false => (ng, u, 1.0),
+                    true if u.x < 0.5 => (ng, Vec2::new(2.0 * u.x, u.y), 0.5),
+                    true => (-ng, Vec2::new(2.0 * u.x - 1.0, u.y), 0.5),
+                };
+                let frame = Frame::from_normal(n);
                 let local = cosine_hemisphere(u);
-                let pdf = cosine_hemisphere_pdf(local.z);
+                let pdf = cosine_hemisphere_pdf(local.z) * share;
                 if pdf <= 0.0 {
                     return None;
                 }
@@ -247,9 +268,26 @@ impl Light {
     /// Solid-angle density with which [`Light::sample`] would pick direction `wi` from `p`,
     /// given that the ray hits this light's shape at `q` with normal `nl` (area lights), or
     /// escapes (environment).
+    #[inline]
     pub fn pdf(&self, geo: &Geometry, p: Vec3, ng: Vec3, wi: Vec3, q: Vec3, nl: Vec3) -> f32 {
+        self.pdf_sided(geo, p, ng, false, wi, q, nl)
+    }
+
+    /// [`Light::pdf`] of [`Light::sample_sided`].
+    #[allow(clippy::too_many_arguments)]
+    pub fn pdf_sided(
+        &self,
+        geo: &Geometry,
+        p: Vec3,
+        ng: Vec3,
+        two_sided: bool,
+        wi: Vec3,
+        q: Vec3,
+        nl: Vec3,
+    ) -> f32 {
         match self {
             Light::Point { .. } | Light::Spot { .. } | Light::Directional { .. } => 0.0,
+            Light::Constant { .. } if two_sided => 0.5 * cosine_hemisphere_pdf(wi.dot(ng).abs()),
             Light::Constant { .. } => cosine_hemisphere_pdf(wi.dot(ng)),
             Light::Envmap(map) => map.pdf(wi),
             Light::Area { shape, .. } => {

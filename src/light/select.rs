@@ -3,9 +3,10 @@
 //!
 //! A light gets probability zero only where it provably adds nothing through next-event
 //! estimation or MIS: a point light or an area light entirely below the shading point's tangent
-//! plane, a point light the BRDF reflects nothing towards, or the shading point behind a
-//! one-sided emitter. Every other light keeps at least the
-//! uniform share, so no estimate, however poor, can make the estimator biased.
+//! plane (at a vertex of a transmitting material both sides of the plane count), a point light
+//! the BRDF reflects nothing towards, or the shading point behind a one-sided emitter. Every
+//! other light keeps at least the uniform share, so no estimate, however poor, can make the
+//! estimator biased.
 
 use super::tree::LightTree;
 use super::Light;
@@ -56,6 +57,8 @@ pub enum LightChoice<'a> {
         ng: Vec3,
         /// Whether a constant environment is left to BRDF sampling.
         skip_env: bool,
+        /// Whether the point is lit from both sides of `ng` (a transmitting material).
+        two_sided: bool,
     },
 }
 
@@ -74,6 +77,31 @@ impl<'a> LightChoice<'a> {
         response: Option<&dyn Fn(Vec3) -> f32>,
         skip_environment: bool,
     ) -> LightChoice<'a> {
+        Self::with_tree_sided(
+            estimators,
+            tree,
+            p,
+            ng,
+            false,
+            selection,
+            response,
+            skip_environment,
+        )
+    }
+
+    /// [`LightChoice::with_tree`] at a point lit from both sides of `ng` when `two_sided` (a
+    /// material that transmits): a light behind the tangent plane is not culled.
+    #[allow(clippy::too_many_arguments)]
+    pub fn with_tree_sided(
+        estimators: &[Estimator],
+        tree: &'a LightTree,
+        p: Vec3,
+        ng: Vec3,
+        two_sided: bool,
+        selection: Selection,
+        response: Option<&dyn Fn(Vec3) -> f32>,
+        skip_environment: bool,
+    ) -> LightChoice<'a> {
         let n = estimators.len();
         let by_tree = match selection {
             Selection::Tree => n > 0,
@@ -86,9 +114,18 @@ impl<'a> LightChoice<'a> {
                 p,
                 ng,
                 skip_env: skip_environment,
+                two_sided,
             }
         } else {
-            LightChoice::at(estimators, p, ng, selection, response, skip_environment)
+            LightChoice::at_sided(
+                estimators,
+                p,
+                ng,
+                two_sided,
+                selection,
+                response,
+                skip_environment,
+            )
         }
     }
 
@@ -106,6 +143,28 @@ impl<'a> LightChoice<'a> {
         response: Option<&dyn Fn(Vec3) -> f32>,
         skip_environment: bool,
     ) -> LightChoice<'a> {
+        Self::at_sided(
+            estimators,
+            p,
+            ng,
+            false,
+            selection,
+            response,
+            skip_environment,
+        )
+    }
+
+    /// [`LightChoice::at`] at a point lit from both sides of `ng` when `two_sided`: each light's
+    /// estimate is the sum of the two one-sided ones.
+    pub fn at_sided(
+        estimators: &[Estimator],
+        p: Vec3,
+        ng: Vec3,
+        two_sided: bool,
+        selection: Selection,
+        response: Option<&dyn Fn(Vec3) -> f32>,
+        skip_environment: bool,
+    ) -> LightChoice<'a> {
         let n = estimators.len();
         if selection == Selection::Uniform || n <= 1 || n > MAX_ESTIMATED {
             return LightChoice::Uniform { n };
@@ -115,6 +174,7 @@ impl<'a> LightChoice<'a> {
         for (w, e) in probs.iter_mut().zip(estimators) {
             *w = match e {
                 Estimator::Constant { .. } if skip_environment => 0.0,
+                _ if two_sided => e.estimate(p, ng) + e.estimate(p, -ng),
                 _ => e.estimate(p, ng),
             };
             if let (Some(f), Some(dir)) = (response, e.exact_direction(p)) {
@@ -160,7 +220,8 @@ impl<'a> LightChoice<'a> {
                 p,
                 ng,
                 skip_env,
-            } => tree.pmf(p, ng, skip_env, i),
+                two_sided,
+            } => tree.pmf_sided(p, ng, skip_env, two_sided, i),
         }
     }
 
@@ -182,7 +243,8 @@ impl<'a> LightChoice<'a> {
                 p,
                 ng,
                 skip_env,
-            } => return tree.sample(p, ng, skip_env, u),
+                two_sided,
+            } => return tree.sample_sided(p, ng, skip_env, two_sided, u),
             LightChoice::Estimated { ref probs, n } => (probs, n),
         };
         let mut lo = 0.0f32;

@@ -183,26 +183,32 @@ impl LightTree {
         at
     }
 
-    /// The probability of taking child `c0` rather than `c1` at `p` with normal `n`.
+    /// The probability of taking child `c0` rather than `c1` at `p` with normal `n` (lit from
+    /// both sides when `two`).
     #[inline]
-    fn first_child_prob(&self, c0: usize, c1: usize, p: Vec3, n: Vec3) -> f64 {
+    fn first_child_prob(&self, c0: usize, c1: usize, p: Vec3, n: Vec3, two: bool) -> f64 {
         let (b0, b1) = (&self.nodes[c0].bounds, &self.nodes[c1].bounds);
-        first_child_prob(b0.importance(p, n), b1.importance(p, n), b0.phi, b1.phi)
+        first_child_prob(
+            b0.importance_sided(p, n, two),
+            b1.importance_sided(p, n, two),
+            b0.phi,
+            b1.phi,
+        )
     }
 
     /// How many choices there are at `p` (live infinite lights, plus one for the tree when its
     /// root bound is positive), with the tree's flag.
     #[inline]
-    fn shares(&self, p: Vec3, n: Vec3, skip_env: bool) -> (usize, bool) {
+    fn shares(&self, p: Vec3, n: Vec3, skip_env: bool, two: bool) -> (usize, bool) {
         let live_inf = self
             .infinite
             .iter()
-            .filter(|(_, k)| infinite_live(*k, n, skip_env))
+            .filter(|(_, k)| infinite_live(*k, n, skip_env, two))
             .count();
         let tree = self
             .nodes
             .first()
-            .is_some_and(|r| r.bounds.importance(p, n) > 0.0);
+            .is_some_and(|r| r.bounds.importance_sided(p, n, two) > 0.0);
         (live_inf + tree as usize, tree)
     }
 
@@ -210,7 +216,20 @@ impl LightTree {
     /// (scene index, probability, `u` rescaled to [0, 1) within the choice). `skip_env` leaves a
     /// constant environment out. `None` when no light can contribute.
     pub fn sample(&self, p: Vec3, n: Vec3, skip_env: bool, u: f32) -> Option<(usize, f32, f32)> {
-        let (m, tree) = self.shares(p, n, skip_env);
+        self.sample_sided(p, n, skip_env, false, u)
+    }
+
+    /// [`LightTree::sample`] for a point lit from both sides of `n` when `two` (a transmitting
+    /// material): lights behind the tangent plane count too.
+    pub fn sample_sided(
+        &self,
+        p: Vec3,
+        n: Vec3,
+        skip_env: bool,
+        two: bool,
+        u: f32,
+    ) -> Option<(usize, f32, f32)> {
+        let (m, tree) = self.shares(p, n, skip_env, two);
         if m == 0 {
             return None;
         }
@@ -221,7 +240,7 @@ impl LightTree {
         if let Some(&(light, _)) = self
             .infinite
             .iter()
-            .filter(|(_, k)| infinite_live(*k, n, skip_env))
+            .filter(|(_, k)| infinite_live(*k, n, skip_env, two))
             .nth(slot)
         {
             return Some((light as usize, to_prob(share), below_one(u)));
@@ -239,7 +258,7 @@ impl LightTree {
                 return Some((node.index as usize, to_prob(prob), below_one(v)));
             }
             let (c0, c1) = (i + 1, node.index as usize);
-            let p0 = self.first_child_prob(c0, c1, p, n);
+            let p0 = self.first_child_prob(c0, c1, p, n, two);
             let split = width * p0;
             // A dead child is never taken, whatever the rounding of the interval.
             if p0 >= 1.0 || (p0 > 0.0 && u < lo + split) {
@@ -257,16 +276,21 @@ impl LightTree {
 
     /// The probability that [`LightTree::sample`] at `p` chooses light `light` (scene index).
     pub fn pmf(&self, p: Vec3, n: Vec3, skip_env: bool, light: usize) -> f32 {
+        self.pmf_sided(p, n, skip_env, false, light)
+    }
+
+    /// The probability that [`LightTree::sample_sided`] chooses light `light`.
+    pub fn pmf_sided(&self, p: Vec3, n: Vec3, skip_env: bool, two: bool, light: usize) -> f32 {
         if let Some((_, k)) = self.infinite.iter().find(|(i, _)| *i as usize == light) {
-            if !infinite_live(*k, n, skip_env) {
+            if !infinite_live(*k, n, skip_env, two) {
                 return 0.0;
             }
-            return to_prob(1.0 / self.shares(p, n, skip_env).0 as f64);
+            return to_prob(1.0 / self.shares(p, n, skip_env, two).0 as f64);
         }
         let Some(trail) = self.trails.get(light).copied().flatten() else {
             return 0.0;
         };
-        let (m, tree) = self.shares(p, n, skip_env);
+        let (m, tree) = self.shares(p, n, skip_env, two);
         if !tree {
             return 0.0;
         }
@@ -275,7 +299,7 @@ impl LightTree {
         for depth in 0..trail.depth {
             let node = &self.nodes[i];
             let (c0, c1) = (i + 1, node.index as usize);
-            let p0 = self.first_child_prob(c0, c1, p, n);
+            let p0 = self.first_child_prob(c0, c1, p, n, two);
             if trail.bits >> depth & 1 == 0 {
                 prob *= p0;
                 i = c0;
@@ -295,11 +319,12 @@ fn below_one(x: f64) -> f32 {
     (x as f32).clamp(0.0, 1.0 - f32::EPSILON / 2.0)
 }
 
-/// Whether an infinite light can contribute at a point with normal `n`.
+/// Whether an infinite light can contribute at a point with normal `n` (lit from both sides
+/// when `two`).
 #[inline]
-fn infinite_live(k: Infinite, n: Vec3, skip_env: bool) -> bool {
+fn infinite_live(k: Infinite, n: Vec3, skip_env: bool, two: bool) -> bool {
     match k {
-        Infinite::Directional(wi) => n.dot(wi) > 0.0,
+        Infinite::Directional(wi) => two || n.dot(wi) > 0.0,
         Infinite::Constant => !skip_env,
         Infinite::Envmap => true,
     }

@@ -12,6 +12,8 @@ mod bench_cli;
 mod brdf;
 mod cli;
 mod common;
+mod dielectric;
+mod dielectric_render;
 mod digest;
 mod docs;
 mod draft;

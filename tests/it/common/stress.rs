@@ -281,7 +281,59 @@ pub fn material() -> impl Strategy<Value = MaterialSpec> {
         ])
     });
     let table = (0..TABLES.len()).prop_map(MaterialSpec::Table);
-    prop_oneof![1 => lambert, 1 => mirror, 3 => microfacet, 3 => phong, 2 => table]
+    prop_oneof![1 => lambert, 1 => mirror, 3 => microfacet, 3 => phong, 2 => table, 2 => dielectrics()]
+}
+
+/// An index of refraction at the ends of the accepted range [0.2, 10], near 1, or between.
+fn ior() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        Just(0.2),
+        Just(10.0),
+        Just(1.0),
+        Just(1.0011),
+        0.2f64..=10.0
+    ]
+}
+
+/// `dielectric` and `rough_dielectric` with extreme indices, roughnesses and scales.
+fn dielectrics() -> impl Strategy<Value = MaterialSpec> {
+    let smooth = (ior(), ior(), color(), color()).prop_map(|(i, e, r, t)| {
+        MaterialSpec::Params(vec![
+            ("type", text("dielectric")),
+            ("int_ior", num(i)),
+            ("ext_ior", num(e)),
+            ("specular_reflectance", r),
+            ("specular_transmittance", t),
+        ])
+    });
+    let rough = (
+        prop_oneof![Just("ggx"), Just("beckmann")],
+        alpha(),
+        alpha(),
+        ior(),
+        prop_oneof![Just(1.0), ior()],
+        color(),
+        color(),
+    )
+        .prop_map(|(d, au, av, i, e, r, t)| {
+            // An index-matched rough interface is refused: keep the two 0.1 % apart.
+            let e = if (i / e - 1.0).abs() < 1.1e-3 {
+                e * 1.01
+            } else {
+                e
+            };
+            MaterialSpec::Params(vec![
+                ("type", text("rough_dielectric")),
+                ("distribution", text(d)),
+                ("alpha_u", num(au)),
+                ("alpha_v", num(av)),
+                ("int_ior", num(i)),
+                ("ext_ior", num(e.min(10.0))),
+                ("specular_reflectance", r),
+                ("specular_transmittance", t),
+            ])
+        });
+    prop_oneof![smooth, rough]
 }
 
 /// The small tables (Kirchhoff and tabulated), as scene material entries: coarse cells so they
@@ -465,6 +517,9 @@ pub fn check_brdf_with(
     wo: Vec3,
     u: Vec2,
 ) -> Result<(), String> {
+    if brdf.transmits() {
+        return lustre::brdf::check::transmitting_case(brdf, wi, wo, u);
+    }
     let uv = Vec2::splat(0.5);
     let up = |w: Vec3| w.z > 0.0;
 
