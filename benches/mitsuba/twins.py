@@ -1,4 +1,5 @@
-"""Mitsuba 3 twins of Lustre's scenes (scenes/spheres.lua, metal.lua, envmap.lua, many_lights.lua).
+"""Mitsuba 3 twins of Lustre's scenes (scenes/spheres.lua, metal.lua, envmap.lua, many_lights.lua,
+glass.lua).
 
 The scenes are written out below as plain Python data that mirrors the Lua tables key for key (no Lua
 parser); `build(name, ...)` translates one into a `mi.load_dict` dictionary. Keep SCENES in sync with
@@ -18,6 +19,10 @@ Translation (Lustre contract, shared/design.md §2  ->  Mitsuba 3):
                                                  to_world}: the same lat-long orientation (+y up)
   to_world look_at {origin, target, up}      -> ScalarTransform4f().look_at(origin, target, up)
   lambert {reflectance}         -> twosided(diffuse)
+  dielectric {int_ior|ior, ext_ior}             -> 'dielectric' (not twosided: the normal's side is outside)
+  rough_dielectric {distribution, alpha_u, alpha_v | alpha, int_ior, ext_ior}
+        -> 'roughdielectric' {same keys, sample_visible} (Lustre's default distribution is ggx,
+           Mitsuba's beckmann: the twin always passes it)
   microfacet {ggx, alpha_u, alpha_v, reflectance}
         -> twosided(roughconductor, material 'none', distribution 'ggx', sample_visible,
                     specular_reflectance = reflectance)  (a perfect conductor times reflectance)
@@ -120,6 +125,42 @@ SCENES = {
         ],
     },
 }
+
+SCENES["glass"] = {
+    # scenes/glass.lua: a smooth glass sphere and an anisotropic frosted one (pole turned to +y) on
+    # a floor under an area light, coloured spheres behind them.
+    "film": {"width": 512, "height": 320, "spp": 64, "filter": "box"},
+    "camera": {"type": "perspective", "origin": [0, 1.5, 6], "target": [0, 0.8, 0],
+               "up": [0, 1, 0], "fov": 42, "fov_axis": "x"},
+    "integrator": {"type": "path", "max_depth": 12},
+    "lights": [
+        {"type": "area", "radiance": [8, 8, 8],
+         "shape": {"type": "rectangle",
+                   "to_world": [{"scale": [1.5, 1, 1]}, {"rotate": [1, 0, 0, 90]},
+                                {"translate": [0.5, 4, 1.5]}]}},
+        {"type": "constant", "radiance": [0.1, 0.11, 0.13]},
+    ],
+    "materials": {
+        "floor": {"type": "lambert", "reflectance": [0.5, 0.5, 0.5]},
+        "red": {"type": "lambert", "reflectance": [0.75, 0.12, 0.08]},
+        "yellow": {"type": "lambert", "reflectance": [0.8, 0.65, 0.1]},
+        "blue": {"type": "lambert", "reflectance": [0.1, 0.25, 0.75]},
+        "glass": {"type": "dielectric", "int_ior": 1.5},
+        "frosted": {"type": "rough_dielectric", "distribution": "ggx", "alpha_u": 0.05,
+                    "alpha_v": 0.3, "int_ior": 1.5},
+    },
+    "shapes": [
+        {"type": "rectangle", "to_world": [{"scale": 8}, {"rotate": [1, 0, 0, -90]}],
+         "material": "floor"},
+        {"type": "sphere", "center": [-1.05, 0.85, 0], "radius": 0.85, "material": "glass"},
+        {"type": "sphere", "radius": 0.85, "material": "frosted",
+         "to_world": [{"rotate": [1, 0, 0, -90]}, {"translate": [1.05, 0.85, 0]}]},
+        {"type": "sphere", "center": [-1.5, 0.4, -2.2], "radius": 0.4, "material": "red"},
+        {"type": "sphere", "center": [0, 0.4, -2.6], "radius": 0.4, "material": "yellow"},
+        {"type": "sphere", "center": [1.6, 0.4, -2.2], "radius": 0.4, "material": "blue"},
+    ],
+}
+
 
 def _many_lights():
     """scenes/many_lights.lua: the same loops, so the 1088 emitters match the Lua ones."""
@@ -238,6 +279,22 @@ def _bsdf(mat):
                  "alpha_u": float(mat["alpha_u"]), "alpha_v": float(mat["alpha_v"]),
                  "sample_visible": True,
                  "specular_reflectance": _rgb(mat.get("reflectance", [1, 1, 1]))}
+    elif t in ("dielectric", "rough_dielectric"):
+        # One-sided by nature: the geometric normal's side is the exterior in both renderers.
+        d = {"int_ior": float(mat.get("int_ior", mat.get("ior", 1.5))),
+             "ext_ior": float(mat.get("ext_ior", 1.0))}
+        for k in ("specular_reflectance", "specular_transmittance"):
+            if k in mat:
+                d[k] = _rgb(mat[k])
+        if t == "dielectric":
+            return dict(d, type="dielectric")
+        if "alpha" in mat:
+            d["alpha"] = float(mat["alpha"])
+        else:
+            d["alpha_u"] = float(mat.get("alpha_u", 0.1))
+            d["alpha_v"] = float(mat.get("alpha_v", 0.1))
+        return dict(d, type="roughdielectric", distribution=mat.get("distribution", "ggx"),
+                    sample_visible=True)
     else:
         raise ValueError(f"material type {t!r} has no Mitsuba twin")
     return {"type": "twosided", "bsdf": inner}

@@ -28,31 +28,30 @@
 //! radiance transport, as pbrt-v4 and Mitsuba 3), so f(wi, wo)/n(wi)² = f(wo, wi)/n(wo)², with
 //! n(w) the index on w's side.
 //!
-//! Sampling chooses the lobe first, reflection with probability P = F(cos θi) weighted by the
-//! scales' largest channels and kept in [0.1, 0.9] (1 or 0 when a scale is the constant 0), the
-//! first sample coordinate rescaled into the chosen interval; then draws a microfacet normal
-//! from the distribution visible from wi (the `microfacet` plugin's samplers) and reflects or
-//! refracts about it. (A sample point has two coordinates, and the normal needs both, so the lobe
-//! cannot wait for F(wi·m) as in Mitsuba 3, which draws a third number: same expectation, weights
-//! F(m)/P instead of 1.) The density is P D_wi(h)/(4 wi·h) for reflection and
-//! (1 − P) D_wi(h) η² |wo·h| / (wi·h + η wo·h)² for refraction; a refracted sample that meets
-//! total internal reflection, or any sample on the wrong side, yields `None`.
+//! Sampling draws a microfacet normal m from the distribution visible from wi (the `microfacet`
+//! plugin's samplers, from both sample coordinates), then reflects about it with probability
+//! F(wi·m) and refracts otherwise, as Mitsuba 3 does; the lobe's uniform number is a hash of the
+//! sample point's bits (a sample point has two coordinates and the normal needs both), so it is
+//! independent of m. The density is F D_wi(h)/(4 wi·h) for reflection and
+//! (1 − F) D_wi(h) η² |wo·h| / (wi·h + η wo·h)² for refraction, and the weight
+//! `specular_reflectance` · G1(wo) or `specular_transmittance` · G1(wo)/η² (at most 1/η²); a
+//! sample on the wrong side of the surface or of its microfacet yields `None`.
 
 // `!(x > 0.0)` is deliberate throughout: NaN must take the rejecting branch.
 
 use super::dielectric::{
-    flip_z, fresnel, fresnel_refracted, read_interface, relative_eta, scaled, EXT_IOR, INT_IOR, IOR_ALIAS,
-    SPECULAR_REFLECTANCE, SPECULAR_TRANSMITTANCE,
+    flip_z, fresnel, fresnel_refracted, read_interface, relative_eta, scaled, EXT_IOR, INT_IOR,
+    IOR_ALIAS, SPECULAR_REFLECTANCE, SPECULAR_TRANSMITTANCE,
 };
 use super::microfacet::{
     read_alphas, read_distribution, Distribution, Microfacet, Shadowing, ALPHA,
 };
 use super::{Brdf, BrdfRef, BrdfSample};
-use crate::math::{max_channel, Rgb, Vec2, Vec3};
+use crate::math::{Rgb, Vec2, Vec3};
 use crate::params::{Entry, Param, Params, Type};
 use crate::texture::Texture;
 use anyhow::Result;
-use glam::{DVec2, DVec3};
+use glam::DVec3;
 use std::sync::Arc;
 
 /// The smallest accepted |int_ior / ext_ior − 1|.
@@ -194,25 +193,6 @@ impl RoughDielectric {
         }
     }
 
-    /// The probability of choosing reflection for `wi_up` at `uv`.
-    fn reflect_prob(&self, wi_up: DVec3, eta: f64, uv: Vec2) -> f64 {
-        if self.transmittance.constant() == Some(Rgb::ZERO) {
-            return 1.0;
-        }
-        if self.reflectance.constant() == Some(Rgb::ZERO) {
-            return 0.0;
-        }
-        let (f, _) = fresnel(wi_up.z, eta);
-        let r = f * max_channel(self.reflectance.at(uv)) as f64;
-        let t = (1.0 - f) * max_channel(self.transmittance.at(uv)) as f64;
-        let p = r / (r + t);
-        if p.is_finite() {
-            p.clamp(0.1, 0.9)
-        } else {
-            0.5
-        }
-    }
-
     /// `wi` and `wo` mirrored so that `wi` is above, with the relative index seen from `wi`;
     /// `None` for a direction on the plane (or NaN).
     fn upright(&self, wi: Vec3, wo: Vec3) -> Option<(DVec3, DVec3, f64)> {
@@ -228,15 +208,16 @@ impl RoughDielectric {
         })
     }
 
-    /// The density of the pair `q`'s `wo` given `wi` (above), with reflection chosen with
-    /// probability `p_r`.
-    fn pdf_up(&self, wi: DVec3, eta: f64, q: &Pair, p_r: f64) -> f64 {
+    /// The density of the pair `q`'s `wo` given `wi` (above): the visible-normal density of
+    /// its half vector, times the Fresnel choice of its lobe and the Jacobian of the lobe.
+    fn pdf_up(&self, wi: DVec3, eta: f64, q: &Pair) -> f64 {
         let dv = self.facets.visible_normal_pdf(wi, q.h);
+        let f = Self::fresnel(q, eta);
         let p = if q.reflect {
-            p_r * dv / (4.0 * q.ci)
+            f * dv / (4.0 * q.ci)
         } else {
             let den = q.ci + eta * q.co;
-            (1.0 - p_r) * dv * eta * eta * q.co.abs() / (den * den)
+            (1.0 - f) * dv * eta * eta * q.co.abs() / (den * den)
         };
         if p.is_finite() {
             p.max(0.0)
@@ -244,6 +225,16 @@ impl RoughDielectric {
             0.0
         }
     }
+}
+
+/// A third uniform number in [0, 1) from the bits of the sample point (a SplitMix64 finalizer
+/// of both coordinates): the lobe choice, independent of the microfacet normal that `u` picks.
+fn lobe_number(u: Vec2) -> f64 {
+    let mut z = ((u.x.to_bits() as u64) << 32 | u.y.to_bits() as u64) ^ 0x9e37_79b9_7f4a_7c15;
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^= z >> 31;
+    (z >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
 }
 
 impl Brdf for RoughDielectric {
@@ -265,15 +256,14 @@ impl Brdf for RoughDielectric {
         }
     }
 
-    fn pdf(&self, wi: Vec3, wo: Vec3, uv: Vec2) -> f32 {
+    fn pdf(&self, wi: Vec3, wo: Vec3, _uv: Vec2) -> f32 {
         let Some((wi, wo, eta)) = self.upright(wi, wo) else {
             return 0.0;
         };
         let Some(q) = Self::pair(wi, wo, eta) else {
             return 0.0;
         };
-        let p_r = self.reflect_prob(wi, eta, uv);
-        self.pdf_up(wi, eta, &q, p_r).min(f32::MAX as f64) as f32
+        self.pdf_up(wi, eta, &q).min(f32::MAX as f64) as f32
     }
 
     fn sample(&self, wi: Vec3, u: Vec2, uv: Vec2) -> Option<BrdfSample> {
@@ -283,28 +273,16 @@ impl Brdf for RoughDielectric {
         }
         let eta = relative_eta(self.eta, w.z);
         let wi_up = DVec3::new(w.x, w.y, w.z.abs());
-        let p_r = self.reflect_prob(wi_up, eta, uv);
-        let ux = u.x as f64;
-        let (reflect, ux) = if ux < p_r {
-            (true, ux / p_r)
-        } else {
-            (false, (ux - p_r) / (1.0 - p_r))
-        };
-        let ux = ux.clamp(0.0, 1.0 - f64::EPSILON);
-        let m = self
-            .facets
-            .sample_visible_normal(wi_up, DVec2::new(ux, u.y as f64));
+        let m = self.facets.sample_visible_normal(wi_up, u.as_dvec2());
         let ci = wi_up.dot(m);
         if !(ci > 0.0) {
             return None;
         }
+        let (f, ct) = fresnel(ci, eta);
+        let reflect = lobe_number(u) < f;
         let wo_up = if reflect {
             2.0 * ci * m - wi_up
         } else {
-            let (f, ct) = fresnel(ci, eta);
-            if !(f < 1.0) {
-                return None; // total internal reflection at this microfacet
-            }
             -wi_up / eta + (ci / eta - ct) * m
         };
         // Round to f32 on the right side, then evaluate at the rounded direction.
@@ -313,31 +291,23 @@ impl Brdf for RoughDielectric {
         if q.reflect != reflect {
             return None;
         }
-        let pdf = self.pdf_up(wi_up, eta, &q, p_r);
+        let pdf = self.pdf_up(wi_up, eta, &q).min(f32::MAX as f64) as f32;
         if !(pdf > 0.0) {
-            return None;
+            return None; // also a density below the f32 range
         }
-        let f = Self::fresnel(&q, eta);
-        // eval · |cos θo| / pdf: D and the Jacobian cancel, G1(wi) with the visible normals.
+        // eval · |cos θo| / pdf: D, F and the Jacobian cancel, G1(wi) with the visible normals.
         let g = self.g1(wo_up);
         let weight = if reflect {
-            scaled(self.reflectance.at(uv), f * g / p_r)
+            scaled(self.reflectance.at(uv), g)
         } else {
-            scaled(
-                self.transmittance.at(uv),
-                (1.0 - f) * g / ((1.0 - p_r) * eta * eta),
-            )
+            scaled(self.transmittance.at(uv), g / (eta * eta))
         };
         let wo = Vec3::new(
             wo_up.x as f32,
             wo_up.y as f32,
             (wo_up.z * w.z.signum()) as f32,
         );
-        Some(BrdfSample {
-            wo,
-            weight,
-            pdf: pdf.min(f32::MAX as f64) as f32,
-        })
+        Some(BrdfSample { wo, weight, pdf })
     }
 
     fn transmits(&self) -> bool {

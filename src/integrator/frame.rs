@@ -76,6 +76,21 @@ pub(crate) fn surface_frame(
     full: bool,
     counters: &mut Counters,
 ) -> (Vec3, Frame) {
+    let transmits = brdf.transmits();
+    surface_frame_with(scene, hit, brdf, transmits, wi_world, full, counters)
+}
+
+/// [`surface_frame`] with `brdf.transmits()` already asked (the path loop keeps it).
+#[inline]
+pub(crate) fn surface_frame_with(
+    scene: &Scene,
+    hit: &mut Hit,
+    brdf: &dyn Brdf,
+    transmits: bool,
+    wi_world: Vec3,
+    full: bool,
+    counters: &mut Counters,
+) -> (Vec3, Frame) {
     let shading = &scene.shape_shading[hit.shape as usize];
     let needs_frame = full || brdf.needs_frame() || shading.maps_frame();
     if full || brdf.needs_uv() || shading.maps_frame() {
@@ -84,7 +99,7 @@ pub(crate) fn surface_frame(
         scene.geometry.fill_tangent(hit);
     }
     let (mut ng, mut ns) = (hit.ng, hit.ns);
-    if brdf.transmits() {
+    if transmits {
         let side = wi_world.dot(ng);
         if !(side * wi_world.dot(ns) > 0.0) {
             ns = ng;

@@ -19,7 +19,7 @@ mod frame;
 mod path;
 
 pub use frame::shading_frame;
-pub(crate) use frame::surface_frame;
+pub(crate) use frame::{surface_frame, surface_frame_with};
 
 use crate::light::select::Selection;
 use crate::params::Params;

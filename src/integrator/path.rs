@@ -1,7 +1,7 @@
 //! The path loop: at each vertex, emission found by the ray (weighted by MIS against light
 //! sampling), next-event estimation, and the BRDF-sampled continuation with Russian roulette.
 
-use super::{surface_frame, Counters, Integrator, Kind, Strategy};
+use super::{surface_frame_with, Counters, Integrator, Kind, Strategy};
 use crate::brdf::hit::HitBrdf;
 use crate::brdf::Brdf;
 use crate::geometry::{spawn_ray, Hit, Ray};
@@ -186,7 +186,9 @@ impl Integrator {
         }
         let brdf = &*scene.materials[mat as usize];
         let wi_world = -ray.d;
-        let (ng, frame) = surface_frame(scene, &mut hit, brdf, wi_world, false, counters);
+        let transmits = brdf.transmits();
+        let (ng, frame) =
+            surface_frame_with(scene, &mut hit, brdf, transmits, wi_world, false, counters);
         let wi = frame.to_local(wi_world);
         Some(Vertex {
             bsdf: HitBrdf::new(brdf, wi, hit.uv),
@@ -194,7 +196,7 @@ impl Integrator {
             brdf,
             ng,
             frame,
-            transmits: brdf.transmits(),
+            transmits,
         })
     }
 

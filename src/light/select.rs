@@ -92,6 +92,7 @@ impl<'a> LightChoice<'a> {
     /// [`LightChoice::with_tree`] at a point lit from both sides of `ng` when `two_sided` (a
     /// material that transmits): a light behind the tangent plane is not culled.
     #[allow(clippy::too_many_arguments)]
+    #[inline]
     pub fn with_tree_sided(
         estimators: &[Estimator],
         tree: &'a LightTree,
@@ -143,24 +144,34 @@ impl<'a> LightChoice<'a> {
         response: Option<&dyn Fn(Vec3) -> f32>,
         skip_environment: bool,
     ) -> LightChoice<'a> {
-        Self::at_sided(
-            estimators,
-            p,
-            ng,
-            false,
-            selection,
-            response,
-            skip_environment,
-        )
+        Self::at_impl::<false>(estimators, p, ng, selection, response, skip_environment)
     }
 
     /// [`LightChoice::at`] at a point lit from both sides of `ng` when `two_sided`: each light's
     /// estimate is the sum of the two one-sided ones.
+    #[inline]
     pub fn at_sided(
         estimators: &[Estimator],
         p: Vec3,
         ng: Vec3,
         two_sided: bool,
+        selection: Selection,
+        response: Option<&dyn Fn(Vec3) -> f32>,
+        skip_environment: bool,
+    ) -> LightChoice<'a> {
+        if two_sided {
+            Self::at_impl::<true>(estimators, p, ng, selection, response, skip_environment)
+        } else {
+            Self::at_impl::<false>(estimators, p, ng, selection, response, skip_environment)
+        }
+    }
+
+    /// [`LightChoice::at_sided`] with the side known at compile time (`TWO`: both sides), so
+    /// the one-sided loop carries no test of it.
+    fn at_impl<const TWO: bool>(
+        estimators: &[Estimator],
+        p: Vec3,
+        ng: Vec3,
         selection: Selection,
         response: Option<&dyn Fn(Vec3) -> f32>,
         skip_environment: bool,
@@ -174,7 +185,7 @@ impl<'a> LightChoice<'a> {
         for (w, e) in probs.iter_mut().zip(estimators) {
             *w = match e {
                 Estimator::Constant { .. } if skip_environment => 0.0,
-                _ if two_sided => e.estimate(p, ng) + e.estimate(p, -ng),
+                _ if TWO => e.estimate_both_sides(p, ng),
                 _ => e.estimate(p, ng),
             };
             if let (Some(f), Some(dir)) = (response, e.exact_direction(p)) {
@@ -409,9 +420,16 @@ impl Estimator {
         }
     }
 
+    /// [`Estimator::estimate`] on both sides of the tangent plane, summed (a transmitting
+    /// vertex; kept out of line so the one-sided loop stays as it was).
+    #[inline(never)]
+    fn estimate_both_sides(&self, p: Vec3, ng: Vec3) -> f32 {
+        self.estimate(p, ng) + self.estimate(p, -ng)
+    }
+
     /// A cheap estimate of the unshadowed irradiance (luminance) at `p` with normal `ng`;
     /// zero only where the light cannot contribute at all.
-    #[inline]
+    #[inline(always)]
     fn estimate(&self, p: Vec3, ng: Vec3) -> f32 {
         match *self {
             Estimator::Point { p: q, lum } => {

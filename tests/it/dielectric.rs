@@ -317,14 +317,19 @@ fn bad_parameters_name_the_key() {
         ("ior", num(1.5)),
         ("int_ior", num(1.4)),
     ])
-    .err().unwrap();
+    .err()
+    .unwrap();
     assert!(format!("{e:#}").contains("materials.glass.ior"), "{e:#}");
-    let e = build(&[("type", string("rough_dielectric")), ("int_ior", num(1.0))]).err().unwrap();
+    let e = build(&[("type", string("rough_dielectric")), ("int_ior", num(1.0))])
+        .err()
+        .unwrap();
     assert!(
         format!("{e:#}").contains("materials.glass.int_ior"),
         "{e:#}"
     );
-    let e = build(&[("type", string("dielectric")), ("ext_ior", num(-1.0))]).err().unwrap();
+    let e = build(&[("type", string("dielectric")), ("ext_ior", num(-1.0))])
+        .err()
+        .unwrap();
     assert!(
         format!("{e:#}").contains("materials.glass.ext_ior"),
         "{e:#}"

@@ -317,10 +317,10 @@ fn dielectrics() -> impl Strategy<Value = MaterialSpec> {
     )
         .prop_map(|(d, au, av, i, e, r, t)| {
             // An index-matched rough interface is refused: keep the two 0.1 % apart.
-            let e = if (i / e - 1.0).abs() < 1.1e-3 {
-                e * 1.01
-            } else {
-                e
+            let e = match (i / e - 1.0).abs() < 1.1e-3 {
+                true if i > 5.0 => i / 1.01,
+                true => i * 1.01,
+                false => e,
             };
             MaterialSpec::Params(vec![
                 ("type", text("rough_dielectric")),
@@ -328,7 +328,7 @@ fn dielectrics() -> impl Strategy<Value = MaterialSpec> {
                 ("alpha_u", num(au)),
                 ("alpha_v", num(av)),
                 ("int_ior", num(i)),
-                ("ext_ior", num(e.min(10.0))),
+                ("ext_ior", num(e)),
                 ("specular_reflectance", r),
                 ("specular_transmittance", t),
             ])
