@@ -34,6 +34,8 @@
 ---| lustre.material.lambert
 ---| lustre.material.mirror
 ---| lustre.material.microfacet
+---| lustre.material.dielectric
+---| lustre.material.rough_dielectric
 ---| lustre.material.phong_aniso
 ---| lustre.material.kirchhoff
 ---| lustre.material.tabulated
@@ -195,6 +197,28 @@
 ---@field alpha_u? number roughness along the tangent (give alpha_u and alpha_v together, instead of alpha); in [0.0001, 1]
 ---@field alpha_v? number roughness along the binormal (give alpha_u and alpha_v together, instead of alpha); in [0.0001, 1]
 ---@field shadowing? "separable"|"correlated" the Smith masking-shadowing form (default "separable")
+
+---Material `dielectric`: smooth dielectric interface (glass): Fresnel reflection and refraction, a delta BSDF.
+---@class lustre.material.dielectric
+---@field type "dielectric" which plugin
+---@field int_ior? number index of refraction of the interior (behind the geometric normal); in [0.2, 10] (default 1.5)
+---@field ior? number another name for int_ior (give one of the two); in [0.2, 10]
+---@field ext_ior? number index of refraction of the exterior (the side the geometric normal points to); in [0.2, 10] (default 1)
+---@field specular_reflectance? lustre.ColorParam scale on the reflected radiance (1 is physical); components in [0, 1] (default {1, 1, 1})
+---@field specular_transmittance? lustre.ColorParam scale on the transmitted radiance (1 is physical); components in [0, 1] (default {1, 1, 1})
+
+---Material `rough_dielectric`: rough dielectric interface (GGX or Beckmann): reflection and refraction.
+---@class lustre.material.rough_dielectric
+---@field type "rough_dielectric" which plugin
+---@field distribution? "ggx"|"beckmann" the distribution of microfacet normals (default "ggx")
+---@field alpha? number roughness along both axes (isotropic); in [0.0001, 1] (default 0.1)
+---@field alpha_u? number roughness along the tangent (give alpha_u and alpha_v together, instead of alpha); in [0.0001, 1]
+---@field alpha_v? number roughness along the binormal (give alpha_u and alpha_v together, instead of alpha); in [0.0001, 1]
+---@field int_ior? number index of refraction of the interior (behind the geometric normal); in [0.2, 10] (default 1.5)
+---@field ior? number another name for int_ior (give one of the two); in [0.2, 10]
+---@field ext_ior? number index of refraction of the exterior (the side the geometric normal points to); in [0.2, 10] (default 1)
+---@field specular_reflectance? lustre.ColorParam scale on the reflected radiance (1 is physical); components in [0, 1] (default {1, 1, 1})
+---@field specular_transmittance? lustre.ColorParam scale on the transmitted radiance (1 is physical); components in [0, 1] (default {1, 1, 1})
 
 ---Material `phong_aniso`: Ashikhmin–Shirley anisotropic Phong: Schlick-Fresnel specular lobe over a diffuse base.
 ---@class lustre.material.phong_aniso

@@ -247,7 +247,7 @@ mod tests {
     #[test]
     fn fresnel_matches_closed_forms() {
         // Normal incidence: ((η − 1)/(η + 1))², the same from either side.
-        for eta in [1.5, 1.0 / 1.5, 1.33, 2.4] {
+        for eta in [1.5f64, 1.0 / 1.5, 1.33, 2.4] {
             let want = ((eta - 1.0) / (eta + 1.0)).powi(2);
             assert!((fresnel(1.0, eta).0 - want).abs() < 1e-15, "{eta}");
         }

@@ -61,11 +61,14 @@ fn dir(theta: f64, phi: f64, inside: bool) -> Vec3 {
     }
 }
 
+/// (distribution, alpha_u, alpha_v, incident (θ in degrees, from inside)).
+type Chi2Case = (&'static str, f64, f64, &'static [(f64, bool)]);
+
 #[test]
 fn rough_dielectric_sampling_follows_its_density_on_both_sides() {
     // From outside and from inside (30° is inside the critical angle 41.8°, 60° beyond it),
     // so reflection, refraction and total internal reflection at the microfacets all occur.
-    let cases: &[(&str, f64, f64, &[(f64, bool)])] = &[
+    let cases: &[Chi2Case] = &[
         (
             "ggx",
             0.1,

@@ -77,7 +77,7 @@ pub fn transmitting_case(brdf: &dyn Brdf, wi: Vec3, wo: Vec3, u: Vec2) -> Result
     let uv = UV;
     let f = brdf.eval(wi, wo, uv);
     let p = brdf.pdf(wi, wo, uv);
-    if !finite_nonneg(f) || !(p.is_finite() && p >= 0.0) {
+    if !(finite_nonneg(f) && p.is_finite() && p >= 0.0) {
         return Err(format!("eval(wi, wo) = {f}, pdf = {p}"));
     }
     if (wi.z == 0.0 || wo.z == 0.0) && (f != Vec3::ZERO || p != 0.0) {
