@@ -105,10 +105,11 @@ pub fn build(p: &mut Params) -> Result<BrdfRef> {
 /// Reads the interface parameters ([`INT_IOR`] or [`IOR_ALIAS`], [`EXT_IOR`] and the scales): (int_ior / ext_ior, reflectance, transmittance).
 pub fn read_interface(p: &mut Params) -> Result<(f64, Texture, Texture)> {
     let int_ior = if p.has("ior") {
+        let v = p.number_opt("ior")?.unwrap_or(1.5);
         if p.has("int_ior") {
             return Err(p.error_at("ior", "give either ior or int_ior, not both"));
         }
-        p.number_opt("ior")?.unwrap_or(1.5)
+        v
     } else {
         p.number("int_ior")?
     };

@@ -11,8 +11,10 @@
 //! - `int_ior` (number in [0.2, 10], default 1.5; `ior` is another name for it), `ext_ior`
 //!   (default 1): the indices behind and in front of the geometric normal; they must differ by
 //!   0.1 % at least (an index-matched rough interface is a delta, not a lobe).
-//! - `specular_reflectance`, `specular_transmittance` (colors or color maps, default 1): scales
-//!   on the reflected and the transmitted radiance (1 is physical).
+//! - `specular_reflectance` (color or color map, default `{1, 1, 1}`): scale on the reflected
+//!   radiance (1 is physical).
+//! - `specular_transmittance` (color or color map, default `{1, 1, 1}`): scale on the
+//!   transmitted radiance (1 is physical).
 //!
 //! The model, in the local frame whose z is the front shading normal (see [`super`]): a `wi`
 //! below the surface is mirrored (z → −z) with the indices swapped, so everything is computed

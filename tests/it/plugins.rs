@@ -291,6 +291,11 @@ fn out_of_range_values_are_errors_that_quote_the_meaning_and_range() {
             "give either alpha or alpha_u and alpha_v",
         ),
         (
+            "rough_dielectric",
+            "alpha",
+            "give either alpha or alpha_u and alpha_v",
+        ),
+        (
             "kirchhoff",
             "spectral",
             "give either spectral or wavelengths",
