@@ -26,6 +26,7 @@ pub mod kirchhoff;
 pub mod light;
 pub mod load;
 pub mod math;
+pub mod micro;
 pub mod microsurface;
 pub mod params;
 pub mod render;

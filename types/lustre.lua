@@ -41,6 +41,7 @@
 ---| lustre.material.tabulated
 ---| lustre.material.measured
 ---| lustre.material.yarns
+---| lustre.material.microgeometry
 
 ---Any shape plugin table.
 ---@alias lustre.Shape
@@ -178,6 +179,12 @@
 ---@field resolution? integer samples per side of the patch; in [4, 16384] (default a spacing of λ/4 for the shortest wavelength)
 ---@field check_spacing? boolean reject a grid spacing coarser than λ/4 for the shortest wavelength (default true)
 
+---One period of finer geometry: its size, materials and shapes (z up = the macro normal, x = the macro tangent).
+---@class lustre.MicrogeometryTile
+---@field size number[] the period along the tile's x and y axes; {sx, sy}
+---@field materials? table<string, lustre.Material> named materials, referred to by the tile's shapes
+---@field shapes lustre.Shape[] the tile's geometry, as in a scene
+
 ---Material `lambert`: ideal diffuse reflector.
 ---@class lustre.material.lambert
 ---@field type "lambert" which plugin
@@ -269,6 +276,17 @@
 ---@field draft? string|lustre.WeaveDraft a weaving draft instead of a pattern: a WIF file or a draft table
 ---@field tiles? number|number[] pattern repeats per unit of u (a number: v follows, keeping the cells' shape) or {u, v}; > 0 (default 8)
 ---@field width? number thread width as a fraction of its cell; in [0.001, 1] (default 0.85, or the draft's thickness / spacing)
+
+---Material `microgeometry`: a lighting model ray-traced from a periodic tile of finer geometry.
+---@class lustre.material.microgeometry
+---@field type "microgeometry" which plugin
+---@field tile lustre.MicrogeometryTile one period of finer geometry: size, materials, shapes
+---@field max_depth? integer most bounces of a path in the tile; in [1, 1024] (default 16)
+---@field incident? number[] incident directions tabulated: nodes in θ (0 to 89°) × in φ over the circle; {theta, phi} (default {10, 24})
+---@field lobe? integer nodes per axis of each lobe, over s = wi_xy + wo_xy; in [8, 256] (default 32)
+---@field samples? integer light paths traced per incident direction of the table; in [64, 16777216] (default 16384)
+---@field symmetry? "none"|"x"|"y"|"xy" mirror symmetries of the tile (x → −x, y → −y), stored once (default "none")
+---@field seed? integer seed of the light paths; in [0, 4294967295] (default 0)
 
 ---Shape `sphere`: analytic sphere (pole +z).
 ---@class lustre.shape.sphere: lustre.ShapeKeys

@@ -28,6 +28,7 @@ pub mod kirchhoff;
 pub mod lambert;
 pub mod measured;
 pub mod microfacet;
+pub mod microgeometry;
 pub mod mirror;
 pub mod phong_aniso;
 pub mod rough_dielectric;
@@ -120,6 +121,7 @@ pub static BRDFS: Registry<BrdfRef> = Registry {
         tabulated::ENTRY,
         measured::ENTRY,
         yarns::ENTRY,
+        microgeometry::ENTRY,
     ],
 };
 

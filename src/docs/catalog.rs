@@ -25,6 +25,7 @@ pub fn tables() -> Vec<&'static Schema> {
         &crate::weave::table::YARNS,
         &crate::texture::lua::TABLE,
         &crate::microsurface::lua::TABLE,
+        &crate::brdf::microgeometry::TILE,
     ]
 }
 

@@ -28,7 +28,7 @@ use super::lights::{LightDesc, LIGHTS};
 
 /// The per-shape tables and the geometry under construction.
 #[derive(Default)]
-struct Shapes {
+pub(super) struct Shapes {
     geo: GeometryBuilder,
     material: Vec<u32>,
     light: Vec<u32>,
@@ -52,7 +52,7 @@ impl Shapes {
 
 /// The lights and the index of the constant environment.
 #[derive(Default)]
-struct Lights {
+pub(super) struct Lights {
     list: Vec<Light>,
     environment: Option<u32>,
 }
@@ -135,7 +135,10 @@ fn film_settings(p: &mut Params) -> Result<FilmSettings> {
 }
 
 /// The named materials of the `materials` table.
-fn materials<'a>(top: &mut Params, shading: &ShadingContext<'a>) -> Result<Materials<'a>> {
+pub(super) fn materials<'a>(
+    top: &mut Params,
+    shading: &ShadingContext<'a>,
+) -> Result<Materials<'a>> {
     let table = match top.take("materials") {
         None => BTreeMap::new(),
         Some(Value::Table(t)) => t,
@@ -174,7 +177,7 @@ fn list_of(p: &mut Params, key: &str) -> Result<Vec<Value>> {
 
 /// The `shapes` list: each shape's material, shading settings and geometry (meshes with their
 /// BVHs reused by digest).
-fn add_shapes(
+pub(super) fn add_shapes(
     top: &mut Params,
     deps: &mut Vec<PathBuf>,
     shading: &mut ShadingContext,
@@ -320,7 +323,7 @@ fn add_lights(
 
 /// The geometry (its BVH reused when every shape's digest matches), the merged rebuild report
 /// and the runtime scene.
-fn assemble(
+pub(super) fn assemble(
     shading: &mut ShadingContext,
     mut mats: Materials,
     shapes: Shapes,

@@ -7,6 +7,7 @@ pub mod digest;
 pub mod inline_mesh;
 pub mod lights;
 mod materials;
+pub mod micro;
 pub mod reuse;
 pub mod scene_api;
 pub mod shading;
@@ -211,6 +212,7 @@ pub fn load_with(path: &Path, opts: &LoadOptions, reuse: &Reuse) -> Result<Loade
         origin,
         shared.clone(),
     ));
+    micro::install(&lua);
     let mut top = Params::new(&file, "", root)
         .declare(SCENE.params)
         .with_dir(&dir)

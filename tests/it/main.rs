@@ -30,6 +30,7 @@ mod light_tree;
 mod lights;
 mod lobes;
 mod measured;
+mod microgeometry;
 mod microsurface;
 mod microsurface_grooves;
 mod phong_aniso;
