@@ -303,6 +303,7 @@ pub fn record(
         "spp": r.spp,
         "threads": threads,
         "scene_params": info.scene_params,
+        "tiles": info.tiles,
     })
 }
 

@@ -71,6 +71,9 @@ pub struct LoadInfo {
     /// The scene's own parameters (`lustre.params`) and the values used, by name (as Lua).
     #[serde(default)]
     pub scene_params: std::collections::BTreeMap<String, String>,
+    /// The `microgeometry` tiles traced, and where their light went.
+    #[serde(default)]
+    pub tiles: Vec<crate::load::micro::TileReport>,
     /// Its ranged numbers and colours, for the preview's sliders.
     #[serde(default)]
     pub sliders: Vec<crate::load::sliders::Slider>,
@@ -151,6 +154,7 @@ impl Session {
                 .map(|d| (d.name.clone(), d.value.clone()))
                 .collect(),
             sliders: loaded.sliders.clone(),
+            tiles: loaded.tiles.clone(),
         };
         Ok((loaded, info))
     }

@@ -153,6 +153,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
             "primitives": loaded.scene.geometry.primitive_count(),
             "output": out.display().to_string(),
             "aovs": aov_files,
+            "tiles": info.tiles,
         });
         write_atomic(path, &serde_json::to_string_pretty(&json)?)?;
     }

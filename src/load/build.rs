@@ -87,6 +87,7 @@ pub(super) fn build(
         .collect();
     Ok(Loaded {
         warnings,
+        tiles: vec![],
         scene_params: vec![],
         sliders: vec![],
         scene,

@@ -16,9 +16,55 @@ use crate::params::{Params, Value};
 use anyhow::{anyhow, Result};
 use std::sync::{Arc, Mutex};
 
-/// Where the light of each tile tabulated by a session went, by key path (for `--stats`).
+/// Where the light of one tabulated tile went (shares of the incident power, averaged over the
+/// table's incident directions), for `--stats` and the load's warnings.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct TileReport {
+    /// The material's key path (`materials.cloth`).
+    pub path: String,
+    /// Left above: the reflection table.
+    pub reflected: f64,
+    /// Left below (lost unless kept as transmission).
+    pub transmitted: f64,
+    /// Absorbed by the tile's materials.
+    pub absorbed: f64,
+    /// Still carried by paths cut at `max_depth`.
+    pub too_deep: f64,
+    /// Still carried by paths lost running along the surface.
+    pub gave_up: f64,
+    /// Paths traced.
+    pub paths: u64,
+    /// Rays traced.
+    pub rays: u64,
+    /// Seconds spent tracing and tabulating.
+    pub seconds: f64,
+}
+
+/// The tiles tabulated by a session since the last load took them.
 #[derive(Default)]
-pub struct TileReports(pub Mutex<Vec<(String, crate::micro::Balance, f64)>>);
+pub struct TileReports(pub Mutex<Vec<TileReport>>);
+
+impl TileReport {
+    /// A warning when a noticeable share of the light was lost (below, or cut off).
+    pub fn warning(&self, file: &str) -> Option<String> {
+        let cut = self.too_deep + self.gave_up;
+        if self.transmitted > 0.01 {
+            Some(format!(
+                "{file}: {}: {:.1}% of the light passes through the tile and is lost (close the tile with a floor, or keep it as transmission)",
+                self.path,
+                100.0 * self.transmitted
+            ))
+        } else if cut > 0.01 {
+            Some(format!(
+                "{file}: {}: {:.1}% of the light is still bouncing at max_depth (raise max_depth)",
+                self.path,
+                100.0 * cut
+            ))
+        } else {
+            None
+        }
+    }
+}
 
 /// The loader's [`TileTabulator`].
 struct Loader;
@@ -100,11 +146,23 @@ impl TileTabulator for Loader {
             let t0 = std::time::Instant::now();
             let out = crate::micro::tabulate(&tile, settings);
             let reports = lua.shared.resource::<TileReports>();
-            reports.0.lock().unwrap_or_else(|e| e.into_inner()).push((
-                path.clone(),
-                out.balance,
-                t0.elapsed().as_secs_f64(),
-            ));
+            let b = out.balance;
+            let report = TileReport {
+                path: path.clone(),
+                reflected: b.reflected,
+                transmitted: b.transmitted,
+                absorbed: b.absorbed,
+                too_deep: b.too_deep,
+                gave_up: b.gave_up,
+                paths: b.paths,
+                rays: b.rays,
+                seconds: t0.elapsed().as_secs_f64(),
+            };
+            reports
+                .0
+                .lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .push(report);
             out.tables.reflection
         };
         Ok(match key {

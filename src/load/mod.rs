@@ -121,6 +121,8 @@ pub struct Loaded {
     pub exact: Arc<ExactCounters>,
     /// What this load built and what it reused from earlier loads ([`load_with`]).
     pub rebuild: RebuildReport,
+    /// The `microgeometry` tiles this load traced (none when their tables were cached).
+    pub tiles: Vec<micro::TileReport>,
     /// Things the scene probably did not mean (a light that reaches no shape), for people.
     pub warnings: Vec<String>,
     /// The scene's own parameters (`lustre.params`) with the values used.
@@ -233,7 +235,18 @@ pub fn load_with(path: &Path, opts: &LoadOptions, reuse: &Reuse) -> Result<Loade
             dependencies.push(f);
         }
     }
+    let tiles = std::mem::take(
+        &mut *shared
+            .resource::<micro::TileReports>()
+            .0
+            .lock()
+            .unwrap_or_else(|e| e.into_inner()),
+    );
+    let mut warnings = built.warnings.clone();
+    warnings.extend(tiles.iter().filter_map(|t| t.warning(&file)));
     Ok(Loaded {
+        tiles,
+        warnings,
         bake_seconds: shading.bake_seconds + lua_bakes.seconds,
         bake_lua_calls: lua_bakes.lua_calls,
         build_seconds: t1.elapsed().as_secs_f64(),
