@@ -278,3 +278,38 @@ fn what_the_paths_deposit_is_reciprocal_and_the_sampling_follows_it() {
     }
     let _ = Vec3::ZERO;
 }
+
+#[test]
+fn a_white_woven_tile_over_a_white_floor_reflects_everything() {
+    // plugins/yarn_tile.lua's tubes (warp and weft crossing, a floor under the gaps): no light
+    // leaks through the seams of the lattice or the tubes' joints.
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(
+        dir.path(),
+        "t.lua",
+        r#"local w = { type = "lambert", reflectance = 1 }
+           local t = require("yarn_tile").woven { pattern = "twill", twist = 20, warp = w, weft = w, floor = w }
+           assert(t.size[1] == 4 and t.size[2] == 4)
+           return { materials = t.materials, shapes = t.shapes }"#,
+    );
+    let l = load(&p, &LoadOptions::default()).unwrap_or_else(|e| panic!("{e:#}"));
+    let tile = Tile::new(l.scene, Vec2::new(4.0, 4.0)).unwrap();
+    for th in [0.0f64, 60.0] {
+        let wi = direction(th, 20.0);
+        let (mut out, mut lost, n) = (0.0f64, 0.0f64, 20000);
+        let mut c = Counters::default();
+        for i in 0..n {
+            let mut s = Sampler::new(3, 0, 0, i);
+            match path(&tile, wi, 4096, &mut s, &mut c) {
+                Exit::Out { dir, power } if dir.z > 0.0 => out += power.x as f64,
+                Exit::Out { power, .. } | Exit::TooDeep(power) | Exit::GaveUp(power) => {
+                    lost += power.x as f64
+                }
+                Exit::Absorbed => {}
+            }
+        }
+        let (albedo, lost) = (out / n as f64, lost / n as f64);
+        assert!((albedo - 1.0).abs() < 0.01, "θ = {th}°: albedo {albedo}");
+        assert!(lost < 2e-3, "θ = {th}°: lost {lost}");
+    }
+}

@@ -27,6 +27,11 @@ struct Setup {
 
 impl Setup {
     fn new() -> Setup {
+        // The attacks of these tests run in this one process, in parallel, on a machine that may
+        // be shared: an instruction that copies hundreds of megabytes can then take over the
+        // watchdog's default 10 s, and its exit would end every test at once. The watchdog's
+        // own test (uninterruptible library calls) runs the CLI, with the default grace.
+        lustre::script::limits::set_watchdog_grace(Some(std::time::Duration::from_secs(300)));
         let dir = tempfile::tempdir().unwrap();
         std::fs::create_dir_all(dir.path().join("scene")).unwrap();
         std::fs::create_dir_all(dir.path().join("outside")).unwrap();
