@@ -33,7 +33,7 @@ local twill = { type = "weave", pattern = "twill", tiles = P.tiles, bulge = 40, 
 
 return {
   film = { width = 640, height = 360, spp = 32, output = "three_levels.png" },
-  camera = { origin = {0, 1.5, 4.6}, target = {0, 0.45, 0}, fov = 38, fov_axis = "x" },
+  camera = { origin = {0, 2.4, 4.4}, target = {0, 0.35, 0}, fov = 44, fov_axis = "x" },
   integrator = { type = "path", max_depth = 5 },
   lights = {
     { type = "point", position = {0.5, 3.0, -3.5}, intensity = {60, 57, 52} },
