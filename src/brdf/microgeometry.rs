@@ -23,9 +23,8 @@
 //! the tile's light went (reflected, lost below, absorbed, cut by `max_depth`).
 
 use super::table::TableBrdf;
-use super::tabulated::{read_layout, INCIDENT, LOBE};
+use super::tabulated::{read_layout, read_symmetry, INCIDENT, LOBE};
 use super::BrdfRef;
-use crate::kirchhoff::incident::Symmetry;
 use crate::kirchhoff::table::Table;
 use crate::kirchhoff::tabulate::Layout;
 use crate::params::{Default, Entry, Kind, Param, Params, Range, Schema, Type, Value};
@@ -143,16 +142,7 @@ pub fn build(p: &mut Params) -> Result<BrdfRef> {
     }
     let max_depth = p.integer("max_depth")? as u32;
     let mut layout = read_layout(p, [10, 24], 32)?;
-    let [mx, my] = match p.choice("symmetry")?.as_str() {
-        "x" => [true, false],
-        "y" => [false, true],
-        "xy" => [true, true],
-        _ => [false, false],
-    };
-    layout.incident.symmetry = Symmetry {
-        mirror_x: mx,
-        mirror_y: my,
-    };
+    layout.incident.symmetry = read_symmetry(p)?;
     // Every path of a node enters along the node's own direction: the paths average over the
     // tile already, and jittered directions would each have their own horizon, which blurs a
     // diffuse lobe's edge (3% low at 30°, 15% at 80° for a flat Lambertian tile).

@@ -118,21 +118,26 @@ pub fn read_layout(p: &mut Params, incident: [usize; 2], lobe: usize) -> Result<
     })
 }
 
-/// Builds a `tabulated` BRDF.
-pub fn build(p: &mut Params) -> Result<BrdfRef> {
-    let path = p.key_path("fn");
-    let f = p.function("fn")?;
-    let mut layout = read_layout(p, [12, 24], 48)?;
+/// Reads `symmetry` (`"none"` | `"x"` | `"y"` | `"xy"`): the mirror symmetries to store once.
+pub fn read_symmetry(p: &mut Params) -> Result<Symmetry> {
     let [mx, my] = match p.choice("symmetry")?.as_str() {
         "x" => [true, false],
         "y" => [false, true],
         "xy" => [true, true],
         _ => [false, false],
     };
-    layout.incident.symmetry = Symmetry {
+    Ok(Symmetry {
         mirror_x: mx,
         mirror_y: my,
-    };
+    })
+}
+
+/// Builds a `tabulated` BRDF.
+pub fn build(p: &mut Params) -> Result<BrdfRef> {
+    let path = p.key_path("fn");
+    let f = p.function("fn")?;
+    let mut layout = read_layout(p, [12, 24], 48)?;
+    layout.incident.symmetry = read_symmetry(p)?;
     let k = p.integer("samples")? as usize;
     let ctx = p.lua().cloned().ok_or_else(|| {
         anyhow!(
@@ -199,7 +204,8 @@ pub fn build(p: &mut Params) -> Result<BrdfRef> {
     for (s, v) in vals.into_iter().flatten() {
         hist.add(s, (v[0] + v[1] + v[2]) / 3.0);
     }
-    let axes = hist.axes(layout.lobe, [mx, my]);
+    let sym = layout.incident.symmetry;
+    let axes = hist.axes(layout.lobe, [sym.mirror_x, sym.mirror_y]);
     let (nx, ny) = (axes[0].len(), axes[1].len());
     let nodes = nx * ny;
     let res = side(count * nodes);
