@@ -111,6 +111,12 @@ impl Camera {
         })
     }
 
+    /// The angle one pixel subtends at the image centre (radians): the spread of a camera ray's
+    /// cone.
+    pub fn pixel_spread(&self) -> f32 {
+        (2.0 * self.tan_half.x / self.width as f32).atan()
+    }
+
     /// The primary ray through film position `film` (pixels, origin top-left, x right, y down).
     #[inline]
     pub fn ray(&self, film: Vec2) -> Ray {

@@ -39,6 +39,8 @@ pub struct RenderStats {
     pub nan_samples: u64,
     /// Shading frames that fell back to the plain frame (degenerate tangent or frame-map value).
     pub frame_fallbacks: u64,
+    /// Levels of detail used, in shading vertices.
+    pub lod: crate::integrator::LodCounts,
 }
 
 /// Renders `scene` through `camera` into a `width` × `height` image.
@@ -94,6 +96,7 @@ pub fn render_samples(
         ProgressBar::hidden()
     };
     let counters = Mutex::new(Counters::default());
+    let spread = camera.pixel_spread();
     let nans = AtomicU64::new(0);
     let tiles: Vec<Option<(u32, Vec<Rgb>)>> = (0..tiles_x * tiles_y)
         .into_par_iter()
@@ -113,7 +116,8 @@ pub fn render_samples(
                         let mut sampler = Sampler::new(opts.seed, x, y, s);
                         let film =
                             Vec2::new(x as f32, y as f32) + opts.filter.offset(sampler.next_2d());
-                        let l = integrator.li(scene, camera.ray(film), &mut sampler, &mut tc);
+                        let l =
+                            integrator.li(scene, camera.ray(film), spread, &mut sampler, &mut tc);
                         if l.is_finite() && l.min_element() >= 0.0 {
                             sum += l;
                         } else {
@@ -145,6 +149,7 @@ pub fn render_samples(
         samples: width as u64 * height as u64 * samples.len() as u64,
         rays: counters.rays,
         frame_fallbacks: counters.frame_fallbacks,
+        lod: counters.lod,
         nan_samples: nans.into_inner(),
     };
     Some((image, stats))

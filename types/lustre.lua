@@ -375,6 +375,7 @@
 ---@field rr_depth? integer depth from which Russian roulette may end paths; in [1, 1048576] (default 5)
 ---@field strategy? "mis"|"brdf"|"light" direct-light sampling: both strategies by MIS, BRDF sampling only, light sampling only (default "mis")
 ---@field light_selection? "importance"|"tree"|"uniform" how next-event estimation picks a light: by its estimated irradiance at the point (with a uniform share) for up to 16 lights and by the light tree beyond, always by the light tree, or uniformly (default "importance")
+---@field lod? "auto"|"off" level of detail by pixel footprint: color maps filtered over it and aggregate lighting models where it spans many cells of a periodic frame map; off: point-sample every map (default "auto")
 
 ---Integrator `direct`: Whitted-style direct lighting, recursing only through delta BRDFs.
 ---@class lustre.integrator.direct
@@ -383,6 +384,7 @@
 ---@field rr_depth? integer depth from which Russian roulette may end paths; in [1, 1048576] (default 5)
 ---@field strategy? "mis"|"brdf"|"light" direct-light sampling: both strategies by MIS, BRDF sampling only, light sampling only (default "mis")
 ---@field light_selection? "importance"|"tree"|"uniform" how next-event estimation picks a light: by its estimated irradiance at the point (with a uniform share) for up to 16 lights and by the light tree beyond, always by the light tree, or uniformly (default "importance")
+---@field lod? "auto"|"off" level of detail by pixel footprint: color maps filtered over it and aggregate lighting models where it spans many cells of a periodic frame map; off: point-sample every map (default "auto")
 
 ---Frame map `stripes`: alternating tangent directions on stripes (the paper's Fig. 5).
 ---@class lustre.frame_map.stripes

@@ -221,6 +221,7 @@ pub fn render(
         stats.rays += s.rays;
         stats.nan_samples += s.nan_samples;
         stats.frame_fallbacks += s.frame_fallbacks;
+        stats.lod += s.lod;
         done += n;
         pass += 1;
         let acc = match sum.take() {
@@ -292,6 +293,7 @@ pub fn record(
         "rays": r.stats.rays,
         "nan_samples": r.stats.nan_samples,
         "frame_fallbacks": r.stats.frame_fallbacks,
+        "lod": r.stats.lod.to_json(),
         "exact_lua_calls": r.exact_lua_calls,
         "cache": {
             "hits": info.tables.reused,
@@ -333,6 +335,7 @@ fn preview(loaded: &Loaded, block: u32, seed: u64, cancel: &AtomicBool) -> Optio
                         let l = loaded.integrator.li(
                             &loaded.scene,
                             loaded.camera.ray(film),
+                            loaded.camera.pixel_spread() * block as f32,
                             &mut sampler,
                             &mut c,
                         );

@@ -143,6 +143,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
             "rays": stats.rays,
             "nan_samples": stats.nan_samples,
             "frame_fallbacks": stats.frame_fallbacks,
+            "lod": stats.lod.to_json(),
             "bake_lua_calls": info.bake_lua_calls,
             "exact_lua_calls": rendered.exact_lua_calls,
             "cache": { "hits": info.tables.reused, "misses": info.tables.computed, "rejected": info.tables.rejected },

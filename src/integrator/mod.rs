@@ -13,8 +13,13 @@
 //!   next-event estimation picks a light: by its estimated irradiance at the shading point (with
 //!   a uniform share) for up to 16 lights and through the light tree beyond, always through the
 //!   tree, or uniformly as Mitsuba 3 does.
+//! - `lod` (`"auto"` | `"off"`, default `"auto"`): level of detail by pixel footprint (ray
+//!   cones, [`footprint`]): color maps filtered over the footprint and, where a footprint spans
+//!   many cells of a periodic frame map, the map's aggregate lighting model; `"off"` point-samples
+//!   every map.
 
 pub mod aov;
+pub mod footprint;
 mod frame;
 mod path;
 
@@ -33,13 +38,55 @@ pub struct Counters {
     pub rays: u64,
     /// Shading frames that were degenerate (bad tangent or frame-map value) and fell back.
     pub frame_fallbacks: u64,
+    /// Levels of detail used.
+    pub lod: LodCounts,
 }
 
 impl std::ops::AddAssign for Counters {
     fn add_assign(&mut self, o: Counters) {
         self.rays += o.rays;
         self.frame_fallbacks += o.frame_fallbacks;
+        self.lod += o.lod;
     }
+}
+
+/// How often each level of detail was used, in shading vertices.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct LodCounts {
+    /// Vertices whose color maps were looked up filtered over their footprint.
+    pub filtered: u64,
+    /// Vertices of a shape with an aggregate lighting model that point-sampled the frame map.
+    pub mapped: u64,
+    /// Vertices shaded with the aggregate lighting model of their frame map.
+    pub aggregate: u64,
+}
+
+impl std::ops::AddAssign for LodCounts {
+    fn add_assign(&mut self, o: LodCounts) {
+        self.filtered += o.filtered;
+        self.mapped += o.mapped;
+        self.aggregate += o.aggregate;
+    }
+}
+
+impl LodCounts {
+    /// The counts as a JSON object (for `--stats`).
+    pub fn to_json(&self) -> serde_json::Value {
+        serde_json::json!({
+            "filtered": self.filtered,
+            "mapped": self.mapped,
+            "aggregate": self.aggregate,
+        })
+    }
+}
+
+/// Level of detail by footprint, or point sampling of every map.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Lod {
+    /// Footprint-driven filtering and aggregate lighting models.
+    Auto,
+    /// Point sampling of every map (the ground truth).
+    Off,
 }
 
 /// Which light transport to compute.
@@ -64,6 +111,11 @@ pub struct Integrator {
     pub strategy: Strategy,
     /// How next-event estimation picks a light.
     pub light_selection: Selection,
+    /// Level of detail by footprint, or none.
+    pub lod: Lod,
+    /// Whether paths carry ray cones: set by the loader when `lod` is `Auto` and some shape
+    /// has level-of-detail work (scenes without any pay nothing for footprints).
+    pub footprints: bool,
 }
 
 /// Sampling strategy for direct light.
@@ -77,6 +129,11 @@ pub enum Strategy {
     Light,
 }
 
+const LOD: Param = Param::choice(
+    "lod",
+    &["auto", "off"],
+    "level of detail by pixel footprint: color maps filtered over it and aggregate lighting models where it spans many cells of a periodic frame map; off: point-sample every map",
+);
 const DEPTH: Range = Range::closed(-1.0, (1 << 20) as f64);
 const RR_DEPTH: Param = Param::integer(
     "rr_depth",
@@ -113,6 +170,7 @@ pub static INTEGRATORS: Registry<Integrator> = Registry {
                 RR_DEPTH,
                 STRATEGY,
                 LIGHT_SELECTION,
+                LOD,
             ],
             example: r#"{ type = "path", max_depth = 6 }"#,
             source: file!(),
@@ -131,6 +189,7 @@ pub static INTEGRATORS: Registry<Integrator> = Registry {
                 RR_DEPTH,
                 STRATEGY,
                 LIGHT_SELECTION,
+                LOD,
             ],
             example: r#"{ type = "direct" }"#,
             source: file!(),
@@ -161,12 +220,18 @@ impl Integrator {
             "tree" => Selection::Tree,
             _ => Selection::Importance,
         };
+        let lod = match p.choice("lod")?.as_str() {
+            "off" => Lod::Off,
+            _ => Lod::Auto,
+        };
         Ok(Integrator {
             kind,
             max_depth,
             rr_depth,
             strategy,
             light_selection,
+            lod,
+            footprints: false,
         })
     }
 }

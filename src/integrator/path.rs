@@ -1,6 +1,7 @@
 //! The path loop: at each vertex, emission found by the ray (weighted by MIS against light
 //! sampling), next-event estimation, and the BRDF-sampled continuation with Russian roulette.
 
+use super::footprint::{uv_footprint, Cone};
 use super::{surface_frame_with, Counters, Integrator, Kind, Strategy};
 use crate::brdf::hit::HitBrdf;
 use crate::brdf::Brdf;
@@ -10,6 +11,7 @@ use crate::math::sampler::Sampler;
 use crate::math::sampling::power_heuristic;
 use crate::math::{luminance, max_channel, Frame, Rgb, Vec2, Vec3};
 use crate::scene::{Scene, NONE};
+use crate::texture::footprint::Scope;
 
 /// What MIS needs of the vertex the current ray left: its BRDF pdf for the ray, whether that
 /// bounce was a delta one, its position and oriented geometric normal, whether it was lit from
@@ -34,14 +36,19 @@ struct Vertex<'a> {
     ng: Vec3,
     frame: Frame,
     transmits: bool,
+    /// Keeps the vertex's footprint current for its color lookups while it is shaded.
+    _footprint: Scope,
 }
 
 impl Integrator {
-    /// Radiance arriving along `ray`; `counters` gathers rays traced and frame fallbacks.
+    /// Radiance arriving along `ray`, a camera ray of one pixel's angle `spread` (radians: its
+    /// ray cone, for footprints); `counters` gathers rays traced, frame fallbacks and levels of
+    /// detail.
     pub fn li(
         &self,
         scene: &Scene,
         mut ray: Ray,
+        spread: f32,
         sampler: &mut Sampler,
         counters: &mut Counters,
     ) -> Rgb {
@@ -53,6 +60,7 @@ impl Integrator {
         let mut l = Rgb::ZERO;
         let mut beta = Rgb::ONE;
         let mut depth = 0i32;
+        let mut cone = Cone::camera(spread);
         let mut prev = PrevVertex {
             pdf: 0.0,
             delta: true,
@@ -75,7 +83,7 @@ impl Integrator {
             if depth + 1 >= max_depth || (self.kind == Kind::Direct && !prev.delta) {
                 break;
             }
-            let Some(mut v) = Self::vertex(scene, hit, &ray, counters) else {
+            let Some(mut v) = self.vertex(scene, hit, &ray, &cone, counters) else {
                 break; // a pure emitter: absorbs everything
             };
             // One 2D sample picks the light (from x, rescaled) and the point on it, so the
@@ -93,6 +101,9 @@ impl Integrator {
             prev.p = v.hit.p;
             prev.ng = v.ng;
             prev.two_sided = v.transmits;
+            if self.footprints {
+                cone.bounce(v.hit.t, prev.delta, pdf);
+            }
             // The offset follows the side of `wo_world`: through the surface for a refraction.
             ray = spawn_ray(v.hit.p, v.ng, wo_world);
             depth += 1;
@@ -173,11 +184,14 @@ impl Integrator {
         Some((le, w))
     }
 
-    /// The shading vertex at `hit`, or `None` for a shape without a material.
+    /// The shading vertex at `hit` reached by a ray with cone `cone`, or `None` for a shape
+    /// without a material.
     fn vertex<'a>(
+        &self,
         scene: &'a Scene,
         mut hit: Hit,
         ray: &Ray,
+        cone: &Cone,
         counters: &mut Counters,
     ) -> Option<Vertex<'a>> {
         let mat = scene.shape_material[hit.shape as usize];
@@ -185,6 +199,18 @@ impl Integrator {
             return None;
         }
         let brdf = &*scene.materials[mat as usize];
+        let lod = match self.footprints {
+            true => scene.shape_shading[hit.shape as usize].lod.as_deref(),
+            false => None,
+        };
+        let footprint = match lod {
+            Some(lod) if lod.colors => {
+                scene.geometry.fill_uv(&mut hit);
+                counters.lod.filtered += 1;
+                Scope::set(uv_footprint(scene, &hit, ray.d, cone.width_at(hit.t)))
+            }
+            _ => Scope::none(),
+        };
         let wi_world = -ray.d;
         let transmits = brdf.transmits();
         let (ng, frame) =
@@ -197,6 +223,7 @@ impl Integrator {
             ng,
             frame,
             transmits,
+            _footprint: footprint,
         })
     }
 

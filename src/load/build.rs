@@ -63,7 +63,7 @@ pub(super) fn build(
     deps: &mut Vec<PathBuf>,
     shading: &mut ShadingContext,
 ) -> Result<Loaded> {
-    let (film, camera, integrator) = settings(top)?;
+    let (film, camera, mut integrator) = settings(top)?;
     let mut mats = materials(top, shading)?;
     let mut shapes = Shapes {
         keys: Some(vec![]),
@@ -72,7 +72,8 @@ pub(super) fn build(
     let mut report = RebuildReport::default();
     add_shapes(top, deps, shading, &mut mats, &mut shapes, &mut report)?;
     let lights = add_lights(top, shading, &mut mats, &mut shapes)?;
-    let scene = assemble(shading, mats, shapes, lights, &mut report)?;
+    let mut scene = assemble(shading, mats, shapes, lights, &mut report)?;
+    integrator.footprints = super::lod::attach(&mut scene, integrator.lod);
     let warnings = crate::light::reach::unreached(&scene.lights, &scene.geometry)
         .into_iter()
         .map(|i| {

@@ -6,6 +6,7 @@ mod build;
 pub mod digest;
 pub mod inline_mesh;
 pub mod lights;
+mod lod;
 mod materials;
 pub mod micro;
 pub mod reuse;

@@ -23,6 +23,15 @@ pub struct ShapeShading {
     pub tangent: Tangent,
     /// Frame map applied on top of the (overridden) plain frame.
     pub frame_map: Option<FrameMapRef>,
+    /// Level-of-detail work its hits need under `integrator.lod = "auto"` (`None`: none).
+    pub lod: Option<std::sync::Arc<ShapeLod>>,
+}
+
+/// What level of detail a shape's hits use when the footprint asks for it.
+#[derive(Clone, Debug, Default)]
+pub struct ShapeLod {
+    /// The material reads color maps: its lookups are filtered over the hit's footprint.
+    pub colors: bool,
 }
 
 impl ShapeShading {

@@ -109,6 +109,11 @@ impl ColorMap for ImageTexture {
         self.texels.lookup(uv * self.scale)
     }
 
+    fn eval_filtered(&self, uv: Vec2, fp: &super::footprint::Footprint) -> Rgb {
+        self.texels
+            .lookup_filtered(uv * self.scale, &fp.scaled(self.scale))
+    }
+
     fn max_value(&self) -> Option<Rgb> {
         Some(self.texels.max_value())
     }

@@ -12,6 +12,7 @@
 //! every shading point instead (one VM per worker thread).
 
 pub mod checker;
+pub mod footprint;
 pub mod image;
 pub mod lua;
 pub mod pattern;
@@ -30,6 +31,12 @@ use std::sync::Arc;
 pub trait ColorMap: Send + Sync {
     /// The color at `uv` (finite and ≥ 0).
     fn eval(&self, uv: Vec2) -> Rgb;
+    /// The mean color over the footprint `fp` around `uv` (box-filtered or from a pyramid);
+    /// the default point-samples, for maps that have no filter.
+    fn eval_filtered(&self, uv: Vec2, fp: &footprint::Footprint) -> Rgb {
+        let _ = fp;
+        self.eval(uv)
+    }
     /// A componentwise upper bound of every value, when known at load (used to validate
     /// reflectances); `None` for maps evaluated lazily.
     fn max_value(&self) -> Option<Rgb>;
@@ -48,12 +55,20 @@ pub enum Texture {
 }
 
 impl Texture {
-    /// The color at `uv`.
+    /// The color at `uv`, filtered over the thread's current footprint
+    /// ([`footprint::current`]; a point sample outside a shading vertex).
     #[inline]
     pub fn at(&self, uv: Vec2) -> Rgb {
         match self {
             Texture::Constant(c) => *c,
-            Texture::Map(m) => m.eval(uv),
+            Texture::Map(m) => {
+                let fp = footprint::current();
+                if fp.is_point() {
+                    m.eval(uv)
+                } else {
+                    m.eval_filtered(uv, &fp)
+                }
+            }
         }
     }
 

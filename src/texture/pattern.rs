@@ -42,6 +42,22 @@ impl Pattern {
         (if self.along_v { uv.y } else { uv.x }) * self.count
     }
 
+    /// The footprint's half-width across the stripes, in stripe widths.
+    #[inline]
+    pub fn half_width(&self, fp: &super::footprint::Footprint) -> f32 {
+        let h = fp.half_extent();
+        (if self.along_v { h.y } else { h.x }) * self.count
+    }
+
+    /// Stripe widths per unit of u and of v (zero along the stripes).
+    pub fn frequency(&self) -> crate::math::Vec2 {
+        if self.along_v {
+            crate::math::Vec2::new(0.0, self.count)
+        } else {
+            crate::math::Vec2::new(self.count, 0.0)
+        }
+    }
+
     /// Which stripe (0 or 1) the position `x` falls in.
     #[inline]
     pub fn stripe_at(x: f32) -> usize {

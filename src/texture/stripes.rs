@@ -7,6 +7,7 @@
 //! - `a` (color, default `{0.8, 0.8, 0.8}`): the color of even stripes.
 //! - `b` (color, default `{0.1, 0.1, 0.1}`): the color of odd stripes.
 
+use super::footprint::{box_square_wave, Footprint};
 use super::pattern::{Pattern, COUNT, DIRECTION};
 use super::{ColorMap, ColorMapRef};
 use crate::math::{Rgb, Vec2};
@@ -60,6 +61,13 @@ impl ColorMap for Stripes {
             return self.colors[0];
         }
         self.colors[Pattern::stripe_at(x)]
+    }
+
+    /// The exact box filter across the stripes (they are constant along them).
+    fn eval_filtered(&self, uv: Vec2, fp: &Footprint) -> Rgb {
+        let s = box_square_wave(self.pattern.position(uv), self.pattern.half_width(fp));
+        let [a, b] = self.colors;
+        (a + b) * 0.5 + (a - b) * (0.5 * s)
     }
 
     fn max_value(&self) -> Option<Rgb> {

@@ -29,6 +29,7 @@ mod layers;
 mod light_tree;
 mod lights;
 mod lobes;
+mod lod;
 mod measured;
 mod microgeometry;
 mod microsurface;

@@ -63,6 +63,7 @@ fn a_tangent_angle_beyond_f32_falls_back_instead_of_nan() {
     let shading = ShapeShading {
         tangent: Tangent::Angle(((1e39f64) as f32).to_radians()),
         frame_map: None,
+        lod: None,
     };
     let mut c = Counters::default();
     let f = shading_frame(&shading, &hit, Vec3::Z, &mut c);

@@ -863,6 +863,7 @@ fn check_frame_with(case: &FrameCase, map: Option<FrameMapRef>) -> Result<(), St
     let shading = ShapeShading {
         tangent: case.tangent,
         frame_map: map.clone(),
+        lod: None,
     };
     let hit = Hit {
         t: 1.0,
