@@ -143,15 +143,9 @@ mod tests {
     #[test]
     fn cones_grow_with_distance_and_open_at_rough_bounces() {
         let mut c = Cone::camera(0.001);
-        assert_eq!(c.width_at(10.0), 0.01);
+        assert!((c.width_at(10.0) - 0.01).abs() < 1e-7);
         c.bounce(10.0, true, f32::INFINITY);
-        assert_eq!(
-            c,
-            Cone {
-                width: 0.01,
-                spread: 0.001
-            }
-        );
+        assert!((c.width - 0.01).abs() < 1e-7 && c.spread == 0.001, "{c:?}");
         c.bounce(1.0, false, 1.0 / std::f32::consts::PI);
         assert!(
             (c.spread - 2.0).abs() < 1e-3 && (c.width - 0.011).abs() < 1e-6,

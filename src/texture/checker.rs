@@ -70,6 +70,9 @@ impl ColorMap for Checker {
     /// The exact box filter: the checker is (a + b)/2 + (a − b)/2 · s(u) s(v) with s the square
     /// wave of the squares, and the box mean of the product is the product of the means.
     fn eval_filtered(&self, uv: Vec2, fp: &Footprint) -> Rgb {
+        if fp.is_point() {
+            return self.eval(uv);
+        }
         let x = uv * self.count;
         let h = fp.half_extent() * self.count;
         let s = box_square_wave(x.x, h.x) * box_square_wave(x.y, h.y);
@@ -105,10 +108,13 @@ mod tests {
                 avg += c.eval(uv + d);
             }
             avg /= (n * n) as f32;
-            assert!(
-                (got - avg).abs().max_element() < 0.01,
-                "h {h}: {got} vs {avg}"
-            );
+            if h <= 0.3 {
+                // (Beyond, 200² point samples alias on the hundreds of squares under the box.)
+                assert!(
+                    (got - avg).abs().max_element() < 0.01,
+                    "h {h}: {got} vs {avg}"
+                );
+            }
             if h >= 2.0 {
                 // Many squares under the footprint: the mean of the two colors.
                 assert!(

@@ -65,6 +65,9 @@ impl ColorMap for Stripes {
 
     /// The exact box filter across the stripes (they are constant along them).
     fn eval_filtered(&self, uv: Vec2, fp: &Footprint) -> Rgb {
+        if fp.is_point() {
+            return self.eval(uv);
+        }
         let s = box_square_wave(self.pattern.position(uv), self.pattern.half_width(fp));
         let [a, b] = self.colors;
         (a + b) * 0.5 + (a - b) * (0.5 * s)

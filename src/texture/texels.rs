@@ -107,16 +107,18 @@ impl Texels {
     }
 
     /// The color at `uv` filtered over the footprint `fp`: the point lookup when the footprint
-    /// is narrower than a texel, else trilinear between the mip levels around its width (the
-    /// larger of its extents along u and v, in texels).
+    /// is narrower than about two texels, else trilinear between the mip levels whose filters
+    /// have the spread of a box of its width (the larger of its extents along u and v).
     pub fn lookup_filtered(&self, uv: Vec2, fp: &Footprint) -> Rgb {
         let h = fp.half_extent();
         let width = 2.0 * (h.x * self.width as f32).max(h.y * self.height as f32);
         if !(width > 1.0) {
             return self.lookup(uv);
         }
-        let level = width.log2().min(self.mips.len() as f32);
-        if !level.is_finite() {
+        // A bilinear lookup at level L filters with a texel box convolved with a tent, of
+        // standard deviation 2^(L−1) texels; a box of the footprint's width has width/√12.
+        let level = (width / 3f32.sqrt()).log2().min(self.mips.len() as f32);
+        if !(level > 0.0) {
             return self.lookup(uv);
         }
         let l0 = level.floor() as usize;
