@@ -5,6 +5,7 @@
 //!
 //! Nothing here knows about clap: `cli/` turns arguments into these types.
 
+pub mod coarse;
 pub mod draft;
 pub mod pipeline;
 pub mod protocol;

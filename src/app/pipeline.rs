@@ -37,6 +37,12 @@ pub struct Request {
     /// Values for the scene's own parameters (`lustre.params`).
     #[serde(default)]
     pub params: Vec<crate::script::scene_params::Given>,
+    /// A watch's first look: Lua maps whose full bake would take longer than this many seconds
+    /// are baked coarsely first, and the coarse scene renders its preview and first pass while
+    /// the full load runs; then the full scene renders from the start ([`super::coarse`]).
+    /// `lustre render` and `batch` never do this (`None`).
+    #[serde(default)]
+    pub coarse_first: Option<f64>,
 }
 
 impl Request {
@@ -51,6 +57,7 @@ impl Request {
             progressive: false,
             progress_bar: false,
             params: Vec::new(),
+            coarse_first: None,
         }
     }
 
@@ -148,6 +155,17 @@ pub fn render(
     req: &Request,
     sink: &mut dyn Sink,
     cancel: &AtomicBool,
+) -> Result<Option<Rendered>> {
+    render_upto(loaded, req, sink, cancel, u32::MAX)
+}
+
+/// [`render`], stopping (with `None`) after progressive pass `upto`.
+fn render_upto(
+    loaded: &Loaded,
+    req: &Request,
+    sink: &mut dyn Sink,
+    cancel: &AtomicBool,
+    upto: u32,
 ) -> Result<Option<Rendered>> {
     let spp = req.spp.unwrap_or(loaded.film.spp).max(1);
     let opts = RenderOptions {
@@ -248,6 +266,9 @@ pub fn render(
             total_spp: spp,
             seconds: t0.elapsed().as_secs_f64(),
         })?;
+        if pass >= upto {
+            return Ok(None);
+        }
     }
     Ok(Some(rendered(avg, stats)))
 }
@@ -259,11 +280,35 @@ pub fn run(
     sink: &mut dyn Sink,
     cancel: &AtomicBool,
 ) -> Result<Option<(LoadInfo, Rendered)>> {
+    if req.coarse_first.is_some() {
+        return super::coarse::run(session, req, sink, cancel);
+    }
     let (loaded, info) = load(session, req, sink)?;
+    finish(&loaded, info, req, sink, cancel)
+}
+
+/// Renders a loaded request to its end; `None` if cancelled.
+pub(super) fn finish(
+    loaded: &Loaded,
+    info: LoadInfo,
+    req: &Request,
+    sink: &mut dyn Sink,
+    cancel: &AtomicBool,
+) -> Result<Option<(LoadInfo, Rendered)>> {
     if cancel.load(Ordering::Relaxed) {
         return Ok(None);
     }
-    Ok(render(&loaded, req, sink, cancel)?.map(|r| (info, r)))
+    Ok(render(loaded, req, sink, cancel)?.map(|r| (info, r)))
+}
+
+/// [`render`] up to the first progressive pass (the preview and pass 1).
+pub(super) fn render_first(
+    loaded: &Loaded,
+    req: &Request,
+    sink: &mut dyn Sink,
+    cancel: &AtomicBool,
+) -> Result<()> {
+    render_upto(loaded, req, sink, cancel, 1).map(|_| ())
 }
 
 /// Writes an image atomically (PNG or EXR by extension).

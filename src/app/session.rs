@@ -8,7 +8,7 @@
 //! session's process), so callers never see the process totals.
 
 use crate::load::reuse::Reuse;
-use crate::load::{LoadOptions, Loaded};
+use crate::load::{BakeMode, LoadOptions, Loaded};
 use anyhow::Result;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -77,6 +77,9 @@ pub struct LoadInfo {
     /// Its ranged numbers and colours, for the preview's sliders.
     #[serde(default)]
     pub sliders: Vec<crate::load::sliders::Slider>,
+    /// The maps this load baked coarsely (a watch's first look; none in a full load).
+    #[serde(default)]
+    pub coarse: Vec<crate::params::lua_fn::CoarseBake>,
 }
 
 impl LoadInfo {
@@ -122,8 +125,18 @@ impl Session {
     /// Loads `scene`, reusing what earlier loads of this session built; returns the scene and
     /// what this load did.
     pub fn load(&self, scene: &Path, opts: &LoadOptions) -> Result<(Loaded, LoadInfo)> {
+        self.load_mode(scene, opts, &BakeMode::default())
+    }
+
+    /// [`Session::load`], baking as `mode` says (a watch's coarse first look).
+    pub fn load_mode(
+        &self,
+        scene: &Path,
+        opts: &LoadOptions,
+        mode: &BakeMode,
+    ) -> Result<(Loaded, LoadInfo)> {
         let t0 = Instant::now();
-        let loaded = crate::load::load_with(scene, opts, &self.reuse)?;
+        let loaded = crate::load::load_mode(scene, opts, &self.reuse, mode)?;
         let c = loaded.tables;
         let info = LoadInfo {
             seconds: t0.elapsed().as_secs_f64(),
@@ -155,6 +168,7 @@ impl Session {
                 .collect(),
             sliders: loaded.sliders.clone(),
             tiles: loaded.tiles.clone(),
+            coarse: loaded.coarse.clone(),
         };
         Ok((loaded, info))
     }

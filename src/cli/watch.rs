@@ -29,6 +29,11 @@ pub struct WatchArgs {
     /// Quiet period after a change before reloading, in milliseconds (editors write in bursts).
     #[arg(long, default_value_t = 20)]
     debounce_ms: u64,
+    /// Bake a Lua map of more than 256² texels coarsely first (1/8 per axis, at least 128²) when
+    /// its full bake would take longer than this many seconds; the full bake, run at once in
+    /// the background, replaces it (`inf`: never).
+    #[arg(long, value_name = "SECONDS", default_value_t = crate::params::lua_fn::COARSE_WORTH)]
+    coarse_after: f64,
 }
 
 /// Runs `lustre watch` (until interrupted).
@@ -36,6 +41,12 @@ pub fn run(a: WatchArgs) -> Result<()> {
     let mut overrides = a.scene.set.clone();
     overrides.extend(a.film.overrides());
     let params = a.scene.params()?;
+    if a.coarse_after.is_nan() || a.coarse_after < 0.0 {
+        anyhow::bail!(
+            "--coarse-after: expected seconds >= 0 (or inf), got {}",
+            a.coarse_after
+        );
+    }
     crate::watch::run(crate::watch::Options {
         scene: a.scene.scene,
         overrides,
@@ -46,5 +57,6 @@ pub fn run(a: WatchArgs) -> Result<()> {
         tev: a.tev,
         debounce: Duration::from_millis(a.debounce_ms),
         params,
+        coarse_after: a.coarse_after,
     })
 }

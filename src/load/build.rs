@@ -91,6 +91,7 @@ pub(super) fn build(
         tiles: vec![],
         scene_params: vec![],
         sliders: vec![],
+        coarse: vec![],
         scene,
         camera,
         integrator,

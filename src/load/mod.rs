@@ -130,6 +130,8 @@ pub struct Loaded {
     pub scene_params: Vec<crate::script::scene_params::Declared>,
     /// Its ranged numbers and colours, for the preview's sliders ([`sliders`]).
     pub sliders: Vec<sliders::Slider>,
+    /// The maps baked coarsely ([`load_mode`]; none in a full load).
+    pub coarse: Vec<crate::params::lua_fn::CoarseBake>,
 }
 
 /// How to load a scene.
@@ -158,9 +160,33 @@ pub fn load(path: &Path, opts: &LoadOptions) -> Result<Loaded> {
     load_with(path, opts, &Reuse::new())
 }
 
+/// How a watch loads: coarse bakes first, and a flag that stops bakes.
+#[derive(Clone, Debug, Default)]
+pub struct BakeMode {
+    /// Bake big Lua maps at a coarse resolution when their full bake would take longer than
+    /// this many seconds ([`LuaContext::bake_grid`]).
+    ///
+    /// [`LuaContext::bake_grid`]: crate::params::lua_fn::LuaContext::bake_grid
+    pub coarse: Option<f64>,
+    /// When set, bakes stop between rows and the load fails.
+    pub cancel: Option<Arc<std::sync::atomic::AtomicBool>>,
+}
+
 /// Runs, validates and builds the scene at `path`, reusing the parts that an earlier load with
 /// the same `reuse` built and that did not change (see [`reuse`]).
 pub fn load_with(path: &Path, opts: &LoadOptions, reuse: &Reuse) -> Result<Loaded> {
+    load_mode(path, opts, reuse, &BakeMode::default())
+}
+
+/// [`load_with`], baking as `mode` says: with `mode.coarse`, the result's
+/// [`Loaded::coarse`] lists the maps baked coarsely (a first look to be replaced by a load
+/// without it).
+pub fn load_mode(
+    path: &Path,
+    opts: &LoadOptions,
+    reuse: &Reuse,
+    mode: &BakeMode,
+) -> Result<Loaded> {
     let t0 = Instant::now();
     let file = path.display().to_string();
     if !path.is_file() {
@@ -210,11 +236,10 @@ pub fn load_with(path: &Path, opts: &LoadOptions, reuse: &Reuse) -> Result<Loade
     let shared = reuse.shared().clone();
     let tables = shared.resource::<TableCache>();
     let tables0 = tables.stats();
-    let lua = Arc::new(crate::params::lua_fn::LuaContext::new(
-        sandbox.clone(),
-        origin,
-        shared.clone(),
-    ));
+    let lua = Arc::new(
+        crate::params::lua_fn::LuaContext::new(sandbox.clone(), origin, shared.clone())
+            .with_mode(mode.coarse, mode.cancel.clone()),
+    );
     micro::install(&lua);
     let mut top = Params::new(&file, "", root)
         .declare(SCENE.params)
@@ -229,7 +254,10 @@ pub fn load_with(path: &Path, opts: &LoadOptions, reuse: &Reuse) -> Result<Loade
     };
     let built = build::build(&mut top, &mut dependencies, &mut shading)?;
     top.finish()?;
-    reuse.commit();
+    let coarse = lua.coarse_bakes();
+    if coarse.is_empty() {
+        reuse.commit();
+    }
     let lua_bakes = lua.stats();
     for f in lua.files() {
         if !dependencies.contains(&f) {
@@ -257,6 +285,7 @@ pub fn load_with(path: &Path, opts: &LoadOptions, reuse: &Reuse) -> Result<Loade
         exact: shared.exact,
         scene_params,
         sliders,
+        coarse,
         ..built
     })
 }

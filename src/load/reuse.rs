@@ -6,6 +6,8 @@
 //! read while it was built (an image, an OBJ): a file counts as unchanged when its size and
 //! modification time match, or else when its contents still hash the same. Parts used by the
 //! last two successful loads are kept, so undoing an edit finds the part from before it.
+//! A part built over a coarse bake (`lustre watch`'s first look at a big Lua map) is never
+//! kept, and a load that baked coarsely does not count as a load here.
 
 use super::digest::{self, Digest};
 use crate::params::lua_fn::LuaContext;
@@ -191,8 +193,12 @@ impl Reuse {
             }
         }
         let before = lua.map(|l| l.reads()).unwrap_or(0);
+        let coarse0 = lua.map(|l| l.coarse_count()).unwrap_or(0);
         let t0 = Instant::now();
         let value = build()?;
+        // A part built over a coarse bake (a watch's first look) is not the part the scene
+        // asks for: it is never kept, so the full load after it builds the real one.
+        let key = key.filter(|_| lua.map(|l| l.coarse_count()).unwrap_or(0) == coarse0);
         report.rebuilt.push(Part {
             kind,
             path: path.to_string(),

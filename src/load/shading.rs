@@ -174,7 +174,7 @@ impl ShadingContext<'_> {
 
     fn bake_lua(&mut self, p: &Params, field: &LuaField, res: usize) -> Result<FrameMapRef> {
         let path = &field.key_path;
-        let texels = field.bake(&self.lua, res, |sb, f, uv| {
+        let (res, texels) = field.bake_grid(&self.lua, res, |sb, f, uv| {
             lua::call(sb, f, uv, Vec3::ZERO, false)?.ok_or_else(|| {
                 anyhow!(
                     "{}: {path}: at (u, v) = ({}, {}): a frame map must return a tangent and a normal",

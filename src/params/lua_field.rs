@@ -83,19 +83,33 @@ impl LuaField {
         eval: impl Fn(&Sandbox, &Function, Vec2) -> Result<T> + Sync,
     ) -> Result<Vec<T>> {
         ctx.bake(&self.function, &self.key_path, res, eval)
-            .map_err(|e| {
-                // Errors of the function itself (`scene.lua:8: …`) do not say which field they
-                // came from; those the caller worded already do.
-                if e.to_string().contains(&self.key_path) {
-                    e
-                } else {
-                    let scene = ctx.origin.scene.display();
-                    e.context(format!(
-                        "{scene}: {}: baking the Lua function",
-                        self.key_path
-                    ))
-                }
-            })
+            .map_err(|e| self.context(ctx, e))
+    }
+
+    /// Like [`LuaField::bake`], at the resolution the context chooses
+    /// ([`LuaContext::bake_grid`]: a coarse one first in a watch): the resolution and texels.
+    pub fn bake_grid<T: Send>(
+        &self,
+        ctx: &LuaContext,
+        res: usize,
+        eval: impl Fn(&Sandbox, &Function, Vec2) -> Result<T> + Sync,
+    ) -> Result<(usize, Vec<T>)> {
+        ctx.bake_grid(&self.function, &self.key_path, res, eval)
+            .map_err(|e| self.context(ctx, e))
+    }
+
+    fn context(&self, ctx: &LuaContext, e: anyhow::Error) -> anyhow::Error {
+        // Errors of the function itself (`scene.lua:8: …`) do not say which field they came
+        // from; those the caller worded already do.
+        if e.to_string().contains(&self.key_path) {
+            e
+        } else {
+            let scene = ctx.origin.scene.display();
+            e.context(format!(
+                "{scene}: {}: baking the Lua function",
+                self.key_path
+            ))
+        }
     }
 
     /// A handle that finds the function again in each worker thread's VM (exact evaluation).

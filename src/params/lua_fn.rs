@@ -156,6 +156,37 @@ pub struct LuaContext {
     pub shared: Shared,
     stats: Mutex<BakeStats>,
     files: Mutex<Vec<PathBuf>>,
+    /// Bake big maps coarsely first when their full bake would take longer than this many
+    /// seconds ([`LuaContext::bake_grid`]); `lustre watch` only.
+    coarse: Option<f64>,
+    /// Set when the load is no longer wanted: bakes stop between rows.
+    cancel: Option<Arc<std::sync::atomic::AtomicBool>>,
+    coarse_bakes: Mutex<Vec<CoarseBake>>,
+}
+
+/// A map baked at a lower resolution than the scene asks for (a watch's first look).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct CoarseBake {
+    /// Key path of the function (`materials.paint.reflectance.fn`).
+    pub path: String,
+    /// Texels per side the scene asks for.
+    pub resolution: usize,
+    /// Texels per side of the coarse bake.
+    pub coarse: usize,
+    /// Seconds the coarse bake took.
+    pub seconds: f64,
+}
+
+/// Bakes of more than this many texels per side may be baked coarsely first.
+pub const COARSE_ABOVE: usize = 256;
+
+/// `lustre watch` keeps a coarse bake (instead of baking in full at once) when the full bake is
+/// estimated to take longer than this, in seconds (`--coarse-after`).
+pub const COARSE_WORTH: f64 = 0.15;
+
+/// The coarse resolution of a `res`² bake: 1/8 per axis, at least 128.
+pub fn coarse_resolution(res: usize) -> usize {
+    (res / 8).max(128).min(res)
 }
 
 /// Time and Lua calls spent baking maps at load.
@@ -176,7 +207,79 @@ impl LuaContext {
             shared,
             stats: Mutex::new(BakeStats::default()),
             files: Mutex::new(Vec::new()),
+            coarse: None,
+            cancel: None,
+            coarse_bakes: Mutex::new(Vec::new()),
         }
+    }
+
+    /// The context baking big maps coarsely first when their full bake would take longer than
+    /// `coarse` seconds ([`LuaContext::bake_grid`]), and stopping its bakes when `cancel` is set.
+    pub fn with_mode(
+        mut self,
+        coarse: Option<f64>,
+        cancel: Option<Arc<std::sync::atomic::AtomicBool>>,
+    ) -> LuaContext {
+        self.coarse = coarse;
+        self.cancel = cancel;
+        self
+    }
+
+    /// The maps this context baked coarsely so far.
+    pub fn coarse_bakes(&self) -> Vec<CoarseBake> {
+        self.coarse_bakes
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .clone()
+    }
+
+    /// Number of coarse bakes so far (a mark: a part built across a coarse bake is coarse).
+    pub fn coarse_count(&self) -> usize {
+        self.coarse_bakes
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .len()
+    }
+
+    /// Like [`LuaContext::bake`], on a grid of its own choosing: the asked `res`, or — in a
+    /// coarse context, for a map of more than [`COARSE_ABOVE`] texels a side whose full bake
+    /// would take longer than the context's limit (estimated from the coarse one) — the
+    /// [`coarse_resolution`], recorded in [`LuaContext::coarse_bakes`]. Returns the resolution
+    /// and the texels.
+    pub fn bake_grid<T: Send>(
+        &self,
+        f: &Function,
+        key_path: &str,
+        res: usize,
+        eval: impl Fn(&Sandbox, &Function, Vec2) -> anyhow::Result<T> + Sync,
+    ) -> anyhow::Result<(usize, Vec<T>)> {
+        let Some(worth) = self.coarse.filter(|_| res > COARSE_ABOVE) else {
+            return Ok((res, self.bake(f, key_path, res, eval)?));
+        };
+        let c = coarse_resolution(res);
+        let t0 = Instant::now();
+        let texels = self.bake(f, key_path, c, &eval)?;
+        let seconds = t0.elapsed().as_secs_f64();
+        let full = seconds * (res * res) as f64 / (c * c) as f64;
+        if full <= worth {
+            return Ok((res, self.bake(f, key_path, res, eval)?));
+        }
+        self.coarse_bakes
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .push(CoarseBake {
+                path: key_path.to_string(),
+                resolution: res,
+                coarse: c,
+                seconds,
+            });
+        Ok((c, texels))
+    }
+
+    fn cancelled(&self) -> bool {
+        self.cancel
+            .as_ref()
+            .is_some_and(|c| c.load(Ordering::Relaxed))
     }
 
     /// The origin of the function at `key_path`.
@@ -270,7 +373,7 @@ impl LuaContext {
         let rows: Vec<Option<Vec<T>>> = (0..res)
             .into_par_iter()
             .map(|y| {
-                if first_failed.load(Ordering::Relaxed) != usize::MAX {
+                if first_failed.load(Ordering::Relaxed) != usize::MAX || self.cancelled() {
                     return None;
                 }
                 let row = workers
@@ -289,6 +392,9 @@ impl LuaContext {
                 row
             })
             .collect();
+        if self.cancelled() {
+            return Err(anyhow::anyhow!("{what}: cancelled (a newer change came)"));
+        }
         let failed = first_failed.into_inner();
         if failed != usize::MAX {
             on_scene_vm(&|| {

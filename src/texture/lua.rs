@@ -117,7 +117,8 @@ pub fn build(
             }))
         }
         Evaluation::Bake(res) => {
-            let data = field.bake(ctx, res, value_at)?;
+            // A watch may bake a big map coarsely first (its full bake replaces it).
+            let (res, data) = field.bake_grid(ctx, res, value_at)?;
             Ok(Arc::new(super::image::ImageTexture::new(
                 Texels::new(res, res, data),
                 Vec2::ONE,

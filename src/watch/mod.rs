@@ -74,6 +74,9 @@ pub struct Options {
     pub debounce: Duration,
     /// Values for the scene's own parameters (`--param`).
     pub params: Vec<crate::script::scene_params::Given>,
+    /// Bake a big Lua map coarsely first when its full bake would take longer than this many
+    /// seconds (`--coarse-after`; infinite: never).
+    pub coarse_after: f64,
 }
 
 /// Prints one progress line and flushes (stdout may be a pipe; a closed one ends the watch).
@@ -122,6 +125,12 @@ struct Supervisor {
     file_changed: bool,
     /// The request whose first pass is still to come, and when its change was seen.
     awaiting: Option<(u64, Instant)>,
+    /// The newest request and when its change was seen.
+    change_at: Option<(u64, Instant)>,
+    /// The request whose coarse bake is showing (its full load is under way).
+    coarse_for: Option<u64>,
+    /// The request whose full scene replaced its coarse one and has no pass yet.
+    full_awaiting: Option<(u64, Instant)>,
 }
 
 /// `[14:03:07.251] text`.
@@ -222,6 +231,8 @@ impl Supervisor {
             .take()
             .unwrap_or_else(|| (Instant::now(), "start".to_string()));
         self.awaiting = Some((self.latest, at));
+        self.change_at = Some((self.latest, at));
+        self.coarse_for = None;
         let reloading = format!("reloading: {what}");
         if let Some(live) = &self.live {
             let r = reloading.clone();
@@ -254,6 +265,7 @@ impl Supervisor {
             progressive: true,
             progress_bar: false,
             params,
+            coarse_first: Some(self.opts.coarse_after),
         };
         self.open.push_back(id);
         // A worker that is gone reports its death, which resends the newest request.
@@ -287,9 +299,67 @@ impl Supervisor {
         self.open.retain(|&i| i != id);
     }
 
+    /// A load of the newest request baked big maps coarsely: says which; its full load runs.
+    fn coarse(&mut self, id: u64, bakes: &[crate::params::lua_fn::CoarseBake]) -> Result<()> {
+        self.coarse_for = Some(id);
+        let maps: Vec<String> = bakes
+            .iter()
+            .map(|b| format!("{} {}² (of {}²)", b.path, b.coarse, b.resolution))
+            .collect();
+        let page = format!(
+            "coarse bake {} showing; full bake running…",
+            maps.join(", ")
+        );
+        if let Some(live) = &self.live {
+            serve::update(live, |p| p.bake = Some(page));
+        }
+        let ms: f64 = bakes.iter().map(|b| b.seconds * 1e3).sum();
+        self.tell(&format!(
+            "coarse bake: {} in {ms:.0} ms, for the first passes; the full bake runs and replaces it",
+            maps.join(", ")
+        ))
+    }
+
+    /// The full load of a request whose coarse scene is showing: it replaces that scene and
+    /// renders from the start.
+    fn replaced(&mut self, id: u64, info: &crate::app::session::LoadInfo) -> Result<()> {
+        self.coarse_for = None;
+        self.full_awaiting = self.change_at.filter(|c| c.0 == id);
+        let text = format!(
+            "full bake in: loaded in {:.0} ms; {}; rendering from the start",
+            info.seconds * 1e3,
+            info.rebuild_line
+        );
+        if let Some(live) = &self.live {
+            let (r, ms, sliders) = (
+                info.rebuild.clone(),
+                info.seconds * 1e3,
+                info.sliders.clone(),
+            );
+            serve::update(live, |p| {
+                p.reload = Some(r);
+                p.reload_ms = ms;
+                p.sliders = sliders;
+                p.bake = None;
+                p.done = false;
+                p.noise = None;
+                p.eta_seconds = None;
+                p.phase = Some((
+                    "full bake in, rendering from the start".into(),
+                    Instant::now(),
+                ));
+            });
+        }
+        say(&info.line())?;
+        self.tell(&text)
+    }
+
     fn message(&mut self, msg: FromWorker, image: Option<crate::film::Image>) -> Result<()> {
         let current = msg.id() == self.latest;
         match msg {
+            FromWorker::Loaded { id, info } if current && self.coarse_for == Some(id) => {
+                self.replaced(id, &info)?;
+            }
             FromWorker::Loaded { info, .. } => {
                 self.deps = info.dependencies.iter().map(|d| canonical(d)).collect();
                 self.deps.insert(canonical(&self.opts.scene));
@@ -318,6 +388,13 @@ impl Supervisor {
                     });
                 }
                 say(&info.rebuild_line)?;
+                if current && !info.coarse.is_empty() {
+                    self.coarse(self.latest, &info.coarse)?;
+                } else if current {
+                    if let Some(live) = &self.live {
+                        serve::update(live, |p| p.bake = None);
+                    }
+                }
                 self.out = Some(output_path(
                     self.opts.output.as_deref(),
                     info.film.output.as_deref(),
@@ -339,6 +416,11 @@ impl Supervisor {
                 // pass arriving here): the edit-to-first-pass time.
                 let since = self.awaiting.take_if(|a| a.0 == self.latest).map(|a| a.1);
                 let mut first_ms = since.map(|at| at.elapsed().as_secs_f64() * 1e3);
+                let full_since = self
+                    .full_awaiting
+                    .take_if(|a| a.0 == self.latest)
+                    .map(|a| a.1);
+                let coarse = self.coarse_for == Some(self.latest);
                 let img = Arc::new(img);
                 if let Some(live) = &self.live {
                     let id = self.latest;
@@ -359,6 +441,7 @@ impl Supervisor {
                         .and_then(|l| serve::noise(&l.4, l.2, &linear, spp));
                     self.last_pass = Some((id, pass, spp, seconds, linear.clone()));
                     first_ms = since.map(|at| at.elapsed().as_secs_f64() * 1e3);
+                    let full_ms = full_since.map(|at| at.elapsed().as_secs_f64() * 1e3);
                     {
                         serve::update(live, |p| {
                             p.image = Some(linear);
@@ -373,6 +456,14 @@ impl Supervisor {
                             p.error = None;
                             if first_ms.is_some() {
                                 p.first_pass_ms = first_ms;
+                                let what = if coarse {
+                                    "rendering the coarse bake; full bake running"
+                                } else {
+                                    "rendering"
+                                };
+                                p.phase = Some((what.into(), Instant::now()));
+                            }
+                            if full_ms.is_some() {
                                 p.phase = Some(("rendering".into(), Instant::now()));
                             }
                         });
@@ -388,6 +479,12 @@ impl Supervisor {
                 }
                 if let Some(ms) = first_ms {
                     self.tell(&format!("first pass {ms:.0} ms after the change"))?;
+                }
+                if let Some(at) = full_since {
+                    let ms = at.elapsed().as_secs_f64() * 1e3;
+                    self.tell(&format!(
+                        "full bake on the page {ms:.0} ms after the change"
+                    ))?;
                 }
                 if pass == 0 {
                     say(&format!("preview in {:.0} ms", seconds * 1e3))?;
@@ -514,6 +611,9 @@ pub fn run(opts: Options) -> Result<()> {
         seen: None,
         file_changed: false,
         awaiting: None,
+        change_at: None,
+        coarse_for: None,
+        full_awaiting: None,
     };
     let result = follow(&mut sup, &mut watcher, &rx, debounce);
     // Tell the page why it will hear no more (it also sees the connection close).

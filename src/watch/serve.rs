@@ -21,7 +21,9 @@
 //!   `sliders` (the scene's ranged values, [`crate::load::sliders`]), `slides` (the values the
 //!   page set, with their `--set`/`--param` flags), `notice`, `log` (timestamped events:
 //!   changes seen, reloads, first passes), `phase` (what is under way and for how long),
-//!   `first_pass_ms` (from the change to the first pass of the latest reload) and `stopped`.
+//!   `first_pass_ms` (from the change to the first pass of the latest reload), `stopped`, and
+//!   `bake` (while the image comes from a coarse bake of a big Lua map: which, and that the full
+//!   bake is running; null otherwise).
 //! - `/events`: the same status as server-sent events, one `data:` line per change, so the page
 //!   is told instead of asking (it falls back to polling `/status` when events fail).
 //! - `POST /set` (JSON `{path, value}`, `value` a number or three): moves a slider — the value
@@ -97,6 +99,8 @@ pub struct Preview {
     pub first_pass_ms: Option<f64>,
     /// Why the watch stopped, once it did.
     pub stopped: Option<String>,
+    /// While a coarse bake is showing: which (`coarse bake 128² of …; full bake running…`).
+    pub bake: Option<String>,
 }
 
 /// The preview state and a signal for its changes.
@@ -203,6 +207,7 @@ impl Preview {
             "reload": self.reload, "reload_ms": self.reload_ms,
             "sliders": self.sliders, "slides": slides, "notice": self.notice, "log": log,
             "phase": phase, "first_pass_ms": self.first_pass_ms, "stopped": self.stopped,
+            "bake": self.bake,
         })
     }
 }

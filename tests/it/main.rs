@@ -37,6 +37,7 @@ mod microsurface_grooves;
 mod phong_aniso;
 mod plugins;
 mod preview;
+mod preview_coarse;
 mod preview_sliders;
 mod readme;
 mod render;
