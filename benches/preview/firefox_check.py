@@ -8,9 +8,13 @@ opens the page in headless Firefox and checks, reading the page's #readout:
   the canvas colour follows;
 - a parameter slider moved with the keyboard re-renders (the watch prints `slider: --set …`
   and rebuilds that material alone), and the page shows the flag to copy;
+- every Tab stop has an accessible name (the page's own `a11yCheck`);
 - the watch ends: the page says it stopped.
 
     python3 benches/preview/firefox_check.py   (after cargo build --release)
+
+`LUSTRE` names the lustre binary (default target/release/lustre), `FIREFOX` the browser
+(default firefox-esr). `cargo test --release --test it firefox -- --ignored` runs this.
 
 Prints one line per check and exits 1 if one failed. Python's standard library only (the
 WebSocket client is the few lines below)."""
@@ -93,7 +97,8 @@ def main():
     d = tempfile.mkdtemp()
     with open(os.path.join(d, "scene.lua"), "w") as f:
         f.write(SCENE)
-    watch = subprocess.Popen(["target/release/lustre", "watch", os.path.join(d, "scene.lua"), "-o",
+    exe = os.environ.get("LUSTRE", "target/release/lustre")
+    watch = subprocess.Popen([exe, "watch", os.path.join(d, "scene.lua"), "-o",
                               os.path.join(d, "out.exr"), "--serve", "0"],
                              stdout=subprocess.PIPE, text=True)
     lines = []
@@ -112,7 +117,7 @@ def main():
     profile = os.path.join(d, "profile")
     os.mkdir(profile)
     port = 9300 + os.getpid() % 500
-    ff = subprocess.Popen(["firefox-esr", "--headless", "--no-remote", "--profile", profile,
+    ff = subprocess.Popen([os.environ.get("FIREFOX", "firefox-esr"), "--headless", "--no-remote", "--profile", profile,
                            "--remote-debugging-port", str(port), "--window-size", "1200,1000"],
                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     failed = 0
@@ -188,6 +193,12 @@ def main():
         check("only that material is rebuilt", rebuilt.startswith("rebuilt: material materials.steel ") and "paint" not in rebuilt, rebuilt.strip())
         tip = js("document.querySelector('[data-path=\"materials.steel.alpha_u\"] label').title")
         check("the declared meaning is the tooltip", "roughness" in (tip or ""), tip)
+        unnamed = js("a11yCheck(); readout.dataset.unnamed")
+        stops = (js("readout.dataset.tabStops") or "").split()
+        check("every Tab stop has a name", unnamed == "", f"unnamed: {unnamed!r}")
+        need = ["exp-down", "exposure", "exp-up", "mode", "clip", "fit", "one", "compare", "split",
+                "png", "view", "copy", "reset"]
+        check("every control is a Tab stop", all(c in stops for c in need), " ".join(stops))
         watch.terminate()
         watch.wait()
         stopped = until("document.getElementById('stopped').textContent", 15)

@@ -538,6 +538,27 @@ pub fn build(p: &mut Params) -> Result<BrdfRef> {
         .lua()
         .map(|l| l.shared.resource::<cache::TableCache>())
         .unwrap_or_default();
+    // A watch's first look at a table not cached yet: one realization, when all of them would
+    // take too long (the full load after it tabulates them all).
+    if let Some(lua) = p.lua().filter(|_| realizations > 1 && !cache.has(&key)) {
+        if let Some(limit) = lua.coarse_limit() {
+            let t0 = std::time::Instant::now();
+            let one = tabulate(std::slice::from_ref(&ms.heights), &settings);
+            let seconds = t0.elapsed().as_secs_f64();
+            if seconds * realizations as f64 > limit {
+                lua.note_coarse(crate::params::lua_fn::CoarseBake {
+                    path: p.key_path("microsurface"),
+                    resolution: realizations as usize,
+                    coarse: 1,
+                    seconds,
+                    table: true,
+                });
+                return Ok(Arc::new(
+                    TableBrdf::new(Arc::new(one)).with_diffuse(diffuse),
+                ));
+            }
+        }
+    }
     let table = cache.get_or_try_build(&key, || -> Result<Table> {
         let mut surfaces = vec![ms.heights.clone()];
         for r in 1..realizations {

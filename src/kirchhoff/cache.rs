@@ -296,6 +296,17 @@ impl TableCache {
         }
     }
 
+    /// Whether the table for `key` is in memory or (as a file) in the disk cache, without
+    /// reading it.
+    pub fn has(&self, key: &str) -> bool {
+        let m = self.memory.lock().unwrap_or_else(|e| e.into_inner());
+        m.iter().any(|(k, _)| k == key)
+            || self
+                .dir
+                .as_ref()
+                .is_some_and(|d| d.join(format!("{key}.ltab")).is_file())
+    }
+
     /// The counters so far.
     pub fn stats(&self) -> TableStats {
         *self.stats.lock().unwrap_or_else(|e| e.into_inner())

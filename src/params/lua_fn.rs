@@ -169,12 +169,30 @@ pub struct LuaContext {
 pub struct CoarseBake {
     /// Key path of the function (`materials.paint.reflectance.fn`).
     pub path: String,
-    /// Texels per side the scene asks for.
+    /// Texels per side the scene asks for (of a table: realizations).
     pub resolution: usize,
-    /// Texels per side of the coarse bake.
+    /// Texels per side of the coarse bake (of a table: realizations).
     pub coarse: usize,
     /// Seconds the coarse bake took.
     pub seconds: f64,
+    /// A Kirchhoff table of fewer realizations of a random surface, not a map.
+    #[serde(default)]
+    pub table: bool,
+}
+
+impl CoarseBake {
+    /// For people: `materials.paint.reflectance.fn 128² (of 1024²)`, or
+    /// `materials.steel.microsurface: a table of 1 realization (of 8)`.
+    pub fn describe(&self) -> String {
+        if self.table {
+            format!(
+                "{}: a table of {} realization (of {})",
+                self.path, self.coarse, self.resolution
+            )
+        } else {
+            format!("{} {}² (of {}²)", self.path, self.coarse, self.resolution)
+        }
+    }
 }
 
 /// Bakes of more than this many texels per side may be baked coarsely first.
@@ -225,6 +243,21 @@ impl LuaContext {
         self
     }
 
+    /// The limit of a coarse context: parts whose full build would take longer than this many
+    /// seconds are built coarsely first (`None`: build everything in full).
+    pub fn coarse_limit(&self) -> Option<f64> {
+        self.coarse
+    }
+
+    /// Records a part built coarsely (a Kirchhoff table of fewer realizations): the load is a
+    /// first look, and no part built over it is kept.
+    pub fn note_coarse(&self, bake: CoarseBake) {
+        self.coarse_bakes
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .push(bake);
+    }
+
     /// The maps this context baked coarsely so far.
     pub fn coarse_bakes(&self) -> Vec<CoarseBake> {
         self.coarse_bakes
@@ -264,15 +297,13 @@ impl LuaContext {
         if full <= worth {
             return Ok((res, self.bake(f, key_path, res, eval)?));
         }
-        self.coarse_bakes
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .push(CoarseBake {
-                path: key_path.to_string(),
-                resolution: res,
-                coarse: c,
-                seconds,
-            });
+        self.note_coarse(CoarseBake {
+            path: key_path.to_string(),
+            resolution: res,
+            coarse: c,
+            seconds,
+            table: false,
+        });
         Ok((c, texels))
     }
 

@@ -302,10 +302,7 @@ impl Supervisor {
     /// A load of the newest request baked big maps coarsely: says which; its full load runs.
     fn coarse(&mut self, id: u64, bakes: &[crate::params::lua_fn::CoarseBake]) -> Result<()> {
         self.coarse_for = Some(id);
-        let maps: Vec<String> = bakes
-            .iter()
-            .map(|b| format!("{} {}² (of {}²)", b.path, b.coarse, b.resolution))
-            .collect();
+        let maps: Vec<String> = bakes.iter().map(|b| b.describe()).collect();
         let page = format!(
             "coarse bake {} showing; full bake running…",
             maps.join(", ")

@@ -311,3 +311,34 @@ fn browser_before_after_holds_the_previous_image_after_an_edit() {
         text(&dom, "error")
     );
 }
+
+#[test]
+#[ignore = "needs Firefox (apt-get install firefox-esr) and python3; not required in CI (the Chromium tests are)"]
+fn firefox_runs_the_preview_page() {
+    // benches/preview/firefox_check.py drives headless Firefox over WebDriver BiDi (Debian has
+    // no geckodriver): push, probe, keyboard exposure, a parameter slider by keyboard, named
+    // Tab stops, the stop message.
+    let Some(firefox) = ["/usr/bin/firefox-esr", "/usr/bin/firefox"]
+        .into_iter()
+        .find(|p| Path::new(p).exists())
+    else {
+        eprintln!("skipped: no /usr/bin/firefox-esr or /usr/bin/firefox");
+        return;
+    };
+    let script = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/benches/preview/firefox_check.py"
+    );
+    let out = std::process::Command::new("python3")
+        .arg(script)
+        .env("LUSTRE", env!("CARGO_BIN_EXE_lustre"))
+        .env("FIREFOX", firefox)
+        .output()
+        .expect("python3");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success() && !text.contains("FAIL"),
+        "{text}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

@@ -481,3 +481,43 @@ fn browser_sliders_render_as_set_and_param_and_show_the_flag() {
     );
     assert_same_image(&pout, &d.join("param.exr"));
 }
+
+#[test]
+#[ignore = "needs Chromium (apt-get install chromium; .ci/run installs it, then runs this with --ignored)"]
+fn browser_every_control_is_a_named_tab_stop() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    chromium_or_fail(d);
+    let scene = write(d, "scene.lua", &SCENE.replace("ALPHA", "0.05"));
+    let (mut w, addr) = serve(&scene, &d.join("out.exr"), &[]);
+    w.wait_for("done: 4 spp", 20);
+    let dom = browser_dom(&format!("http://{addr}/?a11y=1"), &d.join("p1")).unwrap();
+    let stops = attr(&dom, "readout", "data-tab-stops").unwrap_or_else(|| panic!("{dom}"));
+    let stops: Vec<&str> = stops.split(' ').collect();
+    // Every control of the page, the image and the sliders (a range and a number field per
+    // value) are reached by Tab, in reading order.
+    let controls = [
+        "exp-down", "exposure", "exp-up", "mode", "clip", "fit", "one", "compare", "split", "png",
+        "view", "copy", "reset",
+    ];
+    let at = |id: &str| stops.iter().position(|s| *s == id);
+    let mut last = 0;
+    for c in controls {
+        let i = at(c).unwrap_or_else(|| panic!("{c} is no Tab stop: {stops:?}"));
+        assert!(i >= last, "{c} out of order: {stops:?}");
+        last = i;
+    }
+    assert!(
+        at("sl-materials_steel_alpha_u").is_some(),
+        "the roughness slider: {stops:?}"
+    );
+    assert!(
+        stops.iter().filter(|s| **s == "input").count() >= 2,
+        "{stops:?}"
+    );
+    assert_eq!(
+        attr(&dom, "readout", "data-unnamed").as_deref(),
+        Some(""),
+        "every Tab stop has a name"
+    );
+}
