@@ -16,12 +16,19 @@ target/release/lustre watch "$scene" -o "$(mktemp -d)/out.exr" --serve "$port" "
 pid=$!
 trap 'kill $pid 2>/dev/null; rm -f "$log"' EXIT
 until grep -q "^done:" "$log"; do sleep 0.5; done
-start=$(grep -c "first pass" "$log")
+start=$(grep -c "\] first pass [0-9]* ms after" "$log")
+full0=$(grep -c "full bake on the page" "$log" || true)
 for v in $values; do
   curl -s -X POST -H 'Content-Type: application/json' \
     -d "{\"path\":\"$path\",\"value\":$v}" "localhost:$port/set" >/dev/null
   sleep 2.5
 done
-grep "first pass" "$log" | tail -n +"$((start + 1))" | sed 's/.*first pass \([0-9]*\) ms.*/\1/' |
+grep "\] first pass [0-9]* ms after" "$log" | tail -n +"$((start + 1))" | sed 's/.*first pass \([0-9]*\) ms.*/\1/' |
   sort -n | awk '{a[NR]=$1; printf "%s ms\n", $1} END {print "median " a[int((NR+1)/2)] " ms of " NR}'
-grep "rebuilt:" "$log" | tail -1
+# After a coarse first look (a big Lua map, a Kirchhoff table of one realization): the full one.
+if [ "$(grep -c "full bake on the page" "$log" || true)" -gt "$full0" ]; then
+  echo "full bake on the page:"
+  grep "full bake on the page" "$log" | tail -n +"$((full0 + 1))" | sed 's/.* \([0-9]*\) ms after the change.*/\1/' |
+    sort -n | awk '{a[NR]=$1; printf "%s ms\n", $1} END {print "median " a[int((NR+1)/2)] " ms of " NR}'
+fi
+grep "rebuilt:\|coarse bake:" "$log" | tail -3

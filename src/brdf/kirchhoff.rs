@@ -41,7 +41,7 @@ use super::BrdfRef;
 use crate::kirchhoff::cache::{self, Key};
 use crate::kirchhoff::fresnel::{Fresnel, Unit};
 use crate::kirchhoff::geometric::Facets;
-use crate::kirchhoff::incident::Symmetry;
+use crate::kirchhoff::incident::{IncidentGrid, Symmetry};
 use crate::kirchhoff::lattice::{Series, MAX_SERIES_X};
 use crate::kirchhoff::quadrature;
 use crate::kirchhoff::table::Table;
@@ -538,14 +538,19 @@ pub fn build(p: &mut Params) -> Result<BrdfRef> {
         .lua()
         .map(|l| l.shared.resource::<cache::TableCache>())
         .unwrap_or_default();
-    // A watch's first look at a table not cached yet: one realization, when all of them would
-    // take too long (the full load after it tabulates them all).
+    // A watch's first look at a table not cached yet: one realization on half the incident
+    // nodes per axis, when the full table would take too long (the full load after it
+    // tabulates it; one realization costs about 2/3 of eight, the incident nodes ∝ their count).
     if let Some(lua) = p.lua().filter(|_| realizations > 1 && !cache.has(&key)) {
         if let Some(limit) = lua.coarse_limit() {
             let t0 = std::time::Instant::now();
-            let one = tabulate(std::slice::from_ref(&ms.heights), &settings);
+            let mut coarse = settings.clone();
+            let g = settings.layout.incident;
+            coarse.layout.incident =
+                IncidentGrid::new((g.n_theta / 2).max(2), (g.n_phi / 2).max(4), g.symmetry);
+            let one = tabulate(std::slice::from_ref(&ms.heights), &coarse);
             let seconds = t0.elapsed().as_secs_f64();
-            if seconds * realizations as f64 > limit {
+            if seconds * 3.0 > limit {
                 lua.note_coarse(crate::params::lua_fn::CoarseBake {
                     path: p.key_path("microsurface"),
                     resolution: realizations as usize,

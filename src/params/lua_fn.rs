@@ -175,18 +175,19 @@ pub struct CoarseBake {
     pub coarse: usize,
     /// Seconds the coarse bake took.
     pub seconds: f64,
-    /// A Kirchhoff table of fewer realizations of a random surface, not a map.
+    /// A Kirchhoff table of fewer realizations of a random surface (on half the incident
+    /// nodes per axis), not a map.
     #[serde(default)]
     pub table: bool,
 }
 
 impl CoarseBake {
     /// For people: `materials.paint.reflectance.fn 128² (of 1024²)`, or
-    /// `materials.steel.microsurface: a table of 1 realization (of 8)`.
+    /// `materials.steel.microsurface: a table of 1 realization (of 8) on half the incident nodes`.
     pub fn describe(&self) -> String {
         if self.table {
             format!(
-                "{}: a table of {} realization (of {})",
+                "{}: a table of {} realization (of {}) on half the incident nodes",
                 self.path, self.coarse, self.resolution
             )
         } else {
