@@ -282,6 +282,7 @@
 ---@field type "microgeometry" which plugin
 ---@field tile lustre.MicrogeometryTile one period of finer geometry: size, materials, shapes
 ---@field max_depth? integer most bounces of a path in the tile; in [1, 1024] (default 16)
+---@field transmission? boolean keep the light passing through the tile (lit from both sides) instead of losing it (default false)
 ---@field incident? number[] incident directions tabulated: nodes in θ (0 to 89°) × in φ over the circle; {theta, phi} (default {10, 24})
 ---@field lobe? integer nodes per axis of each lobe, over s = wi_xy + wo_xy; in [8, 256] (default 32)
 ---@field samples? integer light paths traced per incident direction of the table; in [64, 16777216] (default 16384)

@@ -2,7 +2,9 @@
 //! paper's hierarchy of scale): the tile's shapes and materials are lit from above, uniformly
 //! over the tile, from each incident direction of a table, and every path is followed through
 //! shadowing, masking and interreflection ([`crate::micro`]). The light leaving above is the
-//! reflection table; light leaving below is lost and reported. The tile's x axis is the macro
+//! reflection table; light leaving below is lost and reported, or with `transmission = true`
+//! kept: the tile is then lit from below too, and the material is a [`Sheet`] that reflects
+//! and transmits on both sides. The tile's x axis is the macro
 //! tangent and its z axis the macro normal, so frame maps turn the whole tile; any material
 //! (tables and other `microgeometry` materials included) may be used inside, so levels nest.
 //!
@@ -11,6 +13,8 @@
 //!   `materials` (named materials, as the scene's), `shapes` (a list of shapes as in a scene, each
 //!   with its `material`, `tangent` and `frame_map`; required). Lights in a tile are not used.
 //! - `max_depth` (integer in [1, 1024], default 16): most bounces of a path in the tile.
+//! - `transmission` (boolean, default false): keep the light that passes through the tile (a
+//!   sheet lit from both sides: four tables, twice the tracing) instead of losing it.
 //! - `incident` ({theta, phi}, default {10, 24}): incident directions tabulated.
 //! - `lobe` (integer in [8, 256], default 32): nodes per axis of each lobe.
 //! - `samples` (integer in [64, 16777216], default 16384): light paths traced per incident
@@ -22,6 +26,7 @@
 //! The table is cached by the content of the tile and these settings; `--stats` reports where
 //! the tile's light went (reflected, lost below, absorbed, cut by `max_depth`).
 
+use super::sheet::{Sheet, Side};
 use super::table::TableBrdf;
 use super::tabulated::{read_layout, read_symmetry, INCIDENT, LOBE};
 use super::BrdfRef;
@@ -71,6 +76,11 @@ pub const ENTRY: Entry<BrdfRef> = Entry {
             Range::closed(1.0, 1024.0),
             16,
             "most bounces of a path in the tile",
+        ),
+        Param::bool(
+            "transmission",
+            false,
+            "keep the light passing through the tile (lit from both sides) instead of losing it",
         ),
         Param::new(
             "incident",
@@ -122,12 +132,25 @@ pub struct TileSettings {
     pub seed: u64,
 }
 
+/// The tables of a tile: its reflection from above, and with transmission both sides'.
+pub enum TileTables {
+    /// Lit from above only; what passes below is lost.
+    Reflection(Arc<Table>),
+    /// Lit from both sides, reflection and transmission each.
+    Sheet {
+        /// Lit from above.
+        front: Side,
+        /// Lit from below, in the frame turned over.
+        back: Side,
+    },
+}
+
 /// Builds and tabulates tiles. The scene loader provides it (building a tile means building
 /// shapes and materials, which the loader does); a bag without a loader has none.
 pub trait TileTabulator: Send + Sync {
-    /// The reflection table of `tile` (the raw `tile` value found in `parent`).
+    /// The tables of `tile` (the raw `tile` value found in `parent`).
     fn tabulate(&self, parent: &Params, tile: Value, settings: &TileSettings)
-        -> Result<Arc<Table>>;
+        -> Result<TileTables>;
 }
 
 /// The session's [`TileTabulator`], installed by the loader (a session resource).
@@ -151,7 +174,7 @@ pub fn build(p: &mut Params) -> Result<BrdfRef> {
         layout,
         paths: p.integer("samples")? as usize,
         max_depth,
-        transmission: false,
+        transmission: p.bool("transmission")?,
         seed: p.integer("seed")? as u64,
     };
     let hook = p
@@ -164,6 +187,8 @@ pub fn build(p: &mut Params) -> Result<BrdfRef> {
                 p.key_path("tile")
             )
         })?;
-    let table = hook.tabulate(p, tile, &settings)?;
-    Ok(Arc::new(TableBrdf::new(table)))
+    Ok(match hook.tabulate(p, tile, &settings)? {
+        TileTables::Reflection(table) => Arc::new(TableBrdf::new(table)),
+        TileTables::Sheet { front, back } => Arc::new(Sheet::new(front, back)),
+    })
 }

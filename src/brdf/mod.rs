@@ -32,6 +32,7 @@ pub mod microgeometry;
 pub mod mirror;
 pub mod phong_aniso;
 pub mod rough_dielectric;
+pub mod sheet;
 pub mod table;
 pub mod tabulated;
 pub mod yarns;

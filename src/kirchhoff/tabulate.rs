@@ -411,9 +411,20 @@ pub struct TwoTables {
 /// (else it is dropped). Both passes call the scatterer with the same directions, so a
 /// deterministic scatterer gives a deterministic table.
 pub fn tabulate_rgb(layout: &Layout, scatter: ScatterRgb, transmission: bool) -> TwoTables {
+    let hists = lobe_histograms(layout, scatter, transmission);
+    tabulate_rgb_with(layout, scatter, hists)
+}
+
+/// Pass 1 of [`tabulate_rgb`]: where the power goes, at the nodes themselves (coarse
+/// estimates), per side (reflection, then transmission when asked for). The lobe axes are
+/// placed by these; tables meant to be compared node by node share them by merging.
+pub fn lobe_histograms(
+    layout: &Layout,
+    scatter: ScatterRgb,
+    transmission: bool,
+) -> Vec<Histograms> {
     let grid = layout.incident;
     let sides = if transmission { 2 } else { 1 };
-    // Pass 1: where the power goes, at the nodes themselves.
     let hists = (0..grid.count())
         .into_par_iter()
         .map(|slice| {
@@ -431,13 +442,29 @@ pub fn tabulate_rgb(layout: &Layout, scatter: ScatterRgb, transmission: bool) ->
             || [Histograms::default(), Histograms::default()],
             |[a, b], [c, d]| [a.merge(c), b.merge(d)],
         );
-    let mut fills: Vec<Fill> = hists
+    hists
         .into_iter()
         .take(sides)
         .map(|mut h| {
             h.reach_grid(&grid);
-            Fill::new(layout, &h)
+            h
         })
+        .collect()
+}
+
+/// Pass 2 of [`tabulate_rgb`] with lobe axes placed by `hists` (one per side, as
+/// [`lobe_histograms`] gives them).
+pub fn tabulate_rgb_with(
+    layout: &Layout,
+    scatter: ScatterRgb,
+    hists: Vec<Histograms>,
+) -> TwoTables {
+    let grid = layout.incident;
+    let sides = hists.len().clamp(1, 2);
+    let mut fills: Vec<Fill> = hists
+        .iter()
+        .take(sides)
+        .map(|h| Fill::new(layout, h))
         .collect();
     // Pass 2: the node values, both sides from the same paths.
     let nodes: Vec<usize> = fills

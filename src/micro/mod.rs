@@ -12,7 +12,8 @@ pub mod walk;
 
 use crate::brdf::microgeometry::TileSettings as Settings;
 use crate::integrator::Counters;
-use crate::kirchhoff::tabulate::{tabulate_rgb, TwoTables};
+use crate::kirchhoff::lobe_axes::Histograms;
+use crate::kirchhoff::tabulate::{lobe_histograms, tabulate_rgb_with, TwoTables};
 use crate::math::sampler::{mix64, Sampler};
 use crate::math::Vec3;
 use glam::DVec3;
@@ -44,9 +45,13 @@ pub struct Balance {
 
 /// The tables of a tile and where its light went.
 pub struct Tabulated {
-    /// Reflection and (when asked for) transmission.
+    /// Lit from above: reflection and (when asked for) transmission.
     pub tables: TwoTables,
-    /// Where the light went.
+    /// Lit from below (only when transmission is asked for), in the frame turned over
+    /// (z → −z): its reflection table holds the light sent back down, its transmission table
+    /// the light passing up.
+    pub back: Option<TwoTables>,
+    /// Where the light from above went.
     pub balance: Balance,
 }
 
@@ -62,34 +67,106 @@ fn mean(c: crate::math::Rgb) -> f64 {
     (c.x as f64 + c.y as f64 + c.z as f64) / 3.0
 }
 
-/// Tabulates `tile` with `settings`.
+/// Tabulates `tile` with `settings`: lit from above, and with transmission from below too.
 pub fn tabulate(tile: &Tile, settings: &Settings) -> Tabulated {
-    let k = settings.layout.samples.max(1);
-    let per_dir = (settings.paths / (k * k)).max(1);
-    let tally = Tally::default();
-    let scatter = |wi: DVec3, coarse: bool, out: &mut dyn FnMut(DVec3, [f64; 3])| {
-        let n = if coarse {
-            (per_dir / 8).max(16)
-        } else {
-            per_dir
+    if !settings.transmission {
+        let (tables, balance) = side(&Scatter::new(tile, settings, false), None);
+        return Tabulated {
+            tables,
+            back: None,
+            balance,
         };
+    }
+    // Both transmission tables share their lobe axes: a sheet's transmission takes the minimum
+    // of the two at the same s, which loses light wherever their nodes differ.
+    let scatters = [false, true].map(|flip| Scatter::new(tile, settings, flip));
+    let hists = scatters.each_ref().map(|s| {
+        let f = |wi: DVec3, coarse: bool, out: &mut dyn FnMut(DVec3, [f64; 3])| {
+            s.scatter(wi, coarse, out)
+        };
+        lobe_histograms(&settings.layout, &f, true)
+    });
+    let through = hists[0][1].clone().merge(hists[1][1].clone());
+    let [front, back] = [0, 1].map(|k| {
+        let h = vec![hists[k][0].clone(), through.clone()];
+        side(&scatters[k], Some(h))
+    });
+    let (tables, balance) = front;
+    let back = Some(back.0);
+    Tabulated {
+        tables,
+        back,
+        balance,
+    }
+}
+
+/// Turns a direction over (z → −z) when `flip` is set.
+fn turn(w: DVec3, flip: bool) -> DVec3 {
+    if flip {
+        DVec3::new(w.x, w.y, -w.z)
+    } else {
+        w
+    }
+}
+
+/// One side's light paths as a table's scatterer, with the tally of where the light went.
+struct Scatter<'a> {
+    tile: &'a Tile,
+    settings: &'a Settings,
+    flip: bool,
+    per_dir: usize,
+    tally: Tally,
+}
+
+impl<'a> Scatter<'a> {
+    /// The paths of the side lit from above, or from below (`flip`) in the turned-over frame.
+    fn new(tile: &'a Tile, settings: &'a Settings, flip: bool) -> Scatter<'a> {
+        let k = settings.layout.samples.max(1);
+        Scatter {
+            tile,
+            settings,
+            flip,
+            per_dir: (settings.paths / (k * k)).max(1),
+            tally: Tally::default(),
+        }
+    }
+
+    /// Traces the paths of incident direction `wi` (turned-over frame when flipped) and sends
+    /// what leaves to `out`; `coarse` traces an eighth of them and tallies nothing.
+    fn scatter(&self, wi: DVec3, coarse: bool, out: &mut dyn FnMut(DVec3, [f64; 3])) {
+        let (flip, settings) = (self.flip, self.settings);
+        let n = if coarse {
+            (self.per_dir / 8).max(16)
+        } else {
+            self.per_dir
+        };
+        let wi = turn(wi, flip);
         let w = Vec3::new(wi.x as f32, wi.y as f32, wi.z as f32).normalize();
-        let seed =
-            mix64(settings.seed ^ mix64(((w.x.to_bits() as u64) << 32) | w.y.to_bits() as u64));
+        let seed = mix64(
+            settings.seed
+                ^ (flip as u64)
+                ^ mix64(((w.x.to_bits() as u64) << 32) | w.y.to_bits() as u64),
+        );
         let mut counters = Counters::default();
         let mut sums = [0.0f64; 5];
         let share = 1.0 / n as f64;
         for i in 0..n {
             let mut sampler = Sampler::new(seed, 0, 0, i as u32);
-            match walk::path(tile, w, settings.max_depth, &mut sampler, &mut counters) {
+            match walk::path(
+                self.tile,
+                w,
+                settings.max_depth,
+                &mut sampler,
+                &mut counters,
+            ) {
                 Exit::Out { dir, power } => {
                     let p = [
                         power.x as f64 * share,
                         power.y as f64 * share,
                         power.z as f64 * share,
                     ];
-                    sums[if dir.z > 0.0 { 0 } else { 1 }] += mean(power) * share;
-                    let d = DVec3::new(dir.x as f64, dir.y as f64, dir.z as f64);
+                    let d = turn(DVec3::new(dir.x as f64, dir.y as f64, dir.z as f64), flip);
+                    sums[if d.z > 0.0 { 0 } else { 1 }] += mean(power) * share;
                     out(d, p);
                 }
                 Exit::Absorbed => {}
@@ -98,28 +175,41 @@ pub fn tabulate(tile: &Tile, settings: &Settings) -> Tabulated {
             }
         }
         if !coarse {
-            let mut t = tally.sums.lock().unwrap_or_else(|e| e.into_inner());
+            let mut t = self.tally.sums.lock().unwrap_or_else(|e| e.into_inner());
             for (a, b) in t.iter_mut().zip(sums) {
                 *a += b;
             }
-            tally.paths.fetch_add(n as u64, Ordering::Relaxed);
-            tally.rays.fetch_add(counters.rays, Ordering::Relaxed);
+            self.tally.paths.fetch_add(n as u64, Ordering::Relaxed);
+            self.tally.rays.fetch_add(counters.rays, Ordering::Relaxed);
         }
-    };
-    let tables = tabulate_rgb(&settings.layout, &scatter, settings.transmission);
-    let calls = (settings.layout.incident.count() * k * k) as f64;
-    let s = *tally.sums.lock().unwrap_or_else(|e| e.into_inner());
-    let (r, t, deep, gave) = (s[0] / calls, s[1] / calls, s[3] / calls, s[4] / calls);
-    Tabulated {
-        tables,
-        balance: Balance {
+    }
+
+    /// Where the light went, over the full (not coarse) paths traced so far.
+    fn balance(&self) -> Balance {
+        let k = self.settings.layout.samples.max(1);
+        let calls = (self.settings.layout.incident.count() * k * k) as f64;
+        let s = *self.tally.sums.lock().unwrap_or_else(|e| e.into_inner());
+        let (r, t, deep, gave) = (s[0] / calls, s[1] / calls, s[3] / calls, s[4] / calls);
+        Balance {
             reflected: r,
             transmitted: t,
             absorbed: (1.0 - r - t - deep - gave).max(0.0),
             too_deep: deep,
             gave_up: gave,
-            paths: tally.paths.load(Ordering::Relaxed),
-            rays: tally.rays.load(Ordering::Relaxed),
-        },
+            paths: self.tally.paths.load(Ordering::Relaxed),
+            rays: self.tally.rays.load(Ordering::Relaxed),
+        }
     }
+}
+
+/// The tables of one side with lobe axes placed by `hists` (one per side kept, from
+/// [`lobe_histograms`] of the same scatterer), or by its own first pass.
+fn side(scatter: &Scatter, hists: Option<Vec<Histograms>>) -> (TwoTables, Balance) {
+    let f = |wi: DVec3, coarse: bool, out: &mut dyn FnMut(DVec3, [f64; 3])| {
+        scatter.scatter(wi, coarse, out)
+    };
+    let layout = &scatter.settings.layout;
+    let hists = hists.unwrap_or_else(|| lobe_histograms(layout, &f, scatter.settings.transmission));
+    let tables = tabulate_rgb_with(layout, &f, hists);
+    (tables, scatter.balance())
 }

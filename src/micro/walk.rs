@@ -36,8 +36,12 @@ pub enum Exit {
     GaveUp(Rgb),
 }
 
-/// Traces one path entering along −`wi` (unit, `wi.z > 0`); `sampler` gives the entry point
-/// (first dimension) and every bounce.
+/// Traces one path entering along −`wi` (unit): from above when `wi.z > 0`, from below when
+/// `wi.z < 0`; `sampler` gives the entry point (first dimension) and every bounce.
+///
+/// Light paths carry power, so a transmitting material's radiance weight (which scales by
+/// 1/η² on entering a denser medium) is off by η² inside a dielectric; a path that leaves
+/// enters and exits the same medium, so the factors cancel in what it deposits.
 pub fn path(
     tile: &Tile,
     wi: Vec3,
@@ -47,8 +51,13 @@ pub fn path(
 ) -> Exit {
     let scene = &tile.scene;
     let u = sampler.next_2d();
-    let top = tile.z.1 + 1e-3 * tile.size.max_element();
-    let mut o = Vec3::new(u.x * tile.size.x, u.y * tile.size.y, top);
+    let margin = 1e-3 * tile.size.max_element();
+    let start = if wi.z >= 0.0 {
+        tile.z.1 + margin
+    } else {
+        tile.z.0 - margin
+    };
+    let mut o = Vec3::new(u.x * tile.size.x, u.y * tile.size.y, start);
     let mut d = -wi;
     let mut beta = Rgb::ONE;
     let mut depth = 0u32;
