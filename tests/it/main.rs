@@ -32,6 +32,7 @@ mod lobes;
 mod lod;
 mod measured;
 mod microgeometry;
+mod microgeometry_cache;
 mod microgeometry_sheet;
 mod microsurface;
 mod microsurface_grooves;
