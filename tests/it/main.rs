@@ -33,6 +33,7 @@ mod lod;
 mod measured;
 mod microgeometry;
 mod microgeometry_cache;
+mod microgeometry_heightfield;
 mod microgeometry_sheet;
 mod microsurface;
 mod microsurface_grooves;

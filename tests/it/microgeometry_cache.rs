@@ -26,7 +26,10 @@ fn a_warm_load_reads_the_tile_back_and_an_edit_of_its_mesh_tabulates_again() {
     assert_eq!(cold.tiles.len(), 1, "the first load traces the tile");
     assert!(cold.dependencies.contains(&obj), "{:?}", cold.dependencies);
     let r = cold.tiles[0].reflected;
-    assert!((r - 0.6).abs() < 0.02, "a flat 0.6 Lambert tile reflects {r}");
+    assert!(
+        (r - 0.6).abs() < 0.02,
+        "a flat 0.6 Lambert tile reflects {r}"
+    );
 
     let warm = load(&scene, &LoadOptions::default()).unwrap_or_else(|e| panic!("{e:#}"));
     assert!(warm.tiles.is_empty(), "a warm load traces nothing");
@@ -43,7 +46,10 @@ fn a_warm_load_reads_the_tile_back_and_an_edit_of_its_mesh_tabulates_again() {
     let edited = load(&scene, &LoadOptions::default()).unwrap_or_else(|e| panic!("{e:#}"));
     assert_eq!(edited.tiles.len(), 1, "the edited mesh is traced again");
     let t = edited.tiles[0].transmitted;
-    assert!((t - 0.5).abs() < 0.05, "half the light passes the half quad: {t}");
+    assert!(
+        (t - 0.5).abs() < 0.05,
+        "half the light passes the half quad: {t}"
+    );
     assert!(
         edited.warnings.iter().any(|w| w.contains("passes through")),
         "{:?}",
