@@ -79,13 +79,21 @@ fn main() {
     let (reference, ref_secs) = yarn(16 * shipped);
     let truth = bins(&*reference, &dirs);
     let total: f64 = truth.iter().sum();
-    println!("reference: {} paths per direction, {ref_secs:.1} s", 16 * shipped);
+    println!(
+        "reference: {} paths per direction, {ref_secs:.1} s",
+        16 * shipped
+    );
     println!("| paths per direction | tabulation (s) | error against 16× the shipped paths |");
     println!("|---|---|---|");
     for samples in [1024, 2048, 4096, 8192, 32768] {
         let (b, secs) = yarn(samples);
         let p = bins(&*b, &dirs);
-        let err: f64 = p.iter().zip(&truth).map(|(a, b)| (a - b).abs()).sum::<f64>() / total;
+        let err: f64 = p
+            .iter()
+            .zip(&truth)
+            .map(|(a, b)| (a - b).abs())
+            .sum::<f64>()
+            / total;
         println!("| {samples} | {secs:.2} | {err:.4} |");
     }
 }

@@ -154,6 +154,7 @@ pub(super) fn materials<'a>(
         }
     };
     let mut mats = Materials {
+        prefix: top.key_path("materials"),
         file: top.file().to_string(),
         dir: top.dir().to_path_buf(),
         table,
@@ -192,7 +193,7 @@ pub(super) fn add_shapes(
     let scene_dir = top.dir().to_path_buf();
     let scene_dir_digest = digest::of_bytes("dir", scene_dir.to_string_lossy().as_bytes());
     for (i, v) in list_of(top, "shapes")?.into_iter().enumerate() {
-        let path = format!("shapes[{}]", i + 1);
+        let path = top.key_path(&format!("shapes[{}]", i + 1));
         let shape_key = match &v {
             Value::Table(m) => {
                 let mut m = m.clone();

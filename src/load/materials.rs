@@ -15,6 +15,9 @@ use std::sync::Arc;
 
 /// Materials by name, built lazily from the scene's `materials` table.
 pub(super) struct Materials<'a> {
+    /// The key path of the `materials` table (`materials`, or inside a tile
+    /// `materials.cloth.tile.materials`).
+    pub prefix: String,
     pub file: String,
     pub dir: PathBuf,
     pub table: BTreeMap<String, Value>,
@@ -55,7 +58,7 @@ impl Materials<'_> {
 
     pub fn build_all(&mut self) -> Result<()> {
         for (name, v) in std::mem::take(&mut self.table) {
-            let path = format!("materials.{name}");
+            let path = format!("{}.{name}", self.prefix);
             let b = self.build(&path, v)?;
             self.index.insert(name.clone(), self.list.len() as u32);
             self.list.push(b);

@@ -56,3 +56,29 @@ fn a_warm_load_reads_the_tile_back_and_an_edit_of_its_mesh_tabulates_again() {
         edited.warnings
     );
 }
+
+#[test]
+fn errors_inside_a_tile_name_the_whole_key_path() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = write(
+        dir.path(),
+        "bad.lua",
+        r#"return { materials = { cloth = { type = "microgeometry", samples = 64,
+    tile = { size = {1, 1},
+             materials = { gloss = { type = "roughconductor" } },
+             shapes = { { type = "rectangle", material = "gloss" },
+                        { type = "sphere", radius = -1 } } } } },
+  shapes = { { type = "sphere", material = "cloth" } } }"#,
+    );
+    let e = format!("{:#}", load(&scene, &LoadOptions::default()).err().unwrap());
+    assert!(
+        e.contains("bad.lua") && e.contains("materials.cloth.tile.materials.gloss.type"),
+        "{e}"
+    );
+    let text = std::fs::read_to_string(&scene)
+        .unwrap()
+        .replace("roughconductor", "lambert");
+    std::fs::write(&scene, text).unwrap();
+    let e = format!("{:#}", load(&scene, &LoadOptions::default()).err().unwrap());
+    assert!(e.contains("materials.cloth.tile.shapes[2].radius"), "{e}");
+}
