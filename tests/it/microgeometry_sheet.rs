@@ -215,3 +215,35 @@ fn a_sheet_is_reciprocal_and_samples_the_density_it_reports() {
         }
     }
 }
+
+#[test]
+fn a_sheet_survives_the_stress_checks_at_the_edges_of_its_domain() {
+    // No NaN, Inf or negative value, sample weights consistent with eval and pdf, from both
+    // sides, at random and at edge directions (the poles, the horizon, tiny and huge lengths).
+    common::private_cache();
+    let dir = tempfile::tempdir().unwrap();
+    let (b, _) = sheet(dir.path(), FROSTED, 3);
+    let mut rng = Pcg32::new(5, 8);
+    let edges = [
+        Vec3::Z,
+        -Vec3::Z,
+        Vec3::new(1.0, 0.0, 1e-7),
+        Vec3::new(0.0, 1.0, -1e-7),
+        Vec3::new(1.0, 0.0, 0.0),
+        Vec3::new(0.3, -0.2, 0.9) * 1e-20,
+        Vec3::new(-0.3, 0.2, -0.9) * 1e20,
+    ];
+    for k in 0..20_000 {
+        let pick = |rng: &mut Pcg32| {
+            if rng.next_f32() < 0.1 {
+                edges[(rng.next_f32() * edges.len() as f32) as usize % edges.len()]
+            } else {
+                rng.sphere()
+            }
+        };
+        let (wi, wo) = (pick(&mut rng), pick(&mut rng));
+        let u = Vec2::new(rng.next_f32(), rng.next_f32());
+        common::stress::check_brdf_with(&*b, false, wi, wo, u)
+            .unwrap_or_else(|e| panic!("case {k}: wi = {wi}, wo = {wo}, u = {u}: {e}"));
+    }
+}
