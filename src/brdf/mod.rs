@@ -104,6 +104,45 @@ pub trait Brdf: Send + Sync {
     }
 }
 
+/// What the integrator asks of a material at every hit, read once per material when the scene
+/// is built (a bit set, so a hit makes no indirect calls for it).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Caps(u8);
+
+impl Caps {
+    /// [`Brdf::is_delta`].
+    pub const DELTA: Caps = Caps(1);
+    /// [`Brdf::is_diffuse`].
+    pub const DIFFUSE: Caps = Caps(2);
+    /// [`Brdf::needs_frame`].
+    pub const NEEDS_FRAME: Caps = Caps(4);
+    /// [`Brdf::needs_uv`].
+    pub const NEEDS_UV: Caps = Caps(8);
+    /// [`Brdf::samples_whole_lobe`].
+    pub const WHOLE_LOBE: Caps = Caps(16);
+    /// [`Brdf::transmits`].
+    pub const TRANSMITS: Caps = Caps(32);
+
+    /// The capabilities `brdf` declares.
+    pub fn of(brdf: &dyn Brdf) -> Caps {
+        let bit = |on: bool, c: Caps| if on { c.0 } else { 0 };
+        Caps(
+            bit(brdf.is_delta(), Caps::DELTA)
+                | bit(brdf.is_diffuse(), Caps::DIFFUSE)
+                | bit(brdf.needs_frame(), Caps::NEEDS_FRAME)
+                | bit(brdf.needs_uv(), Caps::NEEDS_UV)
+                | bit(brdf.samples_whole_lobe(), Caps::WHOLE_LOBE)
+                | bit(brdf.transmits(), Caps::TRANSMITS),
+        )
+    }
+
+    /// Whether every bit of `c` is set.
+    #[inline]
+    pub fn has(self, c: Caps) -> bool {
+        self.0 & c.0 == c.0
+    }
+}
+
 /// Shared handle to a BRDF.
 pub type BrdfRef = Arc<dyn Brdf>;
 

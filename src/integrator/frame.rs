@@ -3,7 +3,7 @@
 //! materials get only a normal.
 
 use super::Counters;
-use crate::brdf::Brdf;
+use crate::brdf::{Brdf, Caps};
 use crate::framemap::perturb;
 use crate::geometry::Hit;
 use crate::math::{Frame, Vec3};
@@ -76,24 +76,24 @@ pub(crate) fn surface_frame(
     full: bool,
     counters: &mut Counters,
 ) -> (Vec3, Frame) {
-    let transmits = brdf.transmits();
-    surface_frame_with(scene, hit, brdf, transmits, wi_world, full, counters)
+    surface_frame_with(scene, hit, Caps::of(brdf), wi_world, full, counters)
 }
 
-/// [`surface_frame`] with `brdf.transmits()` already asked (the path loop keeps it).
+/// [`surface_frame`] with the material's capabilities already known (the path loop reads them
+/// from [`Scene::material_caps`]).
 #[inline]
 pub(crate) fn surface_frame_with(
     scene: &Scene,
     hit: &mut Hit,
-    brdf: &dyn Brdf,
-    transmits: bool,
+    caps: Caps,
     wi_world: Vec3,
     full: bool,
     counters: &mut Counters,
 ) -> (Vec3, Frame) {
     let shading = &scene.shape_shading[hit.shape as usize];
-    let needs_frame = full || brdf.needs_frame() || shading.maps_frame();
-    if full || brdf.needs_uv() || shading.maps_frame() {
+    let transmits = caps.has(Caps::TRANSMITS);
+    let needs_frame = full || caps.has(Caps::NEEDS_FRAME) || shading.maps_frame();
+    if full || caps.has(Caps::NEEDS_UV) || shading.maps_frame() {
         scene.geometry.fill_uv(hit);
     } else if needs_frame {
         scene.geometry.fill_tangent(hit);

@@ -4,7 +4,7 @@
 use super::footprint::{uv_footprint, Cone};
 use super::{surface_frame_with, Counters, Integrator, Kind, Strategy};
 use crate::brdf::hit::HitBrdf;
-use crate::brdf::Brdf;
+use crate::brdf::{Brdf, Caps};
 use crate::geometry::{spawn_ray, Hit, Ray};
 use crate::light::select::{LightChoice, Selection, MAX_ESTIMATED};
 use crate::math::sampler::Sampler;
@@ -32,6 +32,7 @@ struct PrevVertex<'s> {
 struct Vertex<'a> {
     hit: Hit,
     brdf: &'a dyn Brdf,
+    caps: Caps,
     bsdf: HitBrdf<'a>,
     ng: Vec3,
     frame: Frame,
@@ -97,7 +98,7 @@ impl Integrator {
             };
             beta *= weight;
             prev.pdf = pdf;
-            prev.delta = v.brdf.is_delta();
+            prev.delta = v.caps.has(Caps::DELTA);
             prev.p = v.hit.p;
             prev.ng = v.ng;
             prev.two_sided = v.transmits;
@@ -211,15 +212,16 @@ impl Integrator {
             }
             _ => Scope::none(),
         };
+        let caps = scene.material_caps[mat as usize];
         let wi_world = -ray.d;
-        let transmits = brdf.transmits();
-        let (ng, frame) =
-            surface_frame_with(scene, &mut hit, brdf, transmits, wi_world, false, counters);
+        let transmits = caps.has(Caps::TRANSMITS);
+        let (ng, frame) = surface_frame_with(scene, &mut hit, caps, wi_world, false, counters);
         let wi = frame.to_local(wi_world);
         Some(Vertex {
             bsdf: HitBrdf::new(brdf, wi, hit.uv),
             hit,
             brdf,
+            caps,
             ng,
             frame,
             transmits,
@@ -239,7 +241,7 @@ impl Integrator {
         counters: &mut Counters,
     ) -> Option<Rgb> {
         let use_brdf_hits = self.strategy != Strategy::Light;
-        if v.brdf.is_delta() || scene.lights.is_empty() || self.strategy == Strategy::Brdf {
+        if v.caps.has(Caps::DELTA) || scene.lights.is_empty() || self.strategy == Strategy::Brdf {
             return None;
         }
         *choice = self.light_choice(scene, v, use_brdf_hits);
@@ -293,7 +295,7 @@ impl Integrator {
         // Only the per-point estimate (a few lights) weighs delta lights by the BRDF.
         let weighs_by_brdf = self.light_selection == Selection::Importance
             && scene.lights.len() <= MAX_ESTIMATED
-            && !brdf.is_diffuse();
+            && !v.caps.has(Caps::DIFFUSE);
         let albedo = if weighs_by_brdf {
             luminance(brdf.albedo(v.hit.uv))
         } else {
@@ -313,7 +315,7 @@ impl Integrator {
             v.transmits,
             self.light_selection,
             response,
-            use_brdf_hits && brdf.samples_whole_lobe(),
+            use_brdf_hits && v.caps.has(Caps::WHOLE_LOBE),
         )
     }
 

@@ -357,6 +357,11 @@ pub(super) fn assemble(
         shape_material: shapes.material,
         shape_light: shapes.light,
         shape_shading: shapes.shading,
+        material_caps: mats
+            .list
+            .iter()
+            .map(|m| crate::brdf::Caps::of(&**m))
+            .collect(),
         materials: mats.list,
         material_names: mats.names,
         lights: lights.list,

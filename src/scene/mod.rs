@@ -3,7 +3,7 @@
 
 pub mod shading;
 
-use crate::brdf::BrdfRef;
+use crate::brdf::{BrdfRef, Caps};
 use crate::geometry::bvh::Geometry;
 use crate::light::Light;
 use std::sync::Arc;
@@ -21,6 +21,9 @@ pub struct Scene {
     pub shape_light: Vec<u32>,
     /// Materials.
     pub materials: Vec<BrdfRef>,
+    /// What each material declares ([`Caps::of`] of `materials[i]`), so hits need no indirect
+    /// calls to ask.
+    pub material_caps: Vec<Caps>,
     /// Material names, by index (inline materials get their key path).
     pub material_names: Vec<String>,
     /// Tangent override and frame map per shape.
