@@ -7,7 +7,8 @@
 
 use super::table::TableHit;
 use super::{Brdf, BrdfSample};
-use crate::math::{luminance, Rgb, Vec2, Vec3};
+use crate::math::sampling::{cosine_hemisphere, cosine_hemisphere_pdf};
+use crate::math::{luminance, Rgb, Vec2, Vec3, INV_PI};
 
 /// A BRDF at one vertex, for one incident direction `wi` (local frame) and surface point `uv`.
 pub enum HitBrdf<'a> {
@@ -22,6 +23,14 @@ pub enum HitBrdf<'a> {
     },
     /// A tabulated model with its incident direction located among the table's nodes.
     Table(TableHit<'a>),
+    /// A Lambertian reflector with its color map resolved: f = `albedo`/π when both directions
+    /// are above the surface (`up`: the incident one is), cosine-weighted sampling.
+    Diffuse {
+        /// The reflectance at the vertex.
+        albedo: Rgb,
+        /// Whether the incident direction is above the surface.
+        up: bool,
+    },
 }
 
 impl<'a> HitBrdf<'a> {
@@ -37,6 +46,7 @@ impl<'a> HitBrdf<'a> {
         match self {
             HitBrdf::Any { brdf, wi, uv } => brdf.eval(*wi, wo, *uv),
             HitBrdf::Table(t) => t.eval_pdf(wo).0,
+            HitBrdf::Diffuse { albedo, up } => diffuse_f(*albedo, *up, wo),
         }
     }
 
@@ -50,6 +60,9 @@ impl<'a> HitBrdf<'a> {
                 let (f, p) = t.eval_pdf(wo);
                 (f, Some(p))
             }
+            HitBrdf::Diffuse { albedo, up } => {
+                (diffuse_f(*albedo, *up, wo), Some(diffuse_pdf(*up, wo)))
+            }
         }
     }
 
@@ -59,6 +72,7 @@ impl<'a> HitBrdf<'a> {
         match self {
             HitBrdf::Any { brdf, wi, uv } => brdf.pdf(*wi, wo, *uv),
             HitBrdf::Table(t) => t.pdf(wo),
+            HitBrdf::Diffuse { up, .. } => diffuse_pdf(*up, wo),
         }
     }
 
@@ -68,6 +82,18 @@ impl<'a> HitBrdf<'a> {
         match self {
             HitBrdf::Any { brdf, wi, uv } => brdf.sample(*wi, u, *uv),
             HitBrdf::Table(t) => t.sample(u),
+            HitBrdf::Diffuse { albedo, up } => {
+                if !*up {
+                    return None;
+                }
+                let wo = cosine_hemisphere(u);
+                let pdf = cosine_hemisphere_pdf(wo.z);
+                (pdf > 0.0).then_some(BrdfSample {
+                    wo,
+                    weight: *albedo,
+                    pdf,
+                })
+            }
         }
     }
 
@@ -78,6 +104,27 @@ impl<'a> HitBrdf<'a> {
         match self {
             HitBrdf::Any { brdf, wi, uv } => luminance(brdf.eval(*wi, wo, *uv)),
             HitBrdf::Table(t) => luminance(t.bound(wo)),
+            HitBrdf::Diffuse { albedo, up } => luminance(diffuse_f(*albedo, *up, wo)),
         }
+    }
+}
+
+/// A Lambertian f towards `wo` (zero unless both directions are above the surface).
+#[inline]
+fn diffuse_f(albedo: Rgb, up: bool, wo: Vec3) -> Rgb {
+    if up && wo.z > 0.0 {
+        albedo * INV_PI
+    } else {
+        Rgb::ZERO
+    }
+}
+
+/// The cosine-weighted density of `wo` (zero unless both directions are above the surface).
+#[inline]
+fn diffuse_pdf(up: bool, wo: Vec3) -> f32 {
+    if up && wo.z > 0.0 {
+        cosine_hemisphere_pdf(wo.z)
+    } else {
+        0.0
     }
 }

@@ -4,6 +4,7 @@
 //! - `reflectance` (color or color map, default `{0.5, 0.5, 0.5}`): diffuse albedo, each channel
 //!   in [0, 1].
 
+use super::hit::HitBrdf;
 use super::{same_hemisphere_up, Brdf, BrdfRef, BrdfSample};
 use crate::math::sampling::{cosine_hemisphere, cosine_hemisphere_pdf};
 use crate::math::{Rgb, Vec2, Vec3, INV_PI};
@@ -82,5 +83,12 @@ impl Brdf for Lambert {
 
     fn albedo(&self, uv: Vec2) -> Rgb {
         self.reflectance.at(uv)
+    }
+
+    fn bind(&self, wi: Vec3, uv: Vec2) -> Option<HitBrdf<'_>> {
+        Some(HitBrdf::Diffuse {
+            albedo: self.reflectance.at(uv),
+            up: wi.z > 0.0,
+        })
     }
 }
