@@ -70,8 +70,35 @@ static SOBOL1_REV_BYTES: [[u32; 256]; 4] = {
     t
 };
 
-/// The second Sobol dimension of point `index`, with its bits reversed.
+/// [`SOBOL1_REV_BYTES`] indexed by the bytes of the *reversed* index: entry `[k][b]` is
+/// `SOBOL1_REV_BYTES[3 - k][b.reverse_bits()]`, so the point of an index known only bit-reversed
+/// needs no reversal.
+static SOBOL1_REV_BYTES_OF_REVERSED: [[u32; 256]; 4] = {
+    let mut t = [[0u32; 256]; 4];
+    let mut k = 0;
+    while k < 4 {
+        let mut b = 0;
+        while b < 256 {
+            t[k][b] = SOBOL1_REV_BYTES[3 - k][(b as u8).reverse_bits() as usize];
+            b += 1;
+        }
+        k += 1;
+    }
+    t
+};
+
+/// [`sobol1_reversed`] of the index whose bit reversal is `rindex`.
 #[inline]
+fn sobol1_reversed_of_reversed(rindex: u32) -> u32 {
+    let t = &SOBOL1_REV_BYTES_OF_REVERSED;
+    t[0][(rindex & 0xff) as usize]
+        ^ t[1][((rindex >> 8) & 0xff) as usize]
+        ^ t[2][((rindex >> 16) & 0xff) as usize]
+        ^ t[3][(rindex >> 24) as usize]
+}
+
+/// The second Sobol dimension of point `index`, with its bits reversed.
+#[cfg(test)]
 fn sobol1_reversed(index: u32) -> u32 {
     let t = &SOBOL1_REV_BYTES;
     t[0][(index & 0xff) as usize]
@@ -90,7 +117,8 @@ fn to_unit(x: u32) -> f32 {
 #[derive(Clone, Debug)]
 pub struct Sampler {
     key: u64,
-    index: u32,
+    /// The sample index, bit-reversed (the form its scramble takes).
+    rindex: u32,
     dim: u32,
 }
 
@@ -98,7 +126,11 @@ impl Sampler {
     /// The stream for sample `index` of pixel (`x`, `y`) under `seed`.
     pub fn new(seed: u64, x: u32, y: u32, index: u32) -> Sampler {
         let key = mix64(seed ^ mix64(((y as u64) << 32) | x as u64));
-        Sampler { key, index, dim: 0 }
+        Sampler {
+            key,
+            rindex: index.reverse_bits(),
+            dim: 0,
+        }
     }
 
     /// The next 2D point in [0, 1)².
@@ -109,9 +141,15 @@ impl Sampler {
         // Shuffled index, then Owen-scrambled coordinates. Dimension 0 is the van der Corput
         // sequence (the index bit-reversed), so its scramble needs no reversal of the input;
         // dimension 1 comes bit-reversed from the table for the same reason.
-        let i = owen_scramble(self.index, h as u32);
-        let x = laine_karras(i, (h >> 32) as u32).reverse_bits();
-        let y = laine_karras(sobol1_reversed(i), (h >> 16) as u32 ^ 0x5bd1_e995).reverse_bits();
+        // The shuffled index i = owen_scramble(index) is kept reversed (`ri`), which is how
+        // dimension 1's table reads it.
+        let ri = laine_karras(self.rindex, h as u32);
+        let x = laine_karras(ri.reverse_bits(), (h >> 32) as u32).reverse_bits();
+        let y = laine_karras(
+            sobol1_reversed_of_reversed(ri),
+            (h >> 16) as u32 ^ 0x5bd1_e995,
+        )
+        .reverse_bits();
         Vec2::new(to_unit(x), to_unit(y))
     }
 
@@ -164,6 +202,10 @@ mod tests {
                 }
             }
             assert_eq!(sobol1_reversed(i), x.reverse_bits(), "index {i}");
+            assert_eq!(
+                sobol1_reversed_of_reversed(i.reverse_bits()),
+                sobol1_reversed(i)
+            );
         }
     }
 
