@@ -9,7 +9,7 @@ use super::cylinder::Cylinder;
 use super::mesh::Mesh;
 use super::mesh_bvh::MeshBvh;
 use super::rectangle::Rectangle;
-use super::sphere::Sphere;
+use super::sphere::{intersect_centered, Sphere};
 use super::{Hit, Ray};
 use std::sync::Arc;
 
@@ -110,8 +110,11 @@ impl GeometryBuilder {
         if bvh.is_none() {
             for &shape in &top {
                 match self.shapes[shape as usize] {
-                    ShapeRef::Sphere(i) => flat.spheres.push((shape, i)),
-                    ShapeRef::Rect(i) => flat.rects.push((shape, i)),
+                    ShapeRef::Sphere(i) => match self.spheres[i as usize].world_ball() {
+                        Some((c, r2)) => flat.balls.push(Ball { c, r2, shape }),
+                        None => flat.spheres.push((shape, i)),
+                    },
+                    ShapeRef::Rect(i) => flat.rects.push((shape, self.rects[i as usize].clone())),
                     ShapeRef::Cylinder(i) => flat.cylinders.push((shape, i)),
                     ShapeRef::Mesh(i) => flat.meshes.push((shape, i)),
                 }
@@ -131,13 +134,24 @@ impl GeometryBuilder {
 }
 
 /// The top-level shapes by kind, for scenes small enough to skip the top BVH: one tight loop
-/// per kind instead of a dispatch per shape. Entries are (shape index, index within its kind).
+/// per kind instead of a dispatch per shape. Entries are (shape index, index within its kind),
+/// except for spheres intersected in world space, packed as [`Ball`]s, and rectangles (copied).
 #[derive(Default)]
 struct Flat {
+    balls: Vec<Ball>,
     spheres: Vec<(u32, u32)>,
-    rects: Vec<(u32, u32)>,
+    rects: Vec<(u32, Rectangle)>,
     cylinders: Vec<(u32, u32)>,
     meshes: Vec<(u32, u32)>,
+}
+
+/// A sphere intersected in world space (see [`Sphere::world_ball`]): centre, squared radius and
+/// shape index, packed for the flat loop.
+#[derive(Clone, Copy)]
+struct Ball {
+    c: crate::math::Vec3,
+    r2: f32,
+    shape: u32,
 }
 
 /// The scene's geometry, ready for ray queries.
@@ -220,6 +234,14 @@ impl Geometry {
         let mut r = *ray;
         match &self.bvh {
             None => {
+                let a = r.d.length_squared();
+                for b in &self.flat.balls {
+                    let t = intersect_centered(r.o - b.c, r.d, a, b.r2, r.tmax);
+                    if t < r.tmax {
+                        r.tmax = t;
+                        best = Some((t, b.shape, 0, 0.0, 0.0));
+                    }
+                }
                 for &(shape, i) in &self.flat.spheres {
                     let t = self.spheres[i as usize].intersect_t(&r);
                     if t < r.tmax {
@@ -227,8 +249,8 @@ impl Geometry {
                         best = Some((t, shape, 0, 0.0, 0.0));
                     }
                 }
-                for &(shape, i) in &self.flat.rects {
-                    let t = self.rects[i as usize].intersect_t(&r);
+                for (shape, rect) in &self.flat.rects {
+                    let (shape, t) = (*shape, rect.intersect_t(&r));
                     if t < r.tmax {
                         r.tmax = t;
                         best = Some((t, shape, 0, 0.0, 0.0));
@@ -311,12 +333,16 @@ impl Geometry {
         match &self.bvh {
             None => {
                 let f = &self.flat;
-                f.spheres
+                let a = ray.d.length_squared();
+                f.balls
                     .iter()
-                    .any(|&(_, i)| self.spheres[i as usize].intersect_t(ray) < ray.tmax)
+                    .any(|b| intersect_centered(ray.o - b.c, ray.d, a, b.r2, ray.tmax) < ray.tmax)
+                    || f.spheres
+                        .iter()
+                        .any(|&(_, i)| self.spheres[i as usize].intersect_t(ray) < ray.tmax)
                     || f.rects
                         .iter()
-                        .any(|&(_, i)| self.rects[i as usize].intersect_t(ray) < ray.tmax)
+                        .any(|(_, rect)| rect.intersect_t(ray) < ray.tmax)
                     || f.cylinders
                         .iter()
                         .any(|&(_, i)| self.cylinders[i as usize].intersect_t(ray) < ray.tmax)

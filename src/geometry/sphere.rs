@@ -62,38 +62,27 @@ impl Sphere {
     #[inline]
     pub fn intersect_t(&self, ray: &Ray) -> f32 {
         // In world space when the transform is a similarity, else in object space (unit sphere).
-        let (o, d, r2) = if self.world_r2 > 0.0 {
-            (ray.o - self.center, ray.d, self.world_r2)
-        } else {
-            (
-                self.to_object.transform_point3(ray.o),
-                self.to_object.transform_vector3(ray.d),
-                1.0,
+        if self.world_r2 > 0.0 {
+            let d = ray.d;
+            intersect_centered(
+                ray.o - self.center,
+                d,
+                d.length_squared(),
+                self.world_r2,
+                ray.tmax,
             )
-        };
-        // Numerically robust quadratic (Haines et al., Ray Tracing Gems ch. 7): the discriminant
-        // from the distance of the center to the ray's line instead of b² − 4ac.
-        let a = d.length_squared();
-        let b = -o.dot(d);
-        let l = o + (b / a) * d;
-        let disc = a * (r2 - l.length_squared());
-        if disc < 0.0 {
-            return f32::INFINITY;
-        }
-        let q = b + b.signum() * disc.sqrt();
-        let (t0, t1) = if q == 0.0 {
-            (0.0, 0.0)
         } else {
-            ((o.length_squared() - r2) / q, q / a)
-        };
-        let (t0, t1) = if t0 <= t1 { (t0, t1) } else { (t1, t0) };
-        if t0 > 0.0 && t0 < ray.tmax {
-            t0
-        } else if t1 > 0.0 && t1 < ray.tmax {
-            t1
-        } else {
-            f32::INFINITY
+            let d = self.to_object.transform_vector3(ray.d);
+            let o = self.to_object.transform_point3(ray.o);
+            intersect_centered(o, d, d.length_squared(), 1.0, ray.tmax)
         }
+    }
+
+    /// The world-space centre and squared radius when rays can be intersected in world space
+    /// (a similarity transform), for loops that test many spheres against one ray.
+    #[inline]
+    pub fn world_ball(&self) -> Option<(Vec3, f32)> {
+        (self.world_r2 > 0.0).then_some((self.center, self.world_r2))
     }
 
     /// World-space ∂p/∂u at the unit-sphere point `po` (the tangent alone, without trig).
@@ -158,5 +147,35 @@ impl Sphere {
                     * (((a * b).powf(p) + (a * c).powf(p) + (b * c).powf(p)) / 3.0).powf(1.0 / p)
             }
         }
+    }
+}
+
+/// Nearest hit distance in (0, `tmax`) of the ray `o + t d` (`o` relative to the centre,
+/// `a` = |d|²) with the sphere of squared radius `r2` about the origin, or ∞.
+#[inline(always)]
+pub fn intersect_centered(o: Vec3, d: Vec3, a: f32, r2: f32, tmax: f32) -> f32 {
+    let b = -o.dot(d);
+    let c = o.length_squared() - r2;
+    // From outside and moving away both roots are negative (their product c/a > 0, their sum
+    // 2b/a < 0): the test below would reject them too, after a division and a square root.
+    if c > 0.0 && b < 0.0 {
+        return f32::INFINITY;
+    }
+    // Numerically robust quadratic (Haines et al., Ray Tracing Gems ch. 7): the discriminant
+    // from the distance of the center to the ray's line instead of b² − 4ac.
+    let l = o + (b / a) * d;
+    let disc = a * (r2 - l.length_squared());
+    if disc < 0.0 {
+        return f32::INFINITY;
+    }
+    let q = b + b.signum() * disc.sqrt();
+    let (t0, t1) = if q == 0.0 { (0.0, 0.0) } else { (c / q, q / a) };
+    let (t0, t1) = if t0 <= t1 { (t0, t1) } else { (t1, t0) };
+    if t0 > 0.0 && t0 < tmax {
+        t0
+    } else if t1 > 0.0 && t1 < tmax {
+        t1
+    } else {
+        f32::INFINITY
     }
 }
