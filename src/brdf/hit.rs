@@ -5,6 +5,7 @@
 //! Materials with nothing to precompute use [`HitBrdf::Any`], which forwards to the [`Brdf`]
 //! methods; a material opts in by returning its own variant from [`Brdf::bind`].
 
+use super::ggx_hit::GgxHit;
 use super::table::TableHit;
 use super::{Brdf, BrdfSample};
 use crate::math::sampling::{cosine_hemisphere, cosine_hemisphere_pdf};
@@ -23,6 +24,8 @@ pub enum HitBrdf<'a> {
     },
     /// A tabulated model with its incident direction located among the table's nodes.
     Table(TableHit<'a>),
+    /// A GGX conductor with Λ(wi) and its reflectance resolved (in f32).
+    Ggx(GgxHit),
     /// A Lambertian reflector with its color map resolved: f = `albedo`/π when both directions
     /// are above the surface (`up`: the incident one is), cosine-weighted sampling.
     Diffuse {
@@ -46,6 +49,7 @@ impl<'a> HitBrdf<'a> {
         match self {
             HitBrdf::Any { brdf, wi, uv } => brdf.eval(*wi, wo, *uv),
             HitBrdf::Table(t) => t.eval_pdf(wo).0,
+            HitBrdf::Ggx(g) => g.eval_pdf(wo).0,
             HitBrdf::Diffuse { albedo, up } => diffuse_f(*albedo, *up, wo),
         }
     }
@@ -60,6 +64,10 @@ impl<'a> HitBrdf<'a> {
                 let (f, p) = t.eval_pdf(wo);
                 (f, Some(p))
             }
+            HitBrdf::Ggx(g) => {
+                let (f, p) = g.eval_pdf(wo);
+                (f, Some(p))
+            }
             HitBrdf::Diffuse { albedo, up } => {
                 (diffuse_f(*albedo, *up, wo), Some(diffuse_pdf(*up, wo)))
             }
@@ -72,6 +80,7 @@ impl<'a> HitBrdf<'a> {
         match self {
             HitBrdf::Any { brdf, wi, uv } => brdf.pdf(*wi, wo, *uv),
             HitBrdf::Table(t) => t.pdf(wo),
+            HitBrdf::Ggx(g) => g.pdf(wo),
             HitBrdf::Diffuse { up, .. } => diffuse_pdf(*up, wo),
         }
     }
@@ -82,6 +91,7 @@ impl<'a> HitBrdf<'a> {
         match self {
             HitBrdf::Any { brdf, wi, uv } => brdf.sample(*wi, u, *uv),
             HitBrdf::Table(t) => t.sample(u),
+            HitBrdf::Ggx(g) => g.sample(u),
             HitBrdf::Diffuse { albedo, up } => {
                 if !*up {
                     return None;
@@ -104,6 +114,7 @@ impl<'a> HitBrdf<'a> {
         match self {
             HitBrdf::Any { brdf, wi, uv } => luminance(brdf.eval(*wi, wo, *uv)),
             HitBrdf::Table(t) => luminance(t.bound(wo)),
+            HitBrdf::Ggx(g) => luminance(g.eval_pdf(wo).0),
             HitBrdf::Diffuse { albedo, up } => luminance(diffuse_f(*albedo, *up, wo)),
         }
     }

@@ -41,6 +41,8 @@
 
 // `!(x > 0.0)` is deliberate throughout: NaN must take the rejecting branch.
 
+use super::ggx_hit::GgxHit;
+use super::hit::HitBrdf;
 use super::{Brdf, BrdfRef, BrdfSample};
 use crate::math::{Rgb, Vec2, Vec3};
 use crate::params::Params;
@@ -495,5 +497,9 @@ impl Brdf for Microfacet {
 
     fn albedo(&self, uv: Vec2) -> Rgb {
         self.reflectance.at(uv)
+    }
+
+    fn bind(&self, wi: Vec3, uv: Vec2) -> Option<HitBrdf<'_>> {
+        GgxHit::new(self, wi, self.reflectance.at(uv)).map(HitBrdf::Ggx)
     }
 }

@@ -23,6 +23,7 @@
 
 pub mod check;
 pub mod dielectric;
+pub mod ggx_hit;
 pub mod hit;
 pub mod kirchhoff;
 pub mod lambert;

@@ -16,6 +16,7 @@
 //!   loop, and a ray from inside a closed mesh never escapes through an edge.
 #![allow(dead_code)]
 
+use lustre::brdf::hit::HitBrdf;
 use lustre::brdf::{Brdf, BrdfRef, BRDFS};
 use lustre::framemap::baked::Baked;
 use lustre::framemap::{FrameMap, FrameMapRef, FRAME_MAPS};
@@ -545,6 +546,9 @@ pub fn check_brdf_with(
         }
     }
 
+    if !brdf.is_delta() {
+        check_bound(brdf, bounded, wi, wo, u, uv)?;
+    }
     let Some(s) = brdf.sample(wi, u, uv) else {
         return Ok(());
     };
@@ -599,6 +603,62 @@ pub fn check_brdf_with(
             return Err(format!(
                 "sample weight {} but eval·cos/pdf = {expect} at wo = {}",
                 s.weight, s.wo
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The BRDF bound to the vertex (`HitBrdf`, what the path tracer evaluates, in f32 where the
+/// model is f64) agrees with the model's own eval and pdf, and its sample is consistent with
+/// its own eval and pdf.
+fn check_bound(
+    brdf: &dyn Brdf,
+    bounded: bool,
+    wi: Vec3,
+    wo: Vec3,
+    u: Vec2,
+    uv: Vec2,
+) -> Result<(), String> {
+    let hit = HitBrdf::new(brdf, wi, uv);
+    let (fh, ph) = hit.eval_with_pdf(wo);
+    let ph = ph.unwrap_or_else(|| hit.pdf(wo));
+    if !(finite_nonneg(fh) && ph.is_finite() && ph >= 0.0) {
+        return Err(format!("bound: eval {fh}, pdf {ph}"));
+    }
+    let (f, p) = (brdf.eval(wi, wo, uv), brdf.pdf(wi, wo, uv));
+    let close = |a: f32, b: f32| rel_close(a as f64, b as f64, 1e-2, 1e-6);
+    if !(close(ph, p) && (0..3).all(|c| close(fh[c], f[c]))) {
+        return Err(format!(
+            "bound: eval {fh}, pdf {ph}; the model: eval {f}, pdf {p}"
+        ));
+    }
+    let Some(s) = hit.sample(u) else {
+        return Ok(());
+    };
+    if !(s.wo.is_finite() && (s.wo.length() - 1.0).abs() < 1e-4 && s.wo.z > 0.0) {
+        return Err(format!("bound: sampled wo = {}", s.wo));
+    }
+    if !(s.pdf > 0.0 && s.pdf.is_finite() && finite_nonneg(s.weight)) {
+        return Err(format!("bound: sampled pdf {}, weight {}", s.pdf, s.weight));
+    }
+    if bounded && s.weight.max_element() > 1.0 + 1e-5 {
+        return Err(format!("bound: sample weight {} exceeds 1", s.weight));
+    }
+    let fs = hit.eval(s.wo);
+    let ps = hit.pdf(s.wo);
+    if !rel_close(ps as f64, s.pdf as f64, 1e-3, 0.0) {
+        return Err(format!("bound: sampled pdf {} but pdf = {ps}", s.pdf));
+    }
+    if s.pdf < f32::MIN_POSITIVE {
+        return Ok(());
+    }
+    let expect = fs.as_dvec3() * (s.wo.z as f64 / s.pdf as f64);
+    for c in 0..3 {
+        if !rel_close(s.weight[c] as f64, expect[c], 1e-3, 1e-6) {
+            return Err(format!(
+                "bound: sample weight {} but eval·cos/pdf = {expect}",
+                s.weight
             ));
         }
     }
