@@ -8,12 +8,30 @@ pub fn concentric_disk(u: Vec2) -> Vec2 {
     if o.x == 0.0 && o.y == 0.0 {
         return Vec2::ZERO;
     }
-    let (r, theta) = if o.x.abs() > o.y.abs() {
-        (o.x, PI / 4.0 * (o.y / o.x))
+    // θ = φ in the first case, π/2 − φ in the second, with |φ| ≤ π/4 either way.
+    if o.x.abs() > o.y.abs() {
+        let (sin, cos) = sin_cos_quarter(PI / 4.0 * (o.y / o.x));
+        o.x * Vec2::new(cos, sin)
     } else {
-        (o.y, PI / 2.0 - PI / 4.0 * (o.x / o.y))
-    };
-    r * Vec2::new(theta.cos(), theta.sin())
+        let (sin, cos) = sin_cos_quarter(PI / 4.0 * (o.x / o.y));
+        o.y * Vec2::new(sin, cos)
+    }
+}
+
+/// (sin x, cos x) for |x| ≤ π/4 by their Taylor series to x⁹ and x¹⁰ (truncation below 2e-9,
+/// so as exact as f32 allows), without a call into libm.
+#[inline]
+pub fn sin_cos_quarter(x: f32) -> (f32, f32) {
+    let x2 = x * x;
+    let sin = x
+        * (1.0
+            + x2 * (-1.0 / 6.0
+                + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362_880.0)))));
+    let cos = 1.0
+        + x2 * (-0.5
+            + x2 * (1.0 / 24.0
+                + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40_320.0 + x2 * (-1.0 / 3_628_800.0)))));
+    (sin, cos)
 }
 
 /// Cosine-weighted direction on the +z hemisphere.
@@ -78,6 +96,19 @@ pub fn tent(u: f32) -> f32 {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn sin_cos_quarter_matches_libm_over_its_range() {
+        let n = 100_000;
+        for k in 0..=n {
+            let x = (k as f64 / n as f64 * 2.0 - 1.0) * std::f64::consts::FRAC_PI_4;
+            let (s, c) = super::sin_cos_quarter(x as f32);
+            let xf = x as f32 as f64;
+            assert!((s as f64 - xf.sin()).abs() < 2e-7, "sin {x}: {s}");
+            assert!((c as f64 - xf.cos()).abs() < 2e-7, "cos {x}: {c}");
+            assert!(((s * s + c * c) as f64 - 1.0).abs() < 5e-7, "{x}");
+        }
+    }
+
     use super::*;
 
     #[test]
