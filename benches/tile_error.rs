@@ -3,8 +3,8 @@
 //! floor, 128 incident directions, 32 lobe nodes, `max_depth` 8) at 1024 … 8192 paths (the
 //! shipped 8192) against a reference with 16× the shipped paths. Error = Σ |P − P_ref| / Σ P_ref
 //! over 24 × 24 bins of the projected outgoing disk for 40 incident directions (θ ≤ 80°), each
-//! table's power estimated by its own importance sampling on a stratified 200² grid: the share of
-//! the reflected power put in the wrong place.
+//! bin's power integrated from the table's own lookups: the share of the reflected power put in
+//! the wrong place.
 //!
 //!     cargo bench --bench tile_error     # run from the repository root (plugins/ is found there)
 
@@ -46,23 +46,27 @@ fn yarn(samples: usize) -> (lustre::brdf::BrdfRef, f64) {
     (l.scene.materials[0].clone(), secs)
 }
 
-/// Power per outgoing bin for each incident direction.
+/// Power per outgoing bin for each incident direction: ∫ f cos dω over each bin of the
+/// projected disk, by the midpoint rule on 6 × 6 points per bin (the lookups themselves, no
+/// sampling noise).
 fn bins(b: &dyn Brdf, dirs: &[Vec3]) -> Vec<f64> {
-    let n = 200;
+    let q = 6;
+    let n = BINS * q;
+    let da = (2.0 / n as f64).powi(2);
     let mut out = vec![0.0; dirs.len() * BINS * BINS];
     for (k, &wi) in dirs.iter().enumerate() {
         for i in 0..n {
             for j in 0..n {
-                let u = Vec2::new((i as f32 + 0.5) / n as f32, (j as f32 + 0.5) / n as f32);
-                let Some(s) = b.sample(wi, u, Vec2::ZERO) else {
+                let x = (i as f32 + 0.5) / n as f32 * 2.0 - 1.0;
+                let y = (j as f32 + 0.5) / n as f32 * 2.0 - 1.0;
+                let r2 = x * x + y * y;
+                if r2 >= 1.0 {
                     continue;
-                };
-                let x = ((s.wo.x + 1.0) / 2.0 * BINS as f32) as usize;
-                let y = ((s.wo.y + 1.0) / 2.0 * BINS as f32) as usize;
-                if x < BINS && y < BINS && s.wo.z > 0.0 {
-                    let w = (s.weight.x + s.weight.y + s.weight.z) as f64 / 3.0;
-                    out[k * BINS * BINS + y * BINS + x] += w / (n * n) as f64;
                 }
+                let wo = Vec3::new(x, y, (1.0 - r2).sqrt());
+                let f = b.eval(wi, wo, Vec2::ZERO);
+                let f = (f.x + f.y + f.z) as f64 / 3.0;
+                out[k * BINS * BINS + (j / q) * BINS + i / q] += f * da;
             }
         }
     }
