@@ -207,21 +207,7 @@ fn a_watch_shows_the_coarse_bake_first_and_ends_on_the_full_render() {
     assert!(coarse_passes <= 1, "{after:#?}");
     drop(w);
     // The final image is a fresh `lustre render` of the edited scene (which bakes in full).
-    common::assert_same_image(&out, &{
-        let fresh = d.join("fresh.exr");
-        let r = std::process::Command::new(env!("CARGO_BIN_EXE_lustre"))
-            .args([
-                "render",
-                scene.to_str().unwrap(),
-                "-o",
-                fresh.to_str().unwrap(),
-                "--quiet",
-            ])
-            .output()
-            .unwrap();
-        assert!(r.status.success());
-        fresh
-    });
+    common::assert_fresh_render(&scene, &out);
 }
 
 #[test]

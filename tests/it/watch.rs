@@ -95,23 +95,6 @@ pub(crate) fn start_with(
     }
 }
 
-/// Asserts that `out` equals a fresh `lustre render` of `scene` (up to float summation order).
-fn assert_fresh(scene: &std::path::Path, out: &std::path::Path) {
-    let fresh = out.with_file_name("fresh.exr");
-    let r = Command::new(env!("CARGO_BIN_EXE_lustre"))
-        .args([
-            "render",
-            scene.to_str().unwrap(),
-            "-o",
-            fresh.to_str().unwrap(),
-            "--quiet",
-        ])
-        .output()
-        .unwrap();
-    assert!(r.status.success());
-    common::assert_same_image(out, &fresh);
-}
-
 #[test]
 fn watch_follows_edits_and_survives_broken_ones() {
     let dir = tempfile::tempdir().unwrap();
@@ -147,7 +130,7 @@ fn watch_follows_edits_and_survives_broken_ones() {
     w.wait_for("done: 8 spp", 10);
     drop(w);
     // The final image is the fresh render of the final files.
-    assert_fresh(&scene, &out);
+    common::assert_fresh_render(&scene, &out);
 }
 
 #[test]
@@ -194,7 +177,7 @@ fn a_soak_of_rapid_edits_ends_with_the_right_image() {
     }
     assert!(w.child.try_wait().unwrap().is_none(), "the watcher exited");
     drop(w);
-    assert_fresh(&scene, &out);
+    common::assert_fresh_render(&scene, &out);
 }
 
 /// A blocking HTTP GET on loopback; returns (status line, body).
@@ -554,7 +537,7 @@ fn reloads_rebuild_only_the_parts_that_changed() {
     std::fs::rename(&tmp, d.join("tri.obj")).unwrap();
     only(&rebuilt(&mut w), &["mesh shapes[2]", "bvh shapes"]);
     drop(w);
-    assert_fresh(&scene, &out);
+    common::assert_fresh_render(&scene, &out);
 }
 
 /// One tev packet: type and payload.

@@ -41,6 +41,24 @@ pub fn render_file(path: &Path, spp: u32, seed: u64, threads: usize) -> (Image, 
 pub mod stress;
 pub mod stress_shapes;
 
+/// Asserts that the EXR `out` equals a fresh `lustre render` of `scene` (written beside `out` as
+/// `fresh.exr`), up to float summation order.
+pub fn assert_fresh_render(scene: &Path, out: &Path) {
+    let fresh = out.with_file_name("fresh.exr");
+    let r = std::process::Command::new(env!("CARGO_BIN_EXE_lustre"))
+        .args([
+            "render",
+            scene.to_str().unwrap(),
+            "-o",
+            fresh.to_str().unwrap(),
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert_same_image(out, &fresh);
+}
+
 /// Asserts that two EXR images are equal up to float summation order (relative 1e-5).
 pub fn assert_same_image(a: &Path, b: &Path) {
     let a = lustre::film::output::read(a).unwrap();
